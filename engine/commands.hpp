@@ -1,0 +1,16 @@
+// Every subcommand of `hysim`, one registrar each, in the order `hysim --help` lists them.
+#pragma once
+
+#include "engine/cli.hpp"
+
+namespace hysim::engine {
+
+using CommandRegistrar = void (*)(CLI::App& root, Commands& commands);
+
+void add_info_command(CLI::App& root, Commands& commands);
+
+inline constexpr CommandRegistrar kCommandRegistrars[] = {
+    add_info_command,
+};
+
+}  // namespace hysim::engine

@@ -1,0 +1,3 @@
+hysim_add_module(pathology
+  SOURCES random.cpp
+  DEPENDS physics Eigen3::Eigen OpenMeshCore)

@@ -1,0 +1,22 @@
+#include "render/mesh_view.hpp"
+
+#include <cmath>
+
+namespace hysim::render {
+
+std::string check_mesh_view(const MeshView& mesh) {
+  if (mesh.positions_m.size() % 3 != 0) return "positions: size is not a multiple of 3";
+  if (mesh.indices.size() % 3 != 0) return "indices: size is not a multiple of 3";
+  const std::size_t n = mesh.vertex_count();
+  if (!mesh.normals.empty() && mesh.normals.size() != 3 * n) return "normals: size differs from 3 per vertex";
+  if (!mesh.tissue.empty() && mesh.tissue.size() != n) return "tissue: size differs from 1 per vertex";
+  for (const float p : mesh.positions_m)
+    if (!std::isfinite(p)) return "positions: not finite";
+  for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= n)
+      return "indices[" + std::to_string(i) + "] = " + std::to_string(mesh.indices[i]) + ": out of range [0, " +
+             std::to_string(n) + ")";
+  return {};
+}
+
+}  // namespace hysim::render

@@ -1,0 +1,3 @@
+hysim_add_module(scenarios
+  SOURCES seed.cpp
+  DEPENDS physics pathology haptics tomlplusplus::tomlplusplus)
