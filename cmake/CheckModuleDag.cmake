@@ -2,6 +2,7 @@
 # Inputs: HYSIM_DAG_SOURCE_DIR (the tree to scan) and HYSIM_DAG_GRAPH, a list of "module=dep,dep".
 # Used at configure time (include) and as the ctest 'module_dag' (cmake -P), so an include added
 # after configuring is still caught.
+cmake_policy(VERSION 3.25)
 if(NOT HYSIM_DAG_SOURCE_DIR OR NOT HYSIM_DAG_GRAPH)
   message(FATAL_ERROR "CheckModuleDag: HYSIM_DAG_SOURCE_DIR and HYSIM_DAG_GRAPH are required")
 endif()

@@ -34,14 +34,15 @@ add_test(NAME module_dag
 add_test(NAME module_dag_catches_violation
          COMMAND ${CMAKE_COMMAND} -DHYSIM_DAG_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/engine/dag_fixture
                  "-DHYSIM_DAG_GRAPH=${dag_graph_arg}" -P ${PROJECT_SOURCE_DIR}/cmake/CheckModuleDag.cmake)
-set_tests_properties(module_dag_catches_violation PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(module_dag_catches_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "physics/leaf.hpp: .* module 'physics' does not declare 'render'")
 set_tests_properties(module_dag module_dag_catches_violation PROPERTIES LABELS engine)
 
 # The command line, as a user calls it.
 add_test(NAME cli_version COMMAND hysim --version)
 set_tests_properties(cli_version PROPERTIES LABELS engine
                      PASS_REGULAR_EXPRESSION "^hysim ${PROJECT_VERSION} \\(git [0-9a-f]+(-dirty)?\\)")
-add_test(NAME cli_unknown_flag_is_bad_input COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:hysim> --no-such-flag)
+add_test(NAME cli_unknown_flag_is_bad_input COMMAND hysim --no-such-flag)
 set_tests_properties(cli_unknown_flag_is_bad_input PROPERTIES LABELS engine WILL_FAIL TRUE)
 
 add_subdirectory(bench)
