@@ -1,6 +1,7 @@
 # Finds every third-party dependency from Debian 12 packages; a missing one stops configure and
 # names the Debian package to install (the full list is .ci/debian-packages.txt).
 find_package(PkgConfig QUIET)
+find_package(Threads REQUIRED)
 
 function(hysim_missing what package)
   message(FATAL_ERROR "hysim: ${what} not found. Install the Debian package '${package}' "

@@ -1,3 +1,5 @@
+# Every .cpp in this folder belongs to the module; DEPENDS is its declared edge set in the DAG.
+file(GLOB render_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 hysim_add_module(render
-  SOURCES mesh_view.cpp
+  SOURCES ${render_sources}
   DEPENDS glfw OpenGL::GL glm::glm hysim::dep::stb)
