@@ -2,6 +2,10 @@
 # module); benchmarks from tests/bench/*_bench.cpp, built but not run by ctest.
 include(GoogleTest)
 
+# Sanitizer settings every test runs with (third-party leak suppressions in tests/lsan.supp).
+set(HYSIM_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+                   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+
 function(hysim_add_test_suite module)
   cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
@@ -14,7 +18,7 @@ function(hysim_add_test_suite module)
     HYSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   hysim_target_options(${module}_tests)
   gtest_discover_tests(${module}_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${module} TIMEOUT 600)
+                       PROPERTIES LABELS ${module} TIMEOUT 600 ENVIRONMENT "${HYSIM_TEST_ENV}")
 endfunction()
 
 hysim_add_test_suite(physics)
