@@ -2,9 +2,10 @@
 # module); benchmarks from tests/bench/*_bench.cpp, built but not run by ctest.
 include(GoogleTest)
 
-# Sanitizer settings every test runs with (third-party leak suppressions in tests/lsan.supp).
-set(HYSIM_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
-                   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+# Sanitizer setting every test runs with (third-party leak suppressions in tests/lsan.supp). One
+# variable only: gtest_discover_tests splits list-valued properties. UBSan already halts on error
+# (-fno-sanitize-recover=all).
+set(HYSIM_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
 function(hysim_add_test_suite module)
   cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
