@@ -1,0 +1,58 @@
+#include "engine/tick_clock.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cerrno>
+
+namespace hysim::engine {
+
+TickClock::TickClock(std::int64_t period_ns, int max_catch_up, std::int64_t start_ns)
+    : period_ns_(period_ns), max_catch_up_(max_catch_up), next_ns_(start_ns) {
+  assert(period_ns > 0 && max_catch_up >= 1);
+}
+
+int TickClock::due(std::int64_t now_ns) {
+  ++stats_.wakeups;
+  if (now_ns < next_ns_) return 0;
+  const std::int64_t lateness = now_ns - next_ns_;
+  stats_.max_lateness_ns = std::max(stats_.max_lateness_ns, lateness);
+  // Deadlines passed: the current one plus every full period since.
+  const std::int64_t behind = lateness / period_ns_ + 1;
+  if (behind > 1) ++stats_.late_wakeups;
+  const int run = static_cast<int>(std::min<std::int64_t>(behind, max_catch_up_));
+  if (behind > run) {
+    // Drop what the cap refuses and re-anchor on the period grid after now.
+    stats_.dropped_ticks += static_cast<std::uint64_t>(behind - run);
+    next_ns_ += behind * period_ns_;
+  } else {
+    next_ns_ += run * period_ns_;
+  }
+  stats_.ticks += static_cast<std::uint64_t>(run);
+  return run;
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+bool try_realtime_priority(int priority) {
+  sched_param param{};
+  param.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+}
+
+}  // namespace hysim::engine
