@@ -1,0 +1,66 @@
+#include "engine/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hysim::engine {
+
+MetricsRecorder::MetricsRecorder(const MetricsConfig& config, const std::vector<std::string>& targets)
+    : config_(config) {
+  for (const auto& name : targets) metrics_.targets.push_back({name, false, -1.0});
+  trace_.reserve(config_.trace_capacity);
+}
+
+void MetricsRecorder::observe(const TickObservation& obs) {
+  const double dt = config_.tick_s;
+  ++ticks_;
+  metrics_.duration_s = static_cast<double>(ticks_) * dt;
+  if (have_previous_) {
+    metrics_.scope_path_length_m += (obs.scope_tip_m - previous_tip_).norm();
+    // Angle between successive view directions, per tick, as an angular speed.
+    const double c = std::clamp(obs.view_dir.normalized().dot(previous_dir_.normalized()), -1.0, 1.0);
+    const double w = std::acos(c) / dt;
+    angular_speed_sq_sum_ += w * w;
+    metrics_.camera_steadiness_rad_per_s = std::sqrt(angular_speed_sq_sum_ / static_cast<double>(ticks_ - 1));
+  }
+  previous_tip_ = obs.scope_tip_m;
+  previous_dir_ = obs.view_dir;
+  have_previous_ = true;
+
+  const double f = std::isfinite(obs.contact_force_n) ? obs.contact_force_n : 0.0;
+  metrics_.max_force_n = std::max(metrics_.max_force_n, f);
+  if (f > 0.0) {
+    ++contact_ticks_;
+    force_sum_ += f;
+    metrics_.mean_contact_force_n = force_sum_ / static_cast<double>(contact_ticks_);
+  }
+  if (f > config_.safety_force_n) metrics_.time_above_safety_s += dt;
+  // A perforation-risk contact is counted once per rise of the wall force above the threshold.
+  const bool risk = obs.wall_contact && f > config_.perforation_force_n;
+  if (risk && !above_perforation_) ++metrics_.perforation_risk_contacts;
+  above_perforation_ = risk;
+  metrics_.fluid_used_m3 += std::max(0.0, obs.inflow_m3_per_s) * dt;
+
+  // Keep a decimated trace: when full, drop every other sample and double the stride.
+  if (ticks_ % trace_stride_ == 0) {
+    if (trace_.size() == config_.trace_capacity && config_.trace_capacity >= 2) {
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < trace_.size(); i += 2) trace_[j++] = trace_[i];
+      trace_.resize(j);
+      trace_stride_ *= 2;
+    }
+    if (trace_.size() < config_.trace_capacity)
+      trace_.push_back({metrics_.duration_s, f, obs.pressure_pa, obs.scope_tip_m});
+  }
+}
+
+void MetricsRecorder::target_in_view(std::size_t target) {
+  if (target >= metrics_.targets.size()) return;
+  auto& t = metrics_.targets[target];
+  if (!t.seen) {
+    t.seen = true;
+    t.first_seen_s = metrics_.duration_s;
+  }
+}
+
+}  // namespace hysim::engine

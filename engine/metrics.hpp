@@ -1,0 +1,88 @@
+// Trainee metrics of one session (HystSim / HYST Mentor families, ../shared/clinical-facts.md):
+// economy (duration, scope path length, camera steadiness), safety (contact forces, wall contacts
+// above the perforation-risk threshold), visualisation (fraction of the cavity seen, both tubal
+// ostia and each pathology seen, and when), fluid used. Fed once per tick; no allocation per tick.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hysim::engine {
+
+struct MetricsConfig {
+  double tick_s = 0.001;                 //!< tick period [s]
+  double safety_force_n = 1.0;           //!< contact force above which time is counted unsafe [N]
+  double perforation_force_n = 2.5;      //!< wall force counted as a perforation-risk contact [N]
+  std::size_t trace_capacity = 20000;    //!< samples kept for the report's plots (decimated)
+};
+
+//! What the loop observed in one tick.
+struct TickObservation {
+  Eigen::Vector3d scope_tip_m{0, 0, 0};   //!< scope tip position [m]
+  Eigen::Vector3d view_dir{0, 0, 1};      //!< unit viewing direction
+  double contact_force_n = 0.0;           //!< magnitude of the tool-tissue force [N]
+  bool wall_contact = false;              //!< the force acts on the organ wall (not a pathology)
+  double inflow_m3_per_s = 0.0;           //!< distension fluid flow into the cavity [m^3/s]
+  double pressure_pa = 0.0;               //!< cavity pressure [Pa]
+};
+
+//! A named thing the trainee should see (a tubal ostium, a pathology).
+struct Target {
+  std::string name;
+  bool seen = false;
+  double first_seen_s = -1.0;  //!< session time when first in view [s], -1 if never
+};
+
+struct TraceSample {
+  double t_s;
+  double force_n;
+  double pressure_pa;
+  Eigen::Vector3d tip_m;
+};
+
+struct SessionMetrics {
+  double duration_s = 0.0;
+  double scope_path_length_m = 0.0;
+  double camera_steadiness_rad_per_s = 0.0;  //!< RMS angular speed of the view direction [rad/s]
+  double max_force_n = 0.0;
+  double mean_contact_force_n = 0.0;         //!< mean over ticks in contact [N]
+  double time_above_safety_s = 0.0;
+  int perforation_risk_contacts = 0;         //!< wall contacts rising above the threshold
+  double surface_seen_fraction = 0.0;        //!< of the cavity surface area, [0, 1]
+  double fluid_used_m3 = 0.0;
+  std::vector<Target> targets;
+};
+
+class MetricsRecorder {
+ public:
+  //! targets: names of the landmarks to track; sizes every buffer up front.
+  MetricsRecorder(const MetricsConfig& config, const std::vector<std::string>& targets);
+
+  //! One tick of observations (allocation-free).
+  void observe(const TickObservation& obs);
+  //! Marks target i as in view now.
+  void target_in_view(std::size_t target);
+  //! The cavity surface fraction seen so far, from the visibility pass.
+  void set_surface_seen_fraction(double fraction) { metrics_.surface_seen_fraction = fraction; }
+
+  const SessionMetrics& metrics() const { return metrics_; }
+  const std::vector<TraceSample>& trace() const { return trace_; }
+
+ private:
+  MetricsConfig config_;
+  SessionMetrics metrics_;
+  std::vector<TraceSample> trace_;
+  std::uint64_t ticks_ = 0;
+  std::uint64_t contact_ticks_ = 0;
+  std::uint64_t trace_stride_ = 1;
+  double force_sum_ = 0.0;
+  double angular_speed_sq_sum_ = 0.0;
+  bool have_previous_ = false;
+  bool above_perforation_ = false;
+  Eigen::Vector3d previous_tip_{0, 0, 0};
+  Eigen::Vector3d previous_dir_{0, 0, 1};
+};
+
+}  // namespace hysim::engine
