@@ -1,0 +1,222 @@
+#include "engine/report.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "engine/json.hpp"
+
+namespace hysim::engine {
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// A line plot of y(x) in a w x h box with axes, optional horizontal threshold lines.
+std::string svg_line_plot(const std::vector<double>& x, const std::vector<double>& y, const std::string& xlabel,
+                          const std::string& ylabel, const std::vector<std::pair<double, std::string>>& thresholds) {
+  const double w = 640, h = 240, l = 56, r = 12, t = 12, b = 36;
+  double x0 = 0, x1 = 1, y1 = 1e-9;
+  if (!x.empty()) {
+    x0 = x.front();
+    x1 = std::max(x.back(), x0 + 1e-9);
+  }
+  for (const double v : y) y1 = std::max(y1, v);
+  for (const auto& th : thresholds) y1 = std::max(y1, th.first * 1.1);
+  y1 *= 1.05;
+  auto px = [&](double v) { return l + (v - x0) / (x1 - x0) * (w - l - r); };
+  auto py = [&](double v) { return h - b - v / y1 * (h - t - b); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << ' '
+    << h << "'>";
+  s << "<rect x='" << l << "' y='" << t << "' width='" << w - l - r << "' height='" << h - t - b
+    << "' fill='#fafafa' stroke='#999'/>";
+  for (const auto& [v, name] : thresholds)
+    s << "<line x1='" << l << "' x2='" << w - r << "' y1='" << py(v) << "' y2='" << py(v)
+      << "' stroke='#c33' stroke-dasharray='4 3'/><text x='" << w - r - 4 << "' y='" << py(v) - 3
+      << "' font-size='11' text-anchor='end' fill='#c33'>" << html_escape(name) << "</text>";
+  s << "<polyline fill='none' stroke='#2a6' stroke-width='1.2' points='";
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) s << num(px(x[i]), 1) << ',' << num(py(y[i]), 1) << ' ';
+  s << "'/>";
+  s << "<text x='" << (l + w - r) / 2 << "' y='" << h - 6 << "' font-size='12' text-anchor='middle'>"
+    << html_escape(xlabel) << " (0 – " << num(x1, 1) << ")</text>";
+  s << "<text x='14' y='" << (t + h - b) / 2 << "' font-size='12' text-anchor='middle' transform='rotate(-90 14 "
+    << (t + h - b) / 2 << ")'>" << html_escape(ylabel) << "</text>";
+  s << "<text x='" << l - 4 << "' y='" << t + 10 << "' font-size='11' text-anchor='end'>" << num(y1, 2) << "</text>";
+  s << "<text x='" << l - 4 << "' y='" << h - b << "' font-size='11' text-anchor='end'>0</text></svg>";
+  return s.str();
+}
+
+// Scatter of 2D points (u, v) coloured by a flag, fitted to the box, equal aspect.
+std::string svg_scatter(const std::vector<Eigen::Vector2d>& pts, const std::vector<std::uint8_t>& flag,
+                        const std::string& title, bool polyline) {
+  const double w = 320, h = 320, m = 16;
+  Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (pts.empty()) lo = hi = Eigen::Vector2d::Zero();
+  const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-9});
+  auto px = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(m + (p.x() - lo.x()) / span * (w - 2 * m), h - m - (p.y() - lo.y()) / span * (h - 2 * m));
+  };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h + 18 << "'>";
+  s << "<rect x='0' y='0' width='" << w << "' height='" << h << "' fill='#fafafa' stroke='#999'/>";
+  if (polyline) {
+    s << "<polyline fill='none' stroke='#36c' stroke-width='1' points='";
+    for (const auto& p : pts) {
+      const auto q = px(p);
+      s << num(q.x(), 1) << ',' << num(q.y(), 1) << ' ';
+    }
+    s << "'/>";
+  } else {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const auto q = px(pts[i]);
+      s << "<circle cx='" << num(q.x(), 1) << "' cy='" << num(q.y(), 1) << "' r='1.6' fill='"
+        << (i < flag.size() && flag[i] ? "#2a6" : "#ccc") << "'/>";
+    }
+  }
+  s << "<text x='" << w / 2 << "' y='" << h + 14 << "' font-size='12' text-anchor='middle'>" << html_escape(title)
+    << "</text></svg>";
+  return s.str();
+}
+
+// Unrolls the cavity around its principal axis: (angle around the axis, position along it) [mm].
+std::vector<Eigen::Vector2d> unroll_surface(const std::vector<Eigen::Vector3d>& c) {
+  std::vector<Eigen::Vector2d> out;
+  if (c.empty()) return out;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : c) mean += p;
+  mean /= static_cast<double>(c.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : c) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2), e1 = eig.eigenvectors().col(1), e2 = eig.eigenvectors().col(0);
+  double mean_radius = 0.0;
+  for (const auto& p : c) {
+    const Eigen::Vector3d d = p - mean;
+    mean_radius += std::hypot(d.dot(e1), d.dot(e2));
+  }
+  mean_radius /= static_cast<double>(c.size());
+  for (const auto& p : c) {
+    const Eigen::Vector3d d = p - mean;
+    out.emplace_back(std::atan2(d.dot(e2), d.dot(e1)) * mean_radius * 1e3, d.dot(axis) * 1e3);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string report_json(const ReportInput& in) {
+  const auto& m = in.metrics;
+  JsonWriter w;
+  w.begin_object().field("case", in.case_name).field("seed", in.seed).field("hysim", in.hysim_version);
+  w.field("briefing", in.briefing).field("pathologies", in.pathology_summary);
+  w.key("metrics").begin_object();
+  w.field("duration_s", m.duration_s).field("scope_path_length_mm", m.scope_path_length_m * 1e3);
+  w.field("camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI);
+  w.field("max_force_n", m.max_force_n).field("mean_contact_force_n", m.mean_contact_force_n);
+  w.field("time_above_safety_s", m.time_above_safety_s).field("safety_force_n", in.safety_force_n);
+  w.field("perforation_risk_contacts", m.perforation_risk_contacts).field("perforation_force_n", in.perforation_force_n);
+  w.field("surface_seen_fraction", m.surface_seen_fraction).field("fluid_used_ml", m.fluid_used_m3 * 1e6);
+  w.key("targets").begin_array();
+  for (const auto& t : m.targets) {
+    w.begin_object().field("name", t.name).field("seen", t.seen);
+    w.key("first_seen_s");
+    if (t.seen) w.value(t.first_seen_s);
+    else w.null();
+    w.end_object();
+  }
+  w.end_array().end_object().end_object();
+  return w.str();
+}
+
+std::string report_html(const ReportInput& in) {
+  const auto& m = in.metrics;
+  std::vector<double> t, f, p;
+  std::vector<Eigen::Vector2d> path;
+  for (const auto& s : in.trace) {
+    t.push_back(s.t_s);
+    f.push_back(s.force_n);
+    p.push_back(s.pressure_pa / 133.322);
+    path.emplace_back(s.tip_m.x() * 1e3, s.tip_m.z() * 1e3);
+  }
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>hysim session report</title>"
+       "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}"
+       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
+       ".bad{color:#b22}.good{color:#282}figure{display:inline-block;margin:8px}</style></head><body>";
+  h << "<h1>hysim session report</h1><p>Case <b>" << html_escape(in.case_name) << "</b>, seed <code>" << in.seed
+    << "</code>, " << html_escape(in.hysim_version) << "</p>";
+  if (!in.briefing.empty()) h << "<h2>Briefing</h2><p>" << html_escape(in.briefing) << "</p>";
+  if (!in.pathology_summary.empty()) h << "<h2>Case</h2><pre>" << html_escape(in.pathology_summary) << "</pre>";
+  h << "<h2>Metrics</h2><table><tr><th>metric</th><th>value</th></tr>";
+  auto row = [&](const std::string& name, const std::string& value, bool bad = false) {
+    h << "<tr><td>" << name << "</td><td" << (bad ? " class='bad'" : "") << ">" << value << "</td></tr>";
+  };
+  row("Duration", num(m.duration_s, 1) + " s");
+  row("Scope path length", num(m.scope_path_length_m * 1e3, 1) + " mm");
+  row("Camera steadiness (RMS angular speed)", num(m.camera_steadiness_rad_per_s * 180 / M_PI, 1) + " °/s");
+  row("Max contact force", num(m.max_force_n, 2) + " N", m.max_force_n > in.perforation_force_n);
+  row("Mean contact force", num(m.mean_contact_force_n, 2) + " N");
+  row("Time above " + num(in.safety_force_n, 1) + " N", num(m.time_above_safety_s, 2) + " s", m.time_above_safety_s > 0);
+  row("Wall contacts above " + num(in.perforation_force_n, 1) + " N (perforation risk)",
+      std::to_string(m.perforation_risk_contacts), m.perforation_risk_contacts > 0);
+  row("Cavity surface inspected", num(100 * m.surface_seen_fraction, 1) + " %");
+  row("Fluid used", num(m.fluid_used_m3 * 1e6, 1) + " mL");
+  for (const auto& tg : m.targets)
+    row("Seen: " + html_escape(tg.name), tg.seen ? "yes, at " + num(tg.first_seen_s, 1) + " s" : "no", !tg.seen);
+  h << "</table><h2>Plots</h2><figure>"
+    << svg_line_plot(t, f, "time [s]", "contact force [N]",
+                     {{in.safety_force_n, "safety"}, {in.perforation_force_n, "perforation risk"}})
+    << "</figure><figure>" << svg_line_plot(t, p, "time [s]", "cavity pressure [mmHg]", {}) << "</figure><br><figure>"
+    << svg_scatter(path, {}, "scope path, side view (x–z) [mm]", true) << "</figure><figure>"
+    << svg_scatter(unroll_surface(in.surface_centroids_m), in.surface_seen,
+                   "cavity surface unrolled: green = inspected", false)
+    << "</figure>";
+  h << "<h2>Data</h2><pre id='report-json'>" << html_escape(report_json(in)) << "</pre></body></html>\n";
+  return h.str();
+}
+
+Status write_report(const std::filesystem::path& dir, const ReportInput& in) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return fail("--report " + dir.string() + ": cannot create directory (" + ec.message() + ")");
+  for (const auto& [name, text] : {std::pair{"report.json", report_json(in) + "\n"}, std::pair{"report.html", report_html(in)}}) {
+    const auto path = dir / name;
+    const auto tmp = dir / (std::string(name) + ".tmp");
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      out << text;
+      if (!out) return fail(tmp.string() + ": cannot write");
+    }
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) return fail(path.string() + ": cannot write (" + ec.message() + ")");
+  }
+  return Status::ok();
+}
+
+}  // namespace hysim::engine

@@ -1,0 +1,38 @@
+// The instructor's session report: report.json (every number) and a self-contained report.html
+// (the case, the numbers, and inline-SVG plots of force over time, the scope path and a map of the
+// inspected cavity surface) that opens in any browser with no network.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/metrics.hpp"
+#include "physics/expected.hpp"
+
+namespace hysim::engine {
+
+struct ReportInput {
+  std::string case_name;            //!< case file name, or "random"
+  std::string briefing;             //!< the trainee's briefing text
+  std::uint64_t seed = 0;
+  std::string hysim_version;        //!< version and git hash
+  std::string pathology_summary;    //!< one line per pathology
+  SessionMetrics metrics;
+  std::vector<TraceSample> trace;
+  std::vector<Eigen::Vector3d> surface_centroids_m;  //!< cavity triangles (for the coverage map)
+  std::vector<std::uint8_t> surface_seen;            //!< one per centroid
+  double safety_force_n = 1.0;
+  double perforation_force_n = 2.5;
+};
+
+//! report.json as a string (also embedded in the HTML).
+std::string report_json(const ReportInput& in);
+//! The HTML page as a string.
+std::string report_html(const ReportInput& in);
+//! Writes DIR/report.json and DIR/report.html (creating DIR); error names the path.
+Status write_report(const std::filesystem::path& dir, const ReportInput& in);
+
+}  // namespace hysim::engine

@@ -1,0 +1,63 @@
+#include "engine/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace hysim::engine {
+namespace {
+
+ReportInput sample() {
+  ReportInput in;
+  in.case_name = "polyp-sessile.toml";
+  in.briefing = "Inspect the cavity <carefully> & find the polyp.";
+  in.seed = 42;
+  MetricsRecorder rec({.tick_s = 0.001}, {"left-ostium", "right-ostium"});
+  for (int i = 0; i < 3000; ++i)
+    rec.observe({.scope_tip_m = {0.0, 0.0, i * 1e-5}, .contact_force_n = i > 2000 ? 3.0 : 0.0, .wall_contact = true});
+  rec.target_in_view(0);
+  rec.set_surface_seen_fraction(0.4);
+  in.metrics = rec.metrics();
+  in.trace = rec.trace();
+  for (int i = 0; i < 100; ++i) {
+    in.surface_centroids_m.emplace_back(0.01 * std::cos(i * 0.3), 0.01 * std::sin(i * 0.3), i * 3e-4);
+    in.surface_seen.push_back(static_cast<std::uint8_t>(i % 2));
+  }
+  return in;
+}
+
+TEST(Report, JsonCarriesEveryMetricInUserUnits) {
+  const std::string json = report_json(sample());
+  EXPECT_NE(json.find("\"scope_path_length_mm\":29.99"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"perforation_risk_contacts\":1"), std::string::npos);
+  EXPECT_NE(json.find("\"surface_seen_fraction\":0.4"), std::string::npos);
+  EXPECT_NE(json.find("{\"name\":\"right-ostium\",\"seen\":false,\"first_seen_s\":null}"), std::string::npos);
+}
+
+TEST(Report, HtmlIsSelfContainedAndEscaped) {
+  const std::string html = report_html(sample());
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("http://cdn"), std::string::npos);
+  EXPECT_NE(html.find("&lt;carefully&gt; &amp; find"), std::string::npos);
+  EXPECT_EQ(html.find("<carefully>"), std::string::npos);
+  EXPECT_GE(std::count(html.begin(), html.end(), '<') , 100);
+}
+
+TEST(Report, WritesBothFilesAndNamesBadPath) {
+  const auto dir = std::filesystem::temp_directory_path() / "hysim_report_test";
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(write_report(dir, sample()));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.json.tmp"));
+  const auto bad = write_report("/proc/hysim/nope", sample());
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("/proc/hysim/nope"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hysim::engine
