@@ -1,0 +1,177 @@
+#include "pathology/mesh_io.hpp"
+
+// OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized (a false positive in
+// third-party templates instantiated here).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <unistd.h>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <string>
+#include <system_error>
+
+namespace hysim::pathology {
+
+namespace {
+
+struct DoubleTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+constexpr double kMmPerM = 1000.0;
+constexpr const char* kTissueProperty = "tissue";
+
+// OpenMesh reports problems on its own streams; hysim reports them as values instead.
+void silence_openmesh() {
+  omerr().disable();
+  omlog().disable();
+  omout().disable();
+}
+
+std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// A unique temporary name beside the target, with the target's extension (OpenMesh picks the
+// writer by extension).
+std::filesystem::path temporary_path(const std::filesystem::path& target) {
+  static std::atomic<unsigned> counter{0};
+  auto name = "." + target.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+              std::to_string(counter.fetch_add(1)) + target.extension().string();
+  return target.parent_path() / name;
+}
+
+}  // namespace
+
+Expected<MeshFormat> mesh_format_from_path(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply") return MeshFormat::ply;
+  if (ext == ".obj") return MeshFormat::obj;
+  if (ext == ".off") return MeshFormat::off;
+  if (ext == ".stl") return MeshFormat::stl;
+  return fail(quoted(path) + ": unsupported mesh file extension '" + ext + "' (use .ply, .obj, .off or .stl)");
+}
+
+Status write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  silence_openmesh();
+  auto format = mesh_format_from_path(path);
+  if (!format) return format.error();
+  if (!mesh.tissue.empty() && mesh.tissue.size() != mesh.vertices_m.size())
+    return fail(quoted(path) + ": mesh has " + std::to_string(mesh.tissue.size()) + " tissue labels for " +
+                std::to_string(mesh.vertices_m.size()) + " vertices");
+  // Build the OpenMesh copy in millimetres.
+  OmMesh om;
+  om.reserve(mesh.vertices_m.size(), 3 * mesh.triangles.size(), mesh.triangles.size());
+  std::vector<OmMesh::VertexHandle> handles;
+  handles.reserve(mesh.vertices_m.size());
+  for (const Vec3& v : mesh.vertices_m) {
+    if (!v.allFinite()) return fail(quoted(path) + ": refusing to write a vertex with a non-finite coordinate");
+    handles.push_back(om.add_vertex(OmMesh::Point(v.x() * kMmPerM, v.y() * kMmPerM, v.z() * kMmPerM)));
+  }
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    for (auto index : t)
+      if (index >= handles.size())
+        return fail(quoted(path) + ": triangle " + std::to_string(f) + " names vertex " + std::to_string(index) +
+                    " of " + std::to_string(handles.size()));
+    if (!om.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid())
+      return fail(quoted(path) + ": triangle " + std::to_string(f) + " makes the mesh non-manifold");
+  }
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::Default;
+  OpenMesh::VPropHandleT<unsigned char> tissue;
+  if (*format == MeshFormat::ply || *format == MeshFormat::stl) options += OpenMesh::IO::Options::Binary;
+  if (*format == MeshFormat::ply) options += OpenMesh::IO::Options::LSB;
+  if (*format == MeshFormat::ply && !mesh.tissue.empty()) {
+    om.add_property(tissue, kTissueProperty);
+    om.property(tissue).set_persistent(true);
+    for (std::size_t i = 0; i < handles.size(); ++i)
+      om.property(tissue, handles[i]) = static_cast<unsigned char>(mesh.tissue[i]);
+    options += OpenMesh::IO::Options::Custom;
+  }
+  // Write beside the target, then rename: readers never see a partial file.
+  const auto temporary = temporary_path(path);
+  bool written = false;
+  try {
+    written = OpenMesh::IO::write_mesh(om, temporary.string(), options, 9);
+  } catch (const std::exception&) {
+    written = false;
+  }
+  std::error_code ec;
+  if (!written) {
+    std::filesystem::remove(temporary, ec);
+    return fail(quoted(path) + ": cannot write the file (is the folder missing or read-only?)");
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    return fail(quoted(path) + ": cannot move the written file into place: " + ec.message());
+  }
+  return Status::ok();
+}
+
+Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
+  silence_openmesh();
+  auto format = mesh_format_from_path(path);
+  if (!format) return format.error();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return fail(quoted(path) + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) return fail(quoted(path) + ": not a regular file");
+  if (std::filesystem::file_size(path, ec) == 0) return fail(quoted(path) + ": the file is empty");
+  OmMesh om;
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
+  bool read = false;
+  try {
+    read = OpenMesh::IO::read_mesh(om, path.string(), options);
+  } catch (const std::exception&) {
+    read = false;
+  }
+  if (!read) return fail(quoted(path) + ": cannot parse the file as " + lower_extension(path).substr(1) + " mesh");
+  if (om.n_vertices() == 0) return fail(quoted(path) + ": the mesh has no vertices");
+  if (om.n_faces() == 0) return fail(quoted(path) + ": the mesh has no faces");
+  TriangleMesh mesh;
+  mesh.vertices_m.reserve(om.n_vertices());
+  for (auto v : om.vertices()) {
+    const auto& p = om.point(v);
+    const Vec3 position(p[0] / kMmPerM, p[1] / kMmPerM, p[2] / kMmPerM);
+    if (!position.allFinite())
+      return fail(quoted(path) + ": vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
+    mesh.vertices_m.push_back(position);
+  }
+  mesh.triangles.reserve(om.n_faces());
+  for (auto f : om.faces()) {
+    Triangle t{};
+    int k = 0;
+    for (auto v : om.fv_range(f)) {
+      if (k < 3) t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(v.idx());
+      ++k;
+    }
+    if (k != 3) return fail(quoted(path) + ": face " + std::to_string(f.idx()) + " is not a triangle");
+    mesh.triangles.push_back(t);
+  }
+  OpenMesh::VPropHandleT<unsigned char> tissue;
+  if (om.get_property_handle(tissue, kTissueProperty)) {
+    mesh.tissue.reserve(om.n_vertices());
+    for (auto v : om.vertices()) {
+      const unsigned label = om.property(tissue, v);
+      if (label >= physics::kMaterialCount)
+        return fail(quoted(path) + ": vertex " + std::to_string(v.idx()) + " has tissue label " +
+                    std::to_string(label) + ", allowed 0.." + std::to_string(physics::kMaterialCount - 1));
+      mesh.tissue.push_back(static_cast<Tissue>(label));
+    }
+  }
+  return mesh;
+}
+
+}  // namespace hysim::pathology
