@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,8 @@ struct MyomaParams {
   //! Fraction of the diameter below the wall (socket plane Σ) [-], [0, 0.95); used when figo == -1.
   //! FIGO 1 stands for 0.25, FIGO 2 for 0.60 (designer.cpp documents why).
   double intramural_fraction = 0.25;
-  double stalk_width_m = 0.0;   //!< FIGO 0: peduncle diameter [m], (0, diameter); 0 = default 0.4·diameter
-  double stalk_length_m = 0.0;  //!< FIGO 0: peduncle length [m], (0, diameter]; 0 = default 0.25·diameter
+  std::optional<double> stalk_width_m;   //!< FIGO 0: peduncle diameter [m], [0.0005, diameter); default 0.4·diameter
+  std::optional<double> stalk_length_m;  //!< FIGO 0: peduncle length [m], [0.0005, diameter]; default 0.25·diameter
 };
 
 //! Endometrial polyp: elongated along +z, elliptical cross-section of widths w1 (x) and w2 (y).
@@ -42,35 +43,36 @@ struct PolypParams {
   double width1_m = 0.006;  //!< largest width along x [m], [0.0005, 0.040], <= length
   double width2_m = 0.006;  //!< largest width along y [m], [0.0005, 0.040], <= length
   PolypBase base = PolypBase::sessile;
-  double stalk_width_m = 0.0;   //!< pedunculated: stalk width along the larger axis [m]; 0 = 0.3·width
-  double stalk_length_m = 0.0;  //!< pedunculated: stalk length [m], < 0.8·length; 0 = 0.35·length
-  double split_tip = 0.0;       //!< depth of a cleft across the tip relative to the length [-], [0, 0.3]
+  //! Pedunculated: stalk width along the larger axis [m], [0.0002, max width); default 0.3·max width.
+  std::optional<double> stalk_width_m;
+  //! Pedunculated: stalk length [m], [0.0002, 0.8·length]; default 0.35·length.
+  std::optional<double> stalk_length_m;
+  double split_tip = 0.0;  //!< depth of a cleft across the tip relative to the length [-], [0, 0.3]
 };
 
-//! Everything `generate` needs. Zero / empty fields take documented defaults (see with_defaults).
+//! Everything `generate` needs. Unset optionals take documented defaults (see with_defaults).
 struct PathologyParams {
   PathologyType type = PathologyType::myoma;
   MyomaParams myoma;
   PolypParams polyp;
   std::uint64_t seed = 1;
-  //! Perturbation octaves; empty = the type's default octaves (see default_octaves). Use
-  //! `perturb = false` for the undistorted shape.
-  std::vector<PerturbationOctave> octaves;
-  bool perturb = true;
-  std::uint32_t rings = 48;   //!< profile samples from the socket to the tip, pole excluded, [4, 1024]
-  std::uint32_t points = 32;  //!< points per ring, [8, 1024]
+  //! Perturbation octaves; unset = the type's default octaves (see default_octaves); an empty list
+  //! gives the undistorted design.
+  std::optional<std::vector<PerturbationOctave>> octaves;
+  std::uint32_t rings = 48;   //!< profile samples from the socket to the tip, pole excluded, [4, 512]
+  std::uint32_t points = 32;  //!< points per ring, [8, 512]
 };
 
 //! The default octaves of a type: myomas are only slightly bumpy (Table 1: spherical), polyps more.
 std::vector<PerturbationOctave> default_octaves(PathologyType type);
 
-//! Fills the zero "use default" fields (stalk sizes, octaves) of the chosen type.
+//! Fills the unset fields (stalk sizes, octaves) of the chosen type.
 PathologyParams with_defaults(const PathologyParams& params);
 
 //! Checks ranges and consistency (paper: "consistency tests have to ensure meaningful values").
 //! The error is one line naming the parameter by its CLI flag, its value and the allowed range,
 //! e.g. "--stalk-width-mm 30 is out of range: must be in (0, 20) mm (less than --diameter-mm)".
-//! Validates `params` as given after with_defaults.
+//! Validates `params` after with_defaults; also rejects a stalk on a FIGO 1/2 myoma or sessile polyp.
 Status validate(const PathologyParams& params);
 
 //! A designed pathology in its local frame: socket plane Σ = {z = 0}, axis +z, metres.
