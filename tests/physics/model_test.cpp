@@ -18,8 +18,13 @@ ModelBuilder two_nodes() {
 TEST(ModelBuilder, BuildsStructureOfArrays) {
   auto b = two_nodes();
   b.fix_node(0);
-  b.add_spring({.a = 0, .b = 1, .rest_length_m = 0.002, .stiffness_n_per_m = 50.0, .damping_n_s_per_m = 0.01,
-                .kind = SpringKind::surface, .material = Material::polyp});
+  b.add_spring({.a = 0,
+                .b = 1,
+                .rest_length_m = 0.002,
+                .stiffness_n_per_m = 50.0,
+                .damping_n_s_per_m = 0.01,
+                .kind = SpringKind::surface,
+                .material = Material::polyp});
   const auto model = b.build();
   ASSERT_TRUE(model) << model.error().message;
   EXPECT_EQ(model->node_count(), 2u);

@@ -1,0 +1,222 @@
+#include "physics/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/geometry.hpp"
+
+namespace hysim::physics {
+
+namespace {
+
+Vec3 node(const State& s, std::uint32_t i) { return s.position(i); }
+
+Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double len = n.norm();
+  return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+void grow(Box& box, const Vec3& p, double r) {
+  for (int c = 0; c < 3; ++c) {
+    box.lo[c] = std::min(box.lo[c], static_cast<float>(p[c] - r));
+    box.hi[c] = std::max(box.hi[c], static_cast<float>(p[c] + r));
+  }
+}
+
+void clear_tool(State& s) {
+  s.device_force_n.setZero();
+  s.tissue_force_n.setZero();
+  s.tool_contact_count = 0;
+  s.in_contact = false;
+}
+
+}  // namespace
+
+double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
+  const double b = std::max(0.0, h.device_damping_n_s_per_m);
+  const double virtual_b = std::clamp(h.coupling_damping_n_s_per_m, 0.0, b);
+  const double margin = std::clamp(h.passivity_margin, 0.0, 1.0);
+  const double passive = margin * 2.0 * (b - virtual_b) / tick_s;
+  const double k = std::min({std::max(0.0, h.coupling_stiffness_n_per_m), passive, planned});
+  return std::isfinite(k) ? k : 0.0;
+}
+
+void update_tool_contact(const Model& m, State& s, double tick_s) {
+  if (!m.bvh.empty()) refit_bvh(m, s.x.data(), 0.0f, s.bvh_boxes);
+  const ToolInput& tool = s.tool;
+  if (!tool.active || tool.shape_count == 0 || m.bvh.empty() || !tool.device_position_m.allFinite() ||
+      !tool.device_rotation.allFinite()) {
+    clear_tool(s);
+    s.proxy_valid = false;
+    return;
+  }
+  const std::size_t shapes = std::min(tool.shape_count, kMaxToolShapes);
+  const Vec3 xd = tool.device_position_m;
+  const Vec3 prev = s.proxy_valid ? s.proxy_position_m : xd;
+
+  // Broad phase: every shape at the device and at the previous proxy, grown by radius + skin.
+  Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
+  for (std::size_t k = 0; k < shapes; ++k) {
+    const Capsule& c = tool.shapes[k];
+    const double r = c.radius_m + kToolSkin;
+    for (const Vec3* origin : {&xd, &prev}) {
+      grow(q, *origin + tool.device_rotation * c.a_m, r);
+      grow(q, *origin + tool.device_rotation * c.b_m, r);
+    }
+  }
+  const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates);
+  const std::size_t cand = std::min(found, kMaxToolContacts);
+  s.dropped_contacts += found - cand;
+
+  // God-object: start at the device and push the tool out of every triangle it sinks into, on the
+  // side where the previous proxy was (so a thin surface is never crossed). Gauss-Seidel sweeps.
+  Vec3 p = xd;
+  for (int sweep = 0; sweep < 8; ++sweep) {
+    bool moved = false;
+    for (std::size_t i = 0; i < cand; ++i) {
+      const auto& tri = m.triangles[s.candidates[i]];
+      const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
+      const Vec3 n = unit_normal(a, b, c);
+      for (std::size_t k = 0; k < shapes; ++k) {
+        const Capsule& cap = tool.shapes[k];
+        const Vec3 pa = tool.device_rotation * cap.a_m, pb = tool.device_rotation * cap.b_m;
+        const SegmentTriangle st = closest_segment_triangle(p + pa, p + pb, a, b, c);
+        const Vec3 gap = st.on_segment - st.on_triangle.point;  // triangle -> tool
+        // Which side the tool belongs on: the previous proxy's side of this triangle's plane.
+        const SegmentTriangle ref = closest_segment_triangle(prev + pa, prev + pb, a, b, c);
+        const bool fluid_side = (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
+        if (!fluid_side) continue;
+        const double side = gap.dot(n);
+        Vec3 push = Vec3::Zero();
+        if (side <= 0.0 && st.distance_m < cap.radius_m) {
+          push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
+                                      : Vec3(-n * cap.radius_m);
+        } else if (side > 0.0 && st.distance_m < cap.radius_m + kPathologyMaxDepth) {
+          push = -n * (side + cap.radius_m);  // crossed the plane: back out along the face normal
+        }
+        if (push.squaredNorm() > 1e-24) {
+          p += push;
+          moved = true;
+        }
+      }
+    }
+    if (!moved) break;
+  }
+
+  // Contacts: triangles within radius + skin of a shape share the tissue force by closeness.
+  std::size_t count = 0;
+  double total = 0.0;
+  for (std::size_t i = 0; i < cand; ++i) {
+    const std::uint32_t t = s.candidates[i];
+    const auto& tri = m.triangles[t];
+    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
+    double best = 0.0;
+    TrianglePoint where{};
+    for (std::size_t k = 0; k < shapes; ++k) {
+      const Capsule& cap = tool.shapes[k];
+      const SegmentTriangle st =
+          closest_segment_triangle(p + tool.device_rotation * cap.a_m, p + tool.device_rotation * cap.b_m, a, b, c);
+      const double w = std::clamp((cap.radius_m + kToolSkin - st.distance_m) / kToolSkin, 0.0, 1.0);
+      if (w > best) {
+        best = w;
+        where = st.on_triangle;
+      }
+    }
+    if (best <= 0.0) continue;
+    ToolContact& tc = s.tool_contacts[count++];
+    tc.triangle = t;
+    tc.w[0] = static_cast<float>(best * where.wa);
+    tc.w[1] = static_cast<float>(best * where.wb);
+    tc.w[2] = static_cast<float>(best * where.wc);
+    total += best;
+  }
+
+  // Virtual coupling, limited by passivity and the model's planned K, then by the device's max force.
+  const double k = coupling_stiffness_limit(s.haptic, tick_s, m.options.coupling_stiffness_n_per_m);
+  s.coupling_stiffness_used_n_per_m = k;
+  const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_position_m) / tick_s) : Vec3::Zero();
+  s.proxy_position_m = p;
+  s.proxy_valid = true;
+  if (count == 0 || total <= 0.0) {
+    clear_tool(s);
+    return;
+  }
+  const double b =
+      std::clamp(s.haptic.coupling_damping_n_s_per_m, 0.0, std::max(0.0, s.haptic.device_damping_n_s_per_m));
+  Vec3 force = k * (p - xd) + b * (proxy_velocity - tool.device_velocity_m_s);
+  const double fmax = std::max(0.0, s.haptic.max_force_n);
+  if (!force.allFinite()) force.setZero();
+  if (force.norm() > fmax) force *= fmax / force.norm();
+  s.device_force_n = force;
+  s.tissue_force_n = -force;
+  s.in_contact = true;
+  s.tool_contact_count = count;
+  const float inv_total = static_cast<float>(1.0 / total);
+  for (std::size_t i = 0; i < count; ++i)
+    for (float& w : s.tool_contacts[i].w) w *= inv_total;
+}
+
+void update_pathology_pairs(const Model& m, State& s) {
+  s.pathology_pair_count = 0;
+  if (m.options.pathology_contact_n_per_m <= 0.0 || m.bvh.empty()) return;
+  const double clearance = m.options.pathology_clearance_m;
+  for (const std::uint32_t v : m.collide_nodes) {
+    if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
+    Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
+    grow(q, node(s, v), kPathologyMaxDepth);
+    const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates);
+    const std::size_t cand = std::min(found, kMaxToolContacts);
+    s.dropped_contacts += found - cand;
+    const Vec3 rest_v = m.rest_position(v);
+    for (std::size_t i = 0; i < cand; ++i) {
+      const std::uint32_t t = s.candidates[i];
+      const auto& tri = m.triangles[t];
+      if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
+      // Fused neighbours (close at rest) are not contacts.
+      const TrianglePoint r =
+          closest_on_triangle(rest_v, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
+      if ((r.point - rest_v).norm() < clearance) continue;
+      if (s.pathology_pair_count == kMaxPathologyPairs) {
+        ++s.dropped_contacts;
+        continue;
+      }
+      s.pathology_pairs[s.pathology_pair_count++] = {v, t};
+    }
+  }
+}
+
+void accumulate_contact_forces(const Model& m, State& s) {
+  float* f = s.f.data();
+  // The tool's force on the tissue, fixed for the tick, spread over the contact triangles.
+  if (s.in_contact) {
+    const float tf[3] = {static_cast<float>(s.tissue_force_n.x()), static_cast<float>(s.tissue_force_n.y()),
+                         static_cast<float>(s.tissue_force_n.z())};
+    for (std::size_t i = 0; i < s.tool_contact_count; ++i) {
+      const ToolContact& tc = s.tool_contacts[i];
+      for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t k = 0; k < 3; ++k) f[4 * std::size_t{m.triangles[tc.triangle][j]} + k] += tc.w[j] * tf[k];
+    }
+  }
+  // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth.
+  const double kp = m.options.pathology_contact_n_per_m;
+  for (std::size_t i = 0; i < s.pathology_pair_count; ++i) {
+    const PathologyPair& pp = s.pathology_pairs[i];
+    const auto& tri = m.triangles[pp.triangle];
+    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
+    const TrianglePoint cp = closest_on_triangle(x, a, b, c);
+    if (!(cp.wa > 0.0 && cp.wb > 0.0 && cp.wc > 0.0)) continue;
+    const Vec3 n = unit_normal(a, b, c);
+    const double depth = (x - cp.point).dot(n);
+    if (!(depth > 0.0 && depth < kPathologyMaxDepth)) continue;
+    const Vec3 push = kp * depth * n;  // pushes the triangle into the wall, the vertex back out
+    const double w[3] = {cp.wa, cp.wb, cp.wc};
+    for (std::size_t k = 0; k < 3; ++k) {
+      f[4 * std::size_t{pp.node} + k] -= static_cast<float>(push[static_cast<int>(k)]);
+      for (std::size_t j = 0; j < 3; ++j)
+        f[4 * std::size_t{tri[j]} + k] += static_cast<float>(w[j] * push[static_cast<int>(k)]);
+    }
+  }
+}
+
+}  // namespace hysim::physics

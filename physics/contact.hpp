@@ -1,0 +1,30 @@
+// Contact at run time: the instrument's god-object proxy with virtual coupling to the device, and
+// pathology-vs-cavity penalty contact. Called by step(); public so that tests and fusion can use them.
+#pragma once
+
+#include "physics/model.hpp"
+#include "physics/state.hpp"
+
+namespace hysim::physics {
+
+//! Largest pathology penetration handled [m]; deeper vertex-triangle pairs are taken as not in contact.
+inline constexpr double kPathologyMaxDepth = 3.0e-3;
+//! Contact skin [m]: triangles within radius + skin of a tool shape share the tool's force.
+inline constexpr double kToolSkin = 0.2e-3;
+
+//! Coupling stiffness actually used [N/m]: min(requested, margin * 2 (b - B) / T, the model's planned K),
+//! the passivity bound of Colgate & Schenkel (b > K T / 2 + B) for device damping b, virtual damping B.
+double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, double planned_n_per_m);
+
+//! Once per tick: refits the BVH boxes, moves the proxy onto the surface (god-object), sets the device
+//! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, and the
+//! tissue contacts that receive minus that force.
+void update_tool_contact(const Model& model, State& state, double tick_s);
+
+//! Every few ticks: pathology vertices near cavity triangles (not fused neighbours at rest).
+void update_pathology_pairs(const Model& model, State& state);
+
+//! Every substep: adds the tool's tissue force and the pathology penalty forces to state.f.
+void accumulate_contact_forces(const Model& model, State& state);
+
+}  // namespace hysim::physics

@@ -1,0 +1,29 @@
+#include "physics/state.hpp"
+
+namespace hysim::physics {
+
+void State::set_position(std::size_t i, const Vec3& p) {
+  for (int c = 0; c < 3; ++c) x[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(p[c]);
+  forces_valid = false;
+}
+
+void State::set_velocity(std::size_t i, const Vec3& u) {
+  for (int c = 0; c < 3; ++c) v[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(u[c]);
+  forces_valid = false;
+}
+
+State make_state(const Model& model) {
+  State s;
+  const std::size_t n = model.node_count();
+  s.x.assign(4 * n, 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < 3; ++c) s.x[4 * i + c] = static_cast<float>(model.rest_position_m[3 * i + c]);
+  s.v.assign(4 * n, 0.0f);
+  s.f.assign(4 * n, 0.0f);
+  s.good_x = s.x;
+  s.good_v = s.v;
+  s.bvh_boxes.assign(model.bvh.size(), Box{});
+  return s;
+}
+
+}  // namespace hysim::physics

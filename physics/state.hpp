@@ -1,0 +1,114 @@
+// The mutable simulation state (MuJoCo's mjData): flat arrays sized once by make_state() from the
+// model, plus this tick's inputs (cavity pressure, instrument pose, haptic parameters) and outputs
+// (device force, proxy, counters). step() writes only into these buffers and never allocates.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "physics/bvh.hpp"
+#include "physics/model.hpp"
+
+namespace hysim::physics {
+
+inline constexpr std::size_t kMaxToolShapes = 8;         //!< sphere tip + shaft + loop capsules
+inline constexpr std::size_t kMaxToolContacts = 256;     //!< tool-triangle candidates kept per tick
+inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept per tick
+
+//! A capsule in the tool frame: the segment a-b swept by a ball; a sphere when a == b.
+struct Capsule {
+  Vec3 a_m = Vec3::Zero();  //!< first end, tool frame [m]
+  Vec3 b_m = Vec3::Zero();  //!< second end, tool frame [m]
+  double radius_m = 0.0;    //!< radius [m], > 0
+};
+
+//! The instrument as the device moves it (inputs of one tick).
+struct ToolInput {
+  bool active = false;                                            //!< false: no contact, zero device force
+  std::array<Capsule, kMaxToolShapes> shapes{};                   //!< tool shapes, tool frame
+  std::size_t shape_count = 0;                                    //!< used entries of shapes
+  Vec3 device_position_m = Vec3::Zero();                          //!< device (tool frame origin) position [m]
+  Eigen::Matrix3d device_rotation = Eigen::Matrix3d::Identity();  //!< tool frame orientation [-]
+  Vec3 device_velocity_m_s = Vec3::Zero();                        //!< device velocity [m/s]
+};
+
+//! Virtual coupling and device limits, as plain numbers (the haptics module owns the device).
+struct HapticParams {
+  double coupling_stiffness_n_per_m = 600.0;  //!< requested coupling K [N/m]
+  double coupling_damping_n_s_per_m = 0.0;    //!< virtual damper B between proxy and device [N·s/m]
+  double device_damping_n_s_per_m = 0.5;      //!< device's physical damping b [N·s/m]
+  double passivity_margin = 0.9;              //!< fraction of the passivity bound used [-], (0, 1]
+  double max_force_n = 3.3;                   //!< device max force [N]
+};
+
+//! Outcome of one step.
+enum class StepStatus : std::uint8_t { ok, restored };
+
+//! One tool-triangle contact of this tick: where the coupling force enters the tissue.
+struct ToolContact {
+  std::uint32_t triangle = 0;
+  float w[3] = {0, 0, 0};  //!< share of the tissue force per triangle vertex [-]
+};
+
+//! A pathology vertex against a cavity triangle (candidate found by the broad phase this tick).
+struct PathologyPair {
+  std::uint32_t node = 0;
+  std::uint32_t triangle = 0;
+};
+
+//! Wall-clock time per phase, summed over calls [s] (filled only when step() is given a profile).
+struct StepProfile {
+  double springs_s = 0.0;      //!< spring and dashpot forces
+  double pressure_s = 0.0;     //!< cavity pressure load
+  double collisions_s = 0.0;   //!< BVH refit, broad and narrow phase, proxy, contact forces
+  double integration_s = 0.0;  //!< velocity/position update, explosion check, good-state copy
+  std::size_t ticks = 0;
+  std::size_t substeps = 0;
+};
+
+//! Mutable state. Sizes: n = model.node_count(), 4 floats (x, y, z, 0) per node in x, v, f.
+struct State {
+  std::vector<float> x;        //!< positions [m], 4n
+  std::vector<float> v;        //!< velocities [m/s], 4n
+  std::vector<float> f;        //!< forces of the last evaluation [N], 4n
+  std::vector<float> good_x;   //!< positions at the start of the tick (last good state) [m], 4n
+  std::vector<float> good_v;   //!< velocities at the start of the tick [m/s], 4n
+  std::vector<Box> bvh_boxes;  //!< one box per Model::bvh node
+  std::array<std::uint32_t, kMaxToolContacts> candidates{};  //!< broad-phase scratch
+  std::array<ToolContact, kMaxToolContacts> tool_contacts{};
+  std::size_t tool_contact_count = 0;
+  std::array<PathologyPair, kMaxPathologyPairs> pathology_pairs{};
+  std::size_t pathology_pair_count = 0;
+  bool forces_valid = false;  //!< f holds the forces at x (velocity Verlet reuses them)
+
+  // Inputs.
+  double cavity_pressure_pa = 0.0;  //!< distension pressure [Pa] on the pressure triangles
+  ToolInput tool{};
+  HapticParams haptic{};
+
+  // Outputs.
+  Vec3 device_force_n = Vec3::Zero();            //!< force to send to the device [N], finite and clamped
+  Vec3 proxy_position_m = Vec3::Zero();          //!< god-object position of the tool frame origin [m]
+  Vec3 tissue_force_n = Vec3::Zero();            //!< force the tool applies to the tissue this tick [N]
+  double coupling_stiffness_used_n_per_m = 0.0;  //!< K after the passivity and model limits [N/m]
+  bool proxy_valid = false;
+  bool in_contact = false;
+  double time_s = 0.0;                 //!< simulated time [s]
+  std::uint64_t ticks = 0;             //!< step() calls that advanced
+  std::uint64_t blowups = 0;           //!< explosions detected and undone
+  std::uint64_t dropped_contacts = 0;  //!< candidates beyond the fixed capacities
+
+  std::size_t node_count() const { return x.size() / 4; }
+  Vec3 position(std::size_t i) const { return {x[4 * i], x[4 * i + 1], x[4 * i + 2]}; }
+  Vec3 velocity(std::size_t i) const { return {v[4 * i], v[4 * i + 1], v[4 * i + 2]}; }
+  void set_position(std::size_t i, const Vec3& p);
+  void set_velocity(std::size_t i, const Vec3& u);
+};
+
+//! A state at the model's rest shape, at rest, with every buffer sized for the session.
+State make_state(const Model& model);
+
+}  // namespace hysim::physics

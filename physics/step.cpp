@@ -1,0 +1,199 @@
+#include "physics/step.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "physics/contact.hpp"
+#include "physics/springs.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace hysim::physics {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point& t) {
+  const auto now = Clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+
+// Pressure p on each triangle: p * area * unit normal = p/2 (b-a)x(c-a), a third to each vertex.
+void accumulate_pressure(const Model& m, State& s) {
+  const float p6 = static_cast<float>(s.cavity_pressure_pa / 6.0);
+  if (p6 == 0.0f) return;
+  const float* x = s.x.data();
+  float* f = s.f.data();
+  for (const std::uint32_t t : m.pressure_triangles) {
+    const auto& tri = m.triangles[t];
+    const float* a = x + 4 * std::size_t{tri[0]};
+    const float* b = x + 4 * std::size_t{tri[1]};
+    const float* c = x + 4 * std::size_t{tri[2]};
+    const float e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const float e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (const std::uint32_t v : tri)
+      for (std::size_t k = 0; k < 3; ++k) f[4 * std::size_t{v} + k] += p6 * n[k];
+  }
+}
+
+// v += h a, a = f/m_eff + g m_phys/m_eff - alpha v (a half kick when `half`); returns false on a bad node.
+bool kick(const Model& m, State& s, float h) {
+  const float alpha = static_cast<float>(m.options.mass_damping_per_s);
+  const float g[4] = {static_cast<float>(m.options.gravity_m_s2.x()), static_cast<float>(m.options.gravity_m_s2.y()),
+                      static_cast<float>(m.options.gravity_m_s2.z()), 0.0f};
+  const float vmax2 = static_cast<float>(m.options.max_speed_m_s * m.options.max_speed_m_s);
+  const std::size_t n = m.node_count();
+  float* v = s.v.data();
+  const float* f = s.f.data();
+  bool ok = true;
+#if defined(__SSE2__)
+  const __m128 gv = _mm_loadu_ps(g), hv = _mm_set1_ps(h), av = _mm_set1_ps(alpha);
+  for (std::size_t i = 0; i < n; ++i) {
+    const __m128 w = _mm_set1_ps(m.step_inv_mass[i]), gs = _mm_set1_ps(m.gravity_scale[i]);
+    __m128 vi = _mm_loadu_ps(v + 4 * i);
+    const __m128 acc =
+        _mm_sub_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(f + 4 * i), w), _mm_mul_ps(gv, gs)), _mm_mul_ps(av, vi));
+    vi = _mm_add_ps(vi, _mm_mul_ps(hv, acc));
+    _mm_storeu_ps(v + 4 * i, vi);
+  }
+#else
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t j = 4 * i + k;
+      v[j] += h * (f[j] * m.step_inv_mass[i] + g[k] * m.gravity_scale[i] - alpha * v[j]);
+    }
+#endif
+  for (std::size_t i = 0; i < n; ++i) {
+    const float vv = v[4 * i] * v[4 * i] + v[4 * i + 1] * v[4 * i + 1] + v[4 * i + 2] * v[4 * i + 2];
+    ok &= vv <= vmax2;  // false for NaN too
+  }
+  return ok;
+}
+
+// x += h v (fixed nodes have v = 0 and stay put).
+void drift(State& s, float h) {
+  float* x = s.x.data();
+  const float* v = s.v.data();
+  const std::size_t n4 = s.x.size();
+  for (std::size_t j = 0; j < n4; ++j) x[j] += h * v[j];
+}
+
+bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_point& t) {
+  bool ok = true;
+  const auto forces = [&] {
+    std::fill(s.f.begin(), s.f.end(), 0.0f);
+    accumulate_spring_forces(m, s.x.data(), s.v.data(), s.f.data());
+    if (prof) prof->springs_s += seconds_since(t);
+    accumulate_pressure(m, s);
+    if (prof) prof->pressure_s += seconds_since(t);
+    accumulate_contact_forces(m, s);
+    if (prof) prof->collisions_s += seconds_since(t);
+  };
+  if (m.options.integrator == Integrator::velocity_verlet) {
+    if (!s.forces_valid) forces();
+    ok &= kick(m, s, 0.5f * h);
+    drift(s, h);
+    if (prof) prof->integration_s += seconds_since(t);
+    forces();
+    ok &= kick(m, s, 0.5f * h);
+    s.forces_valid = true;
+  } else {
+    forces();
+    ok &= kick(m, s, h);
+    drift(s, h);
+    s.forces_valid = false;
+  }
+  if (prof) {
+    prof->integration_s += seconds_since(t);
+    ++prof->substeps;
+  }
+  return ok;
+}
+
+}  // namespace
+
+void compute_forces(const Model& m, State& s) {
+  std::fill(s.f.begin(), s.f.end(), 0.0f);
+  accumulate_spring_forces(m, s.x.data(), s.v.data(), s.f.data());
+  accumulate_pressure(m, s);
+  accumulate_contact_forces(m, s);
+}
+
+bool advance(const Model& m, State& s, double h, std::size_t count) {
+  Clock::time_point t{};
+  bool ok = true;
+  for (std::size_t i = 0; i < count; ++i) ok &= substep(m, s, static_cast<float>(h), nullptr, t);
+  s.time_s += h * static_cast<double>(count);
+  return ok;
+}
+
+StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
+  Clock::time_point t = prof ? Clock::now() : Clock::time_point{};
+  const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dt / m.substep_s - 1e-9)));
+  const float h = static_cast<float>(dt / static_cast<double>(n));
+  // Last good state: the start of this tick.
+  std::memcpy(s.good_x.data(), s.x.data(), s.x.size() * sizeof(float));
+  std::memcpy(s.good_v.data(), s.v.data(), s.v.size() * sizeof(float));
+  if (prof) prof->integration_s += seconds_since(t);
+  update_tool_contact(m, s, dt);
+  if (s.ticks % 8 == 0) update_pathology_pairs(m, s);
+  if (prof) prof->collisions_s += seconds_since(t);
+
+  bool ok = true;
+  for (std::size_t i = 0; i < n && ok; ++i) ok = substep(m, s, h, prof, t);
+  if (prof) ++prof->ticks;
+  if (!ok) {
+    // Undo the tick: nothing of it reaches the device.
+    std::memcpy(s.x.data(), s.good_x.data(), s.x.size() * sizeof(float));
+    std::memcpy(s.v.data(), s.good_v.data(), s.v.size() * sizeof(float));
+    s.forces_valid = false;
+    s.device_force_n.setZero();
+    s.tissue_force_n.setZero();
+    s.tool_contact_count = 0;
+    s.proxy_valid = false;
+    ++s.blowups;
+    return StepStatus::restored;
+  }
+  s.time_s += dt;
+  ++s.ticks;
+  return StepStatus::ok;
+}
+
+double energy(const Model& m, const State& s) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < m.node_count(); ++i) {
+    if (m.inv_mass_per_kg[i] <= 0.0) continue;
+    e += 0.5 * m.step_mass(i) * s.velocity(i).squaredNorm();
+    e -= m.options.gravity_m_s2.dot(s.position(i)) / m.inv_mass_per_kg[i];
+  }
+  for (std::size_t k = 0; k < m.spring_count(); ++k) {
+    const double stretch = (s.position(m.spring_b[k]) - s.position(m.spring_a[k])).norm() - m.spring_rest_m[k];
+    e += 0.5 * m.spring_k_n_per_m[k] * stretch * stretch;
+  }
+  return e;
+}
+
+Vec3 momentum(const Model& m, const State& s) {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t i = 0; i < m.node_count(); ++i) p += m.step_mass(i) * s.velocity(i);
+  return p;
+}
+
+double enclosed_volume(const Model& m, const State& s) {
+  double v = 0.0;
+  for (const std::uint32_t t : m.pressure_triangles) {
+    const auto& tri = m.triangles[t];
+    v += s.position(tri[0]).dot(s.position(tri[1]).cross(s.position(tri[2])));
+  }
+  return v / 6.0;
+}
+
+}  // namespace hysim::physics
