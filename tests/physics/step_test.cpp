@@ -1,0 +1,166 @@
+// step(): statics, explosion recovery, no allocation, the stand-in scene over a minute.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "physics/scene.hpp"
+#include "physics/stability.hpp"
+#include "physics/step.hpp"
+#include "physics/support/allocation_counter.hpp"
+
+namespace hysim::physics {
+namespace {
+
+// N masses hanging below a fixed node: spring j (above node j) carries (N - j + 1) m g.
+struct HangingChain {
+  int n = 10;
+  double m = 2e-3, k = 40.0, rest = 0.002, g = 9.81;
+  Model build(SolverOptions o) const {
+    o.gravity_m_s2 = Vec3(0, 0, -g);
+    ModelBuilder b;
+    // Hung around z = 0, where float positions resolve about 1 nm.
+    const double top = rest * n / 2.0;
+    b.fix_node(b.add_node({0, 0, top}, 1.0, Material::myometrium));
+    for (int j = 1; j <= n; ++j) b.add_node({0, 0, top - rest * j}, m, Material::myometrium);
+    for (int j = 1; j <= n; ++j)
+      b.add_spring({.a = static_cast<std::uint32_t>(j - 1),
+                    .b = static_cast<std::uint32_t>(j),
+                    .rest_length_m = rest,
+                    .stiffness_n_per_m = k,
+                    .damping_n_s_per_m = 0.02});
+    auto model = b.build(o);
+    EXPECT_TRUE(model) << model.error().message;
+    return std::move(*model);
+  }
+  void expect_static_sag(const Model& model, int ticks) const {
+    State s = make_state(model);
+    for (int t = 0; t < ticks; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
+    for (int j = 1; j <= n; ++j) {
+      const double stretch =
+          s.position(static_cast<std::size_t>(j - 1)).z() - s.position(static_cast<std::size_t>(j)).z() - rest;
+      EXPECT_NEAR(stretch / ((n - j + 1) * m * g / k), 1.0, 1e-3) << "spring " << j;
+    }
+  }
+};
+
+TEST(Statics, HangingChainSagIsAnalytic) {
+  const HangingChain chain;
+  SolverOptions o;
+  o.mass_scaling = false;  // physical masses, uniform substeps
+  o.mass_damping_per_s = 20.0;
+  const Model model = chain.build(o);
+  EXPECT_EQ(model.regions[static_cast<std::size_t>(Material::myometrium)].max_mass_factor, 1.0);
+  chain.expect_static_sag(model, 8000);
+}
+
+TEST(Statics, MassScalingLeavesTheStaticCurveUnchanged) {
+  // The same chain, a hundred times stiffer, at a 2 ms tick with one substep: most of the mass is
+  // added mass, gravity still acts on the physical mass, the sag is still (N - j + 1) m g / k.
+  HangingChain chain;
+  chain.k = 4000.0;
+  SolverOptions o;
+  o.tick_s = 2e-3;
+  o.substeps_per_tick = 1;
+  o.mass_damping_per_s = 20.0;
+  const Model model = chain.build(o);
+  EXPECT_GT(model.regions[static_cast<std::size_t>(Material::myometrium)].max_mass_factor, 5.0);
+  EXPECT_EQ(model.substeps_per_tick, 1);
+  chain.expect_static_sag(model, 20000);
+}
+
+TEST(Recovery, NaNIsDetectedCountedAndUndone) {
+  const Model model = HangingChain{}.build(SolverOptions{});
+  State s = make_state(model);
+  for (int t = 0; t < 10; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
+  const std::vector<float> before = s.x;
+  s.v[4 * 3 + 1] = std::numeric_limits<float>::quiet_NaN();
+  s.good_x.assign(s.good_x.size(), 0.0f);  // step() must refresh the good copy itself
+  EXPECT_EQ(step(model, s), StepStatus::restored);
+  EXPECT_EQ(s.blowups, 1u);
+  EXPECT_EQ(s.x, before);
+  EXPECT_TRUE(s.device_force_n.isZero());
+}
+
+TEST(Recovery, ExplosionFromAnUnstableStepIsUndone) {
+  // Force the substep to three times the critical step: the state grows, the step notices when a
+  // node exceeds max_speed, and every tick after that returns to the last good state.
+  SolverOptions o;
+  o.mass_scaling = false;
+  HangingChain chain;
+  chain.k = 8000.0;  // critical step 0.5 ms
+  Model model = chain.build(o);
+  ASSERT_LT(critical_step(model), 0.6e-3);
+  model.substep_s = 1.0;  // tampered plan: one 2 ms substep per tick
+  State s = make_state(model);
+  s.set_position(5, s.position(5) + Vec3(1e-4, 0, 0));
+  int restored = 0;
+  for (int t = 0; t < 2000; ++t) restored += step(model, s, 2e-3) == StepStatus::restored;
+  EXPECT_GT(restored, 0);
+  EXPECT_EQ(s.blowups, static_cast<std::uint64_t>(restored));
+  for (const float x : s.x) ASSERT_TRUE(std::isfinite(x));
+  for (std::size_t i = 0; i < s.node_count(); ++i) EXPECT_LE(s.velocity(i).norm(), o.max_speed_m_s);
+}
+
+TEST(Allocation, StepAllocatesNothing) {
+  // The stand-in scene at low resolution, with pressure, a tool in contact and pathology contact.
+  CavitySpec spec;
+  spec.around = 24;
+  spec.rings = 10;
+  spec.pathology = Pathology::polyp;
+  CavityScene scene = make_cavity(spec);
+  const auto model = scene.builder.build(default_scene_options());
+  ASSERT_TRUE(model) << model.error().message;
+  for (const Integrator integrator : {Integrator::symplectic_euler, Integrator::velocity_verlet}) {
+    Model m = *model;
+    m.options.integrator = integrator;
+    State s = make_state(m);
+    s.cavity_pressure_pa = mmhg_to_pa(60.0);
+    s.tool.active = true;
+    s.tool.shape_count = 2;
+    s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 1.5e-3};
+    s.tool.shapes[1] = {.a_m = Vec3(0, 0, -0.004), .b_m = Vec3(0, 0, -0.02), .radius_m = 1.0e-3};
+    s.tool.device_position_m = scene.pathology_apex_m + 2e-3 * scene.pathology_normal;
+    StepProfile profile;
+    step(m, s, 1e-3, &profile);  // warm-up
+    const std::size_t before = testing::allocation_count();
+    for (int t = 0; t < 200; ++t) {
+      s.tool.device_position_m -= 2e-5 * scene.pathology_normal;  // press in
+      step(m, s, 1e-3, &profile);
+    }
+    EXPECT_EQ(testing::allocation_count() - before, 0u) << to_string(integrator);
+    EXPECT_TRUE(s.in_contact);
+  }
+}
+
+TEST(Scene, MyomaCavityRunsSixtySecondsAtOneKilohertz) {
+  // Reduced resolution (the full stand-in is benchmarked, not run for a minute under sanitizers),
+  // same generator and options: pressure swings, the tool presses the myoma and slides off.
+  CavitySpec spec;
+  spec.around = 24;
+  spec.rings = 10;
+  CavityScene scene = make_cavity(spec);
+  const auto model = scene.builder.build(default_scene_options());
+  ASSERT_TRUE(model) << model.error().message;
+  State s = make_state(*model);
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2e-3};
+  double max_force = 0.0;
+  for (int t = 0; t < 60000; ++t) {
+    const double time = t * 1e-3;
+    s.cavity_pressure_pa = mmhg_to_pa(60.0 + 30.0 * std::sin(0.5 * time));
+    const double press = 2e-3 * (1.0 - std::cos(2.0 * time));  // 0 .. 4 mm into the myoma
+    s.tool.device_position_m =
+        scene.pathology_apex_m + (2.5e-3 - press) * scene.pathology_normal + Vec3(3e-3 * std::sin(0.3 * time), 0, 0);
+    ASSERT_EQ(step(*model, s), StepStatus::ok) << "tick " << t;
+    max_force = std::max(max_force, s.device_force_n.norm());
+  }
+  EXPECT_EQ(s.blowups, 0u);
+  for (const float x : s.x) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_GT(max_force, 0.1);  // the myoma was felt
+  EXPECT_LE(max_force, s.haptic.max_force_n + 1e-9);
+}
+
+}  // namespace
+}  // namespace hysim::physics
