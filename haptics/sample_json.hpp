@@ -1,0 +1,27 @@
+// JSON text for samples and decoded reports (`hysim devices --monitor --json`, `--decode`), with
+// user-boundary units: positions in mm, angles in degrees.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "haptics/profile.hpp"
+#include "haptics/report_codec.hpp"
+#include "haptics/sample.hpp"
+
+namespace hysim::haptics {
+
+//! A JSON string literal (quotes and escapes included).
+std::string json_string(const std::string& text);
+//! A finite number with up to 9 significant digits; null if not finite.
+std::string json_number(double value);
+
+//! {"device":..., "t_ms":..., "connected":..., "position":[x,y,z] (mm), "orientation":[w,x,y,z],
+//!  "buttons":mask, ...rates, lens/oblique (deg), gripper, inflow, outflow}
+std::string sample_json(const std::string& device, double t_ms, const DeviceSample& sample);
+
+//! {"profile":..., "report_id":..., "length":..., "fields":{name: raw, ...}, "state":{...sample...}}
+std::string decoded_report_json(const Profile& profile, std::span<const std::uint8_t> report,
+                                const DecodeResult& result, const DeviceSample& sample);
+
+}  // namespace hysim::haptics
