@@ -99,7 +99,8 @@ TEST(ReferenceDevice, InputReportDecodesToSI) {
   ProfileSet set = test::shipped_profiles();
   const Profile* p = find_profile(set, "hysim-reference");
   ASSERT_NE(p, nullptr);
-  // x = 12345 um, y = -2000 um, z = 80000 um; q = (0.5, 0.5, 0.5, 0.5) in Q14 (8192); gripper 32768/65535; buttons 0x81.
+  // x = 12345 um, y = -2000 um, z = 80000 um; q = (0.5, 0.5, 0.5, 0.5) in Q14 (8192); gripper 32768/65535; buttons
+  // 0x81.
   const std::vector<std::uint8_t> r{0x01, 0x39, 0x30, 0x00, 0x00, 0x30, 0xf8, 0xff, 0xff, 0x80, 0x38, 0x01,
                                     0x00, 0x00, 0x20, 0x00, 0x20, 0x00, 0x20, 0x00, 0x20, 0x00, 0x80, 0x81};
   DeviceSample s;
