@@ -100,6 +100,10 @@ bool HidDriver::open(double now_s) {
   }
   entry_.path = path;
   error_.clear();
+  // Report sizes from the device's own descriptor, to split reads that carry several reports.
+  std::vector<std::uint8_t> descriptor;
+  descriptor_ =
+      read_sysfs_report_descriptor(path, descriptor) ? parse_report_descriptor(descriptor) : DescriptorSummary{};
   next_liveness_s_ = now_s + kLivenessInterval_s;
   // Fixed reports on open (e.g. LED on); a device that refuses them still works.
   for (const FixedReport& r : profile_.on_open) hid_write(handle_, r.bytes.data(), r.bytes.size());
@@ -133,9 +137,23 @@ PollStatus HidDriver::poll(DeviceSample& sample, double now_s, int timeout_ms) {
     }
     return PollStatus::nothing;
   }
-  const DecodeResult r =
-      decode_report(profile_, std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), sample);
-  return r.ok() ? PollStatus::sample : PollStatus::malformed;
+  // hidraw hands out one report per read; a byte-stream emulation (umockdev) may hand out several
+  // at once: split by the descriptor's report sizes when they are known.
+  const std::span<const std::uint8_t> data(buf.data(), static_cast<std::size_t>(n));
+  bool decoded = false, malformed = false;
+  std::size_t at = 0;
+  while (at < data.size()) {
+    std::size_t size = data.size() - at;
+    if (descriptor_.ok) {
+      const std::size_t declared = descriptor_.size_of(ReportKind::input, data[at]);
+      if (declared > 0 && declared < size) size = declared;
+    }
+    const DecodeResult r = decode_report(profile_, data.subspan(at, size), sample);
+    decoded = decoded || r.ok();
+    malformed = malformed || !r.ok();
+    at += size;
+  }
+  return decoded ? PollStatus::sample : (malformed ? PollStatus::malformed : PollStatus::nothing);
 }
 
 bool HidDriver::write_force(const SafeOutput& output, double) {

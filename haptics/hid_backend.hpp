@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "haptics/hid_descriptor.hpp"
 #include "haptics/polled_device.hpp"
 #include "haptics/profile.hpp"
 
@@ -51,6 +52,7 @@ class HidDriver final : public Driver {
   const Profile& profile_;
   DeviceSpec spec_;
   hid_device_* handle_ = nullptr;
+  DescriptorSummary descriptor_;  // report sizes from sysfs (ok == false: unknown)
   double next_liveness_s_ = 0.0;
   std::string error_;
 };
