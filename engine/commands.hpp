@@ -8,9 +8,11 @@ namespace hysim::engine {
 using CommandRegistrar = void (*)(CLI::App& root, Commands& commands);
 
 void add_info_command(CLI::App& root, Commands& commands);
+void add_validate_command(CLI::App& root, Commands& commands);
 
 inline constexpr CommandRegistrar kCommandRegistrars[] = {
     add_info_command,
+    add_validate_command,
 };
 
 }  // namespace hysim::engine
