@@ -39,6 +39,10 @@ std::optional<std::string> did_you_mean(std::string_view word, std::span<const s
     if (word.size() >= 3 && candidate.size() > word.size() &&
         edit_distance(word, candidate.substr(0, word.size())) == 0)
       d = std::min(d, limit);
+    // ... and so does a known key with more appended ("maximum" for "max").
+    if (candidate.size() >= 3 && word.size() > candidate.size() &&
+        edit_distance(candidate, word.substr(0, candidate.size())) == 0)
+      d = std::min(d, limit);
     if (d < best_distance) {
       best_distance = d;
       best = std::string(candidate);
