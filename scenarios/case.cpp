@@ -446,13 +446,16 @@ std::optional<PathologySpec> parse_pathology(Checker& check, const toml::table& 
   // corners are the worst cases).
   for (const auto& params : corner_cases(spec)) {
     if (const auto bad = check_consistency(params)) {
-      const auto it = at.find(bad->key);
-      check.error(it != at.end() ? it->second : spec.where, key_path(bad->key),
+      std::string blamed = bad->key;
+      if (blamed == "width_mm" && !at.count("width_mm") && at.count("widths_mm")) blamed = "widths_mm";
+      const auto it = at.find(blamed);
+      check.error(it != at.end() ? it->second : spec.where, key_path(blamed),
                   "inconsistent: " + bad->message +
                       (params.type == PathologyType::myoma && !spec.type   ? " (when drawn as a myoma)"
                        : params.type == PathologyType::polyp && !spec.type ? " (when drawn as a polyp)"
                                                                            : ""),
-                  bad->allowed + " for every value the ranges allow");
+                  (bad->allowed.empty() ? std::string("what the pathology designer accepts") : bad->allowed) +
+                      ", at every value the ranges allow");
       return std::nullopt;
     }
   }

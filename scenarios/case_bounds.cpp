@@ -14,15 +14,23 @@ PathologyParameters materialize(const PathologySpec& spec, PathologyType type, P
   p.type = type;
   if (type == PathologyType::polyp) {
     p.base = base;
-    p.length_mm = at(spec.length_mm.value_or(kDefaultPolypLengthMm), picks[kLength]);
-    p.width1_mm =
-        spec.width1_mm ? at(*spec.width1_mm, picks[kWidth1]) : p.length_mm * at(kDefaultWidthOfLength, picks[kWidth1]);
-    if (spec.width2_mm)
-      p.width2_mm = at(*spec.width2_mm, picks[kWidth2]);
-    else if (spec.width1_mm)
-      p.width2_mm = p.width1_mm;  // width_mm: a round cross-section
-    else
-      p.width2_mm = p.width1_mm * at(kDefaultWidth2OfWidth1, picks[kWidth2]);
+    if (spec.length_mm || !spec.width1_mm) {
+      p.length_mm = at(spec.length_mm.value_or(kDefaultPolypLengthMm), picks[kLength]);
+      p.width1_mm = spec.width1_mm ? at(*spec.width1_mm, picks[kWidth1])
+                                   : p.length_mm * at(kDefaultWidthOfLength, picks[kWidth1]);
+      if (spec.width2_mm)
+        p.width2_mm = at(*spec.width2_mm, picks[kWidth2]);
+      else if (spec.width1_mm)
+        p.width2_mm = p.width1_mm;  // width_mm: a round cross-section
+      else
+        p.width2_mm = p.width1_mm * at(kDefaultWidth2OfWidth1, picks[kWidth2]);
+    } else {
+      // Widths given, length not: an elongated polyp, longer than it is wide.
+      p.width1_mm = at(*spec.width1_mm, picks[kWidth1]);
+      p.width2_mm = spec.width2_mm ? at(*spec.width2_mm, picks[kWidth2]) : p.width1_mm;
+      p.length_mm =
+          std::min(kPolypLengthMm.hi, std::max(p.width1_mm, p.width2_mm) * at(kDefaultLengthOfWidth, picks[kLength]));
+    }
     p.width1_mm = std::clamp(p.width1_mm, kPolypWidthMm.lo, kPolypWidthMm.hi);
     p.width2_mm = std::clamp(p.width2_mm, kPolypWidthMm.lo, kPolypWidthMm.hi);
     p.split_tip = spec.split_tip == SplitTip::yes;

@@ -27,6 +27,7 @@ using DimPicks = std::array<double, kDimCount>;
 // Clinical defaults for what a case leaves out (docs/scenarios.md, seed paper section 2.2).
 inline constexpr Range kDefaultPolypLengthMm{5.0, 15.0};     //!< "rarely over 15 mm"
 inline constexpr Range kDefaultWidthOfLength{0.4, 0.8};      //!< width / length of an elongated polyp
+inline constexpr Range kDefaultLengthOfWidth{1.25, 2.5};     //!< length / widest width, widths given
 inline constexpr Range kDefaultWidth2OfWidth1{0.7, 1.0};     //!< ellipticity of the cross-section
 inline constexpr Range kDefaultStalkWidthOfBody{0.25, 0.5};  //!< stalk width / narrowest body width
 inline constexpr Range kDefaultStalkLengthOfPolyp{0.2, 0.4};

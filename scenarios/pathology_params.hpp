@@ -2,9 +2,12 @@
 // consistency rules, and the size of its base on the cavity wall (for placement).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "pathology/designer.hpp"
 
 namespace hysim::scenarios {
 
@@ -28,7 +31,16 @@ struct PathologyParameters {
   // Peduncle (pedunculated polyp, FIGO 0 myoma); zero otherwise
   double stalk_width_mm = 0.0;   //!< [mm]
   double stalk_length_mm = 0.0;  //!< [mm]
+  std::uint64_t shape_seed = 0;  //!< seed of the designer's perturbation (drawn from the session seed)
 };
+
+//! Depth of the tip's cleft relative to the length when split_tip is set (the designer allows
+//! [0, 0.3]; hysim's choice, the middle of that range).
+inline constexpr double kSplitTipDepth = 0.15;
+
+//! The designer's parameters (SI, metres) for this pathology; defaults (octaves, resolution)
+//! still to be filled by pathology::with_defaults.
+pathology::PathologyParams to_designer(const PathologyParameters& p);
 
 //! A parameter's limits: lo <= v <= hi, or lo <= v < hi when hi_open.
 struct Limit {
@@ -55,8 +67,9 @@ struct Inconsistency {
   std::string allowed;
 };
 
-//! Checks the pathology's internal consistency (stalk narrower than the body, stalk shorter than
-//! the polyp, fraction matching the FIGO type, ...); returns the first rule broken, or nothing.
+//! Checks the pathology: the fraction must match the FIGO type (the classification, checked here),
+//! then everything the designer checks (pathology::validate: ranges, stalk narrower than the
+//! body, ...), its flag names translated to case keys; returns the first rule broken, or nothing.
 std::optional<Inconsistency> check_consistency(const PathologyParameters& p);
 
 //! Diameter of the pathology's footprint on the wall [mm]: the stalk of a pedunculated one, the

@@ -85,8 +85,10 @@ Expected<Session> resolve(const CaseSpec& spec, std::uint64_t seed) {
       DimPicks picks{};
       for (auto& t : picks) t = item.uniform01();
       const bool split = item.uniform01() < kSplitTipProbability;
+      const std::uint64_t shape_seed = item.next();
       PathologyParameters p = materialize(entry, type, base, figo, picks);
       if (type == PathologyType::polyp && entry.split_tip == SplitTip::random) p.split_tip = split;
+      p.shape_seed = shape_seed;
       if (const auto bad = check_consistency(p))
         return fail(spec.file + ": pathology[" + std::to_string(e) + "] drew inconsistent parameters with seed " +
                     std::to_string(seed) + ": " + bad->message);
