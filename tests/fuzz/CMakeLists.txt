@@ -1,5 +1,8 @@
 # libFuzzer targets (HYSIM_FUZZ=ON, clang: `cmake --preset fuzz`), run briefly by .ci/fuzz on a
 # seed corpus from the case library and a generated recording.
+# The code under test gets libFuzzer's coverage instrumentation and ASan/UBSan checks.
+target_compile_options(hysim_scenarios PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+
 foreach(target case recording)
   add_executable(${target}_fuzz ${target}_fuzz.cpp)
   target_link_libraries(${target}_fuzz PRIVATE hysim::scenarios)
