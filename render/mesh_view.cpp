@@ -1,6 +1,7 @@
 #include "render/mesh_view.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 namespace hysim::render {
 
@@ -10,6 +11,12 @@ std::string check_mesh_view(const MeshView& mesh) {
   const std::size_t n = mesh.vertex_count();
   if (!mesh.normals.empty() && mesh.normals.size() != 3 * n) return "normals: size differs from 3 per vertex";
   if (!mesh.tissue.empty() && mesh.tissue.size() != n) return "tissue: size differs from 1 per vertex";
+  if (mesh.ostia.size() > kMaxOstia)
+    return "ostia: " + std::to_string(mesh.ostia.size()) + " given, at most " + std::to_string(kMaxOstia);
+  for (const Ostium& o : mesh.ostia)
+    if (!std::isfinite(o.centre_m[0]) || !std::isfinite(o.centre_m[1]) || !std::isfinite(o.centre_m[2]) ||
+        !(o.radius_m > 0.0f && o.radius_m < 0.02f))
+      return "ostia: centre must be finite and radius in (0, 20) mm";
   for (const float p : mesh.positions_m)
     if (!std::isfinite(p)) return "positions: not finite";
   for (std::size_t i = 0; i < mesh.indices.size(); ++i)

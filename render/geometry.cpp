@@ -1,0 +1,127 @@
+#include "render/geometry.hpp"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/constants.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace hysim::render {
+namespace {
+
+void push(SceneMesh& m, const glm::vec3& p, const glm::vec3& n, Tissue t) {
+  m.positions_m.insert(m.positions_m.end(), {p.x, p.y, p.z});
+  m.normals.insert(m.normals.end(), {n.x, n.y, n.z});
+  m.tissue.push_back(t);
+}
+
+std::uint32_t index(std::size_t i) { return static_cast<std::uint32_t>(i); }
+
+}  // namespace
+
+void SceneMesh::add_ellipsoid(const glm::vec3& c, const glm::vec3& r, Tissue label, int rings, int segments) {
+  const std::size_t base = vertex_count();
+  const float pi = glm::pi<float>();
+  for (int i = 0; i <= rings; ++i) {
+    const float theta = pi * static_cast<float>(i) / static_cast<float>(rings);
+    for (int j = 0; j <= segments; ++j) {
+      const float phi = 2.0f * pi * static_cast<float>(j) / static_cast<float>(segments);
+      const glm::vec3 u{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+      push(*this, c + r * u, glm::normalize(u / r), label);
+    }
+  }
+  const std::size_t stride = static_cast<std::size_t>(segments) + 1;
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const std::size_t a = base + static_cast<std::size_t>(i) * stride + static_cast<std::size_t>(j);
+      const std::size_t b = a + stride;
+      indices.insert(indices.end(), {index(a), index(b), index(a + 1), index(a + 1), index(b), index(b + 1)});
+    }
+}
+
+void SceneMesh::add_cylinder(const glm::vec3& a, const glm::vec3& b, float radius, Tissue label, int segments) {
+  const std::size_t base = vertex_count();
+  const glm::vec3 axis = glm::normalize(b - a);
+  const glm::vec3 helper = std::abs(axis.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  const glm::vec3 e1 = glm::normalize(glm::cross(axis, helper));
+  const glm::vec3 e2 = glm::cross(axis, e1);
+  for (int j = 0; j <= segments; ++j) {
+    const float phi = 2.0f * glm::pi<float>() * static_cast<float>(j) / static_cast<float>(segments);
+    const glm::vec3 n = std::cos(phi) * e1 + std::sin(phi) * e2;
+    push(*this, a + radius * n, n, label);
+    push(*this, b + radius * n, n, label);
+  }
+  for (int j = 0; j < segments; ++j) {
+    const std::size_t k = base + 2 * static_cast<std::size_t>(j);
+    indices.insert(indices.end(), {index(k), index(k + 2), index(k + 1), index(k + 1), index(k + 2), index(k + 3)});
+  }
+}
+
+void SceneMesh::append(const SceneMesh& o) {
+  const std::uint32_t shift = index(vertex_count());
+  positions_m.insert(positions_m.end(), o.positions_m.begin(), o.positions_m.end());
+  normals.insert(normals.end(), o.normals.begin(), o.normals.end());
+  tissue.insert(tissue.end(), o.tissue.begin(), o.tissue.end());
+  for (const std::uint32_t i : o.indices) indices.push_back(i + shift);
+  ostia.insert(ostia.end(), o.ostia.begin(), o.ostia.end());
+}
+
+SceneMesh instrument_mesh(const Instrument& instrument) {
+  SceneMesh m;
+  if (instrument.kind == InstrumentKind::none) return m;
+  // 5 Fr (1.67 mm) instrument in the working channel at 6 o'clock, 2.4 mm below the optic.
+  const glm::vec3 channel{0.0f, -0.0024f, 0.0f};
+  const float ext = instrument.extension_m;
+  const glm::vec3 end = channel + glm::vec3(0, 0, ext);
+  constexpr Tissue steel = Tissue::instrument;
+  m.add_cylinder(channel - glm::vec3(0, 0, 0.002f), end, 0.00083f, steel, 20);
+  m.add_ellipsoid(end, glm::vec3(0.00083f, 0.00083f, 0.0004f), steel, 8, 20);
+  if (instrument.kind == InstrumentKind::grasper) {
+    // Two jaws, each a slim rod opening symmetrically in the y-z plane.
+    const float half = 0.5f * glm::radians(instrument.jaw_opening_deg);
+    const float jaw = 0.0028f;
+    for (const float side : {1.0f, -1.0f}) {
+      const glm::vec3 tip = end + jaw * glm::vec3(0.0f, side * std::sin(half), std::cos(half));
+      m.add_cylinder(end, tip, 0.00035f, steel, 12);
+      m.add_ellipsoid(tip, glm::vec3(0.00035f), steel, 6, 12);
+    }
+  } else {
+    // Resectoscope loop: two thin arms forward, then a semicircular wire loop across the view.
+    const float loop_r = 0.0022f, wire = 0.00018f;
+    const glm::vec3 centre = end + glm::vec3(0, 0, 0.003f);
+    const glm::vec3 left = centre + glm::vec3(-loop_r, 0, 0), right = centre + glm::vec3(loop_r, 0, 0);
+    m.add_cylinder(end, left, wire, steel, 8);
+    m.add_cylinder(end, right, wire, steel, 8);
+    constexpr int kSteps = 16;
+    for (int i = 0; i < kSteps; ++i) {
+      const float a0 = glm::pi<float>() * static_cast<float>(i) / kSteps;
+      const float a1 = glm::pi<float>() * static_cast<float>(i + 1) / kSteps;
+      const glm::vec3 p0 = centre + loop_r * glm::vec3(-std::cos(a0), -std::sin(a0), 0);
+      const glm::vec3 p1 = centre + loop_r * glm::vec3(-std::cos(a1), -std::sin(a1), 0);
+      m.add_cylinder(p0, p1, wire, steel, 8);
+    }
+  }
+  return m;
+}
+
+SceneMesh scope_mesh() {
+  SceneMesh m;
+  m.add_cylinder({0, 0, -0.080f}, {0, 0, 0}, 0.0025f, Tissue::instrument, 24);
+  m.add_ellipsoid({0, 0, 0}, glm::vec3(0.0025f, 0.0025f, 0.0008f), Tissue::instrument, 8, 24);
+  return m;
+}
+
+SceneMesh make_cavity_phantom(const PhantomOptions& o) {
+  SceneMesh m;
+  const glm::vec3 radii{0.5f * o.width_m, 0.5f * o.depth_m, 0.5f * o.length_m};
+  const glm::vec3 centre{0.0f, 0.0f, -0.5f * o.length_m};
+  m.add_ellipsoid(centre, radii, Tissue::endometrium, o.rings, o.segments);
+  // Ostia in the cornua: on the wall towards the fundus, left and right.
+  for (const float side : {-1.0f, 1.0f}) {
+    const glm::vec3 u = glm::normalize(glm::vec3(side * 0.62f, 0.0f, -0.78f));
+    const glm::vec3 p = centre + radii * u;
+    m.ostia.push_back(Ostium{{p.x, p.y, p.z}, 0.0016f});
+  }
+  return m;
+}
+
+}  // namespace hysim::render

@@ -1,0 +1,552 @@
+#include "render/renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#define GLFW_INCLUDE_NONE
+#include <GL/glcorearb.h>
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+#include <vector>
+
+#include "render/geometry.hpp"
+#include "render/overlay.hpp"
+#include "render/shaders.hpp"
+
+namespace hysim::render {
+namespace {
+
+// GLFW is process-global: initialised by the first renderer, terminated with the last one.
+int g_glfw_users = 0;
+std::string g_glfw_error;
+
+void on_glfw_error(int code, const char* text) {
+  g_glfw_error = std::string(text ? text : "unknown") + " (GLFW error " + std::to_string(code) + ")";
+}
+
+constexpr float kSceneMarginRad = 0.02f;  // scene pass covers slightly more than the lens for bilinear taps
+
+struct GpuMesh {
+  GLuint vao = 0, positions = 0, normals = 0, tissue = 0, indices = 0;
+  GLsizei index_count = 0;
+  std::size_t vertex_capacity = 0, index_capacity = 0;
+
+  void create() {
+    glGenVertexArrays(1, &vao);
+    GLuint buffers[4];
+    glGenBuffers(4, buffers);
+    positions = buffers[0];
+    normals = buffers[1];
+    tissue = buffers[2];
+    indices = buffers[3];
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, positions);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, normals);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, tissue);
+    glEnableVertexAttribArray(2);
+    glVertexAttribIPointer(2, 1, GL_UNSIGNED_BYTE, 0, nullptr);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices);
+    glBindVertexArray(0);
+  }
+  void destroy() {
+    const GLuint buffers[4] = {positions, normals, tissue, indices};
+    if (vao != 0) glDeleteBuffers(4, buffers);
+    if (vao != 0) glDeleteVertexArrays(1, &vao);
+    vao = 0;
+  }
+  // Same size as last frame: overwrite in place; else reallocate (orphaning the old storage).
+  static void fill(GLenum target, GLuint buffer, const void* data, std::size_t bytes, std::size_t& capacity) {
+    glBindBuffer(target, buffer);
+    if (bytes > capacity || bytes < capacity / 2) {
+      glBufferData(target, static_cast<GLsizeiptr>(bytes), data, GL_STREAM_DRAW);
+      capacity = bytes;
+    } else {
+      glBufferSubData(target, 0, static_cast<GLsizeiptr>(bytes), data);
+    }
+  }
+  void upload(const float* p, const float* n, const Tissue* t, std::size_t vertices, const std::uint32_t* idx,
+              std::size_t count) {
+    glBindVertexArray(vao);
+    std::size_t vcap = vertex_capacity, ncap = vertex_capacity, tcap = vertex_capacity / 12;
+    fill(GL_ARRAY_BUFFER, positions, p, 12 * vertices, vcap);
+    fill(GL_ARRAY_BUFFER, normals, n, 12 * vertices, ncap);
+    fill(GL_ARRAY_BUFFER, tissue, t, vertices, tcap);
+    vertex_capacity = vcap;
+    fill(GL_ELEMENT_ARRAY_BUFFER, indices, idx, 4 * count, index_capacity);
+    index_count = static_cast<GLsizei>(count);
+    glBindVertexArray(0);
+  }
+  void draw() const {
+    if (index_count == 0) return;
+    glBindVertexArray(vao);
+    glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr);
+  }
+};
+
+Result<GLuint> compile(GLenum kind, const char* source, const char* name) {
+  const GLuint shader = glCreateShader(kind);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok == 0) {
+    std::array<char, 4096> log{};
+    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteShader(shader);
+    return RenderError{std::string("GLSL ") + name + " does not compile: " + log.data()};
+  }
+  return shader;
+}
+
+Result<GLuint> link(const char* vertex, const char* fragment, const char* name) {
+  auto vs = compile(GL_VERTEX_SHADER, vertex, name);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+  if (!fs) {
+    glDeleteShader(vs.value());
+    return fs.error();
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs.value());
+  glAttachShader(program, fs.value());
+  glLinkProgram(program);
+  glDeleteShader(vs.value());
+  glDeleteShader(fs.value());
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok == 0) {
+    std::array<char, 4096> log{};
+    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteProgram(program);
+    return RenderError{std::string("GLSL ") + name + " does not link: " + log.data()};
+  }
+  return program;
+}
+
+GLint loc(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+// Colour texture + depth renderbuffer; the colour is sampled (scene pass) or read back (output).
+struct Target {
+  GLuint fbo = 0, colour = 0, depth = 0;
+  int width = 0, height = 0;
+
+  RenderStatus resize(int w, int h) {
+    if (w == width && h == height && fbo != 0) return {};
+    destroy();
+    width = w;
+    height = h;
+    glGenFramebuffers(1, &fbo);
+    glGenTextures(1, &colour);
+    glGenRenderbuffers(1, &depth);
+    glBindTexture(GL_TEXTURE_2D, colour);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+      return RenderError{"framebuffer " + std::to_string(w) + "x" + std::to_string(h) + " incomplete (status " +
+                         std::to_string(status) + ")"};
+    return {};
+  }
+  void destroy() {
+    if (fbo != 0) glDeleteFramebuffers(1, &fbo);
+    if (colour != 0) glDeleteTextures(1, &colour);
+    if (depth != 0) glDeleteRenderbuffers(1, &depth);
+    fbo = colour = depth = 0;
+    width = height = 0;
+  }
+};
+
+// Shaft frame (x right, y up, z along the shaft) after lens roll, as a model matrix at the tip.
+glm::mat4 shaft_matrix(const EndoscopeCamera& camera) {
+  EndoscopeCamera straight = camera;
+  straight.oblique_deg = 0.0f;
+  const CameraFrame f = camera_frame(straight);
+  glm::mat4 m(1.0f);
+  m[0] = glm::vec4(f.right, 0.0f);
+  m[1] = glm::vec4(f.up, 0.0f);
+  m[2] = glm::vec4(f.forward, 0.0f);
+  m[3] = glm::vec4(f.position, 1.0f);
+  return m;
+}
+
+bool same_instrument(const Instrument& a, const Instrument& b) {
+  return a.kind == b.kind && a.extension_m == b.extension_m && a.jaw_opening_deg == b.jaw_opening_deg;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererOptions options;
+  GLFWwindow* window = nullptr;
+  GLuint scene_program = 0, lens_program = 0, overlay_program = 0;
+  GLuint empty_vao = 0, overlay_vao = 0, overlay_vbo = 0;
+  GpuMesh mesh, tool, scope;
+  Instrument tool_shape{};
+  bool tool_built = false;
+  Target scene, output;
+  std::vector<float> normals;  // scratch for recomputed normals, reused every frame
+  std::vector<Tissue> tissue;  // scratch when the view has no labels
+  std::vector<Ostium> ostia;
+  glm::vec3 box_min{0.0f}, box_max{0.0f};
+  Style style;
+  ViewMode mode = ViewMode::endoscope;
+  bool open = true;
+
+  ~Impl() {
+    if (window == nullptr) return;
+    glfwMakeContextCurrent(window);
+    mesh.destroy();
+    tool.destroy();
+    scope.destroy();
+    scene.destroy();
+    output.destroy();
+    if (overlay_vbo != 0) glDeleteBuffers(1, &overlay_vbo);
+    const GLuint vaos[2] = {empty_vao, overlay_vao};
+    glDeleteVertexArrays(2, vaos);
+    for (const GLuint p : {scene_program, lens_program, overlay_program})
+      if (p != 0) glDeleteProgram(p);
+    glfwMakeContextCurrent(nullptr);
+    glfwDestroyWindow(window);
+  }
+
+  void draw_scene_pass(const glm::mat4& view_proj, const glm::vec3& eye, const glm::vec3& forward, int outside,
+                       const EndoscopeCamera& camera) {
+    glUseProgram(scene_program);
+    glUniformMatrix4fv(loc(scene_program, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
+    glUniform3fv(loc(scene_program, "u_eye"), 1, glm::value_ptr(eye));
+    glUniform3fv(loc(scene_program, "u_forward"), 1, glm::value_ptr(forward));
+    glUniform1i(loc(scene_program, "u_outside"), outside);
+    glUniform1f(loc(scene_program, "u_gain"), style.headlight_gain);
+    glUniform1f(loc(scene_program, "u_extinction"), style.fluid_extinction_per_m);
+    glUniform1i(loc(scene_program, "u_petechiae"), style.polyp_petechiae ? 1 : 0);
+    std::array<glm::vec4, kMaxOstia> o{};
+    for (std::size_t i = 0; i < ostia.size(); ++i)
+      o[i] = glm::vec4(ostia[i].centre_m[0], ostia[i].centre_m[1], ostia[i].centre_m[2], ostia[i].radius_m);
+    glUniform4fv(loc(scene_program, "u_ostia"), static_cast<GLsizei>(kMaxOstia), glm::value_ptr(o[0]));
+    glUniform1i(loc(scene_program, "u_ostia_count"), static_cast<GLint>(ostia.size()));
+    const glm::mat4 identity(1.0f), shaft = shaft_matrix(camera);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    // Instrument (and, outside, the scope) first, opaque.
+    glUniform1f(loc(scene_program, "u_alpha"), 1.0f);
+    glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(shaft));
+    tool.draw();
+    if (outside == 1) {
+      scope.draw();
+      // The organ as a translucent shell so the scope inside stays visible.
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+      glUniform1f(loc(scene_program, "u_alpha"), 0.35f);
+    }
+    glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(identity));
+    mesh.draw();
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  RenderStatus draw_endoscope(const EndoscopeCamera& camera) {
+    const float theta_max = glm::radians(0.5f * camera.fov_deg);
+    const float theta_scene = theta_max + kSceneMarginRad;
+    // Scene texture resolution: the lens magnifies the centre by kappa tan(theta_max) / tan(kappa theta_max).
+    const float k = camera.distortion;
+    const float magnification = k < 1e-3f ? std::tan(theta_max) / theta_max : k * std::tan(theta_max) / std::tan(k * theta_max);
+    const ImageCircle circle = image_circle(options.width, options.height);
+    const int size = std::clamp(static_cast<int>(std::ceil(2.0f * circle.radius_px * magnification *
+                                                           options.supersampling * std::tan(theta_scene) /
+                                                           std::tan(theta_max))),
+                                64, 4096);
+    if (auto status = scene.resize(size, size); !status) return status;
+    const CameraFrame f = camera_frame(camera);
+    const glm::mat4 view = glm::lookAt(f.position, f.position + f.forward, f.up);
+    const glm::mat4 proj = glm::perspective(2.0f * theta_scene, 1.0f, camera.near_m, camera.far_m);
+    glBindFramebuffer(GL_FRAMEBUFFER, scene.fbo);
+    glViewport(0, 0, size, size);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_scene_pass(proj * view, f.position, f.forward, 0, camera);
+
+    // Lens pass: distortion and round mask into the output frame.
+    glBindFramebuffer(GL_FRAMEBUFFER, output.fbo);
+    glViewport(0, 0, options.width, options.height);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(lens_program);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, scene.colour);
+    glUniform1i(loc(lens_program, "u_scene"), 0);
+    glUniform2f(loc(lens_program, "u_centre"), circle.centre_px.x, static_cast<float>(options.height) - circle.centre_px.y);
+    glUniform1f(loc(lens_program, "u_radius"), circle.radius_px);
+    glUniform1f(loc(lens_program, "u_kappa"), camera.distortion);
+    glUniform1f(loc(lens_program, "u_theta_max"), theta_max);
+    glUniform1f(loc(lens_program, "u_tan_scene"), std::tan(theta_scene));
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    return {};
+  }
+
+  void draw_outside(const EndoscopeCamera& camera) {
+    // The instructor's camera: outside the organ's bounding sphere, looking at its centre.
+    const glm::vec3 centre = 0.5f * (box_min + box_max);
+    const float radius = std::max(0.5f * glm::length(box_max - box_min), 0.01f);
+    const glm::vec3 eye = centre + 2.6f * radius * glm::normalize(glm::vec3(1.0f, 0.55f, 0.35f));
+    const glm::mat4 view = glm::lookAt(eye, centre, glm::vec3(0.0f, 1.0f, 0.0f));
+    const float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
+    const glm::mat4 proj = glm::perspective(glm::radians(45.0f), aspect, 0.1f * radius, 10.0f * radius);
+    glBindFramebuffer(GL_FRAMEBUFFER, output.fbo);
+    glViewport(0, 0, options.width, options.height);
+    glClearColor(0.07f, 0.08f, 0.10f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    draw_scene_pass(proj * view, eye, glm::normalize(centre - eye), 1, camera);
+  }
+
+  void draw_overlay(const Overlay& overlay) {
+    const std::vector<OverlayVertex> vertices = build_overlay(overlay, options.width, options.height);
+    if (vertices.empty()) return;
+    glBindFramebuffer(GL_FRAMEBUFFER, output.fbo);
+    glViewport(0, 0, options.width, options.height);
+    glDisable(GL_DEPTH_TEST);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glUseProgram(overlay_program);
+    glUniform2f(loc(overlay_program, "u_size"), static_cast<float>(options.width), static_cast<float>(options.height));
+    glBindVertexArray(overlay_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(OverlayVertex)), vertices.data(),
+                 GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+    glDisable(GL_BLEND);
+  }
+};
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Renderer::~Renderer() {
+  const bool had_window = impl_ && impl_->window != nullptr;
+  impl_.reset();
+  if (had_window && --g_glfw_users == 0) glfwTerminate();
+}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& options) {
+  if (options.width < 64 || options.width > 4096 || options.height < 64 || options.height > 4096)
+    return RenderError{"renderer size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                       " px outside [64, 4096]"};
+  if (!(options.supersampling >= 0.5f && options.supersampling <= 2.0f))
+    return RenderError{"renderer supersampling " + std::to_string(options.supersampling) + " outside [0.5, 2]"};
+  if (g_glfw_users == 0) {
+    glfwSetErrorCallback(on_glfw_error);
+    g_glfw_error.clear();
+    if (glfwInit() != GLFW_TRUE)
+      return RenderError{"no OpenGL context: cannot initialise GLFW: " + g_glfw_error +
+                         "; run with a display, or headless under xvfb-run"};
+  }
+  ++g_glfw_users;
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  glfwDefaultWindowHints();
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_VISIBLE, options.window ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  g_glfw_error.clear();
+  impl->window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+  if (impl->window == nullptr) {
+    if (--g_glfw_users == 0) glfwTerminate();
+    return RenderError{"no OpenGL 3.3 core context: " + g_glfw_error};
+  }
+  glfwMakeContextCurrent(impl->window);
+  glfwSwapInterval(0);  // never block the caller on vsync
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  std::unique_ptr<Renderer> renderer(new Renderer(std::move(impl)));
+  Impl& r = *renderer->impl_;
+  if (major * 10 + minor < 33)
+    return RenderError{"OpenGL " + std::to_string(major) + "." + std::to_string(minor) + " is too old: need 3.3 core"};
+  auto scene = link(shaders::kSceneVertex, shaders::kSceneFragment, "scene");
+  if (!scene) return scene.error();
+  r.scene_program = scene.value();
+  auto lens = link(shaders::kLensVertex, shaders::kLensFragment, "lens");
+  if (!lens) return lens.error();
+  r.lens_program = lens.value();
+  auto overlay = link(shaders::kOverlayVertex, shaders::kOverlayFragment, "overlay");
+  if (!overlay) return overlay.error();
+  r.overlay_program = overlay.value();
+  glGenVertexArrays(1, &r.empty_vao);
+  glGenVertexArrays(1, &r.overlay_vao);
+  glGenBuffers(1, &r.overlay_vbo);
+  glBindVertexArray(r.overlay_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, r.overlay_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
+                        reinterpret_cast<const void*>(offsetof(OverlayVertex, r)));
+  glBindVertexArray(0);
+  r.mesh.create();
+  r.tool.create();
+  r.scope.create();
+  const SceneMesh scope = scope_mesh();
+  r.scope.upload(scope.positions_m.data(), scope.normals.data(), scope.tissue.data(), scope.vertex_count(),
+                 scope.indices.data(), scope.indices.size());
+  if (auto status = r.output.resize(options.width, options.height); !status) return status.error();
+  glfwSetWindowUserPointer(r.window, &r);
+  glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS) return;
+    auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
+    if (key == GLFW_KEY_O)
+      self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
+    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+  });
+  if (const GLenum error = glGetError(); error != GL_NO_ERROR)
+    return RenderError{"OpenGL error " + std::to_string(error) + " while setting up the renderer"};
+  return renderer;
+}
+
+RenderStatus Renderer::upload(const MeshView& view) {
+  if (const std::string problem = check_mesh_view(view); !problem.empty())
+    return RenderError{"mesh view: " + problem};
+  Impl& r = *impl_;
+  glfwMakeContextCurrent(r.window);
+  const std::size_t n = view.vertex_count();
+  const float* normals = view.normals.data();
+  if (view.normals.empty()) {
+    // Area-weighted vertex normals: the sum of each incident triangle's cross product.
+    r.normals.assign(3 * n, 0.0f);
+    const float* p = view.positions_m.data();
+    for (std::size_t t = 0; t + 2 < view.indices.size(); t += 3) {
+      const std::uint32_t i[3] = {view.indices[t], view.indices[t + 1], view.indices[t + 2]};
+      const glm::vec3 a(p[3 * i[0]], p[3 * i[0] + 1], p[3 * i[0] + 2]);
+      const glm::vec3 b(p[3 * i[1]], p[3 * i[1] + 1], p[3 * i[1] + 2]);
+      const glm::vec3 c(p[3 * i[2]], p[3 * i[2] + 1], p[3 * i[2] + 2]);
+      const glm::vec3 cross = glm::cross(b - a, c - a);
+      for (const std::uint32_t v : i)
+        for (int k = 0; k < 3; ++k) r.normals[3 * v + static_cast<std::size_t>(k)] += cross[k];
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      glm::vec3 nv(r.normals[3 * v], r.normals[3 * v + 1], r.normals[3 * v + 2]);
+      const float len = glm::length(nv);
+      nv = len > 0.0f ? nv / len : glm::vec3(0.0f, 0.0f, 1.0f);
+      r.normals[3 * v] = nv.x;
+      r.normals[3 * v + 1] = nv.y;
+      r.normals[3 * v + 2] = nv.z;
+    }
+    normals = r.normals.data();
+  }
+  const Tissue* tissue = view.tissue.data();
+  if (view.tissue.empty()) {
+    r.tissue.assign(n, Tissue::endometrium);
+    tissue = r.tissue.data();
+  }
+  r.mesh.upload(view.positions_m.data(), normals, tissue, n, view.indices.data(), view.indices.size());
+  r.ostia.assign(view.ostia.begin(), view.ostia.end());
+  r.box_min = glm::vec3(0.0f);
+  r.box_max = glm::vec3(0.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 p(view.positions_m[3 * v], view.positions_m[3 * v + 1], view.positions_m[3 * v + 2]);
+    r.box_min = v == 0 ? p : glm::min(r.box_min, p);
+    r.box_max = v == 0 ? p : glm::max(r.box_max, p);
+  }
+  return {};
+}
+
+RenderStatus Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay) {
+  if (const std::string problem = check_camera(camera); !problem.empty()) return RenderError{problem};
+  if (!(instrument.extension_m >= 0.0f && instrument.extension_m <= 0.040f))
+    return RenderError{"instrument extension " + std::to_string(1000.0f * instrument.extension_m) +
+                       " mm outside [0, 40]"};
+  if (!(instrument.jaw_opening_deg >= 0.0f && instrument.jaw_opening_deg <= 60.0f))
+    return RenderError{"instrument jaw opening " + std::to_string(instrument.jaw_opening_deg) + " deg outside [0, 60]"};
+  Impl& r = *impl_;
+  glfwMakeContextCurrent(r.window);
+  if (!r.tool_built || !same_instrument(instrument, r.tool_shape)) {
+    const SceneMesh tool = instrument_mesh(instrument);
+    r.tool.upload(tool.positions_m.data(), tool.normals.data(), tool.tissue.data(), tool.vertex_count(),
+                  tool.indices.data(), tool.indices.size());
+    r.tool_shape = instrument;
+    r.tool_built = true;
+  }
+  if (r.mode == ViewMode::endoscope) {
+    if (auto status = r.draw_endoscope(camera); !status) return status;
+  } else {
+    r.draw_outside(camera);
+  }
+  r.draw_overlay(overlay);
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (const GLenum error = glGetError(); error != GL_NO_ERROR)
+    return RenderError{"OpenGL error " + std::to_string(error) + " while drawing"};
+  return {};
+}
+
+Image Renderer::read_pixels() const {
+  const Impl& r = *impl_;
+  glfwMakeContextCurrent(r.window);
+  Image image;
+  image.width = r.options.width;
+  image.height = r.options.height;
+  const std::size_t row = 3u * static_cast<std::size_t>(image.width);
+  std::vector<std::uint8_t> bottom_up(row * static_cast<std::size_t>(image.height));
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, r.output.fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, image.width, image.height, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  image.rgb.resize(bottom_up.size());
+  for (int y = 0; y < image.height; ++y)
+    std::copy_n(&bottom_up[row * static_cast<std::size_t>(image.height - 1 - y)], row,
+                &image.rgb[row * static_cast<std::size_t>(y)]);
+  return image;
+}
+
+Style& Renderer::style() { return impl_->style; }
+ViewMode Renderer::view_mode() const { return impl_->mode; }
+void Renderer::set_view_mode(ViewMode mode) { impl_->mode = mode; }
+
+void Renderer::present() {
+  Impl& r = *impl_;
+  if (!r.options.window) return;
+  glfwMakeContextCurrent(r.window);
+  int fw = 0, fh = 0;
+  glfwGetFramebufferSize(r.window, &fw, &fh);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, r.output.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, r.options.width, r.options.height, 0, 0, fw, fh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glfwSwapBuffers(r.window);
+  glfwPollEvents();
+  r.open = glfwWindowShouldClose(r.window) == 0;
+}
+
+bool Renderer::window_open() const { return impl_->open; }
+int Renderer::width() const { return impl_->options.width; }
+int Renderer::height() const { return impl_->options.height; }
+
+std::string Renderer::gl_description() const {
+  glfwMakeContextCurrent(impl_->window);
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  return std::string(renderer ? renderer : "?") + ", " + (version ? version : "?");
+}
+
+}  // namespace hysim::render

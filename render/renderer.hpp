@@ -1,0 +1,92 @@
+// The endoscope view: an OpenGL 3.3 core renderer of a MeshView seen through the hysteroscope,
+// offscreen (hidden GLFW window + framebuffer object) or in a window, with instrument and overlay.
+// All calls on the thread that created it (the GL context is current there). docs/render.md.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/camera.hpp"
+#include "render/image.hpp"
+#include "render/mesh_view.hpp"
+#include "render/result.hpp"
+
+namespace hysim::render {
+
+enum class InstrumentKind : std::uint8_t { none, grasper, loop };
+
+//! The instrument in the working channel, fixed to the scope shaft below the optic (6 o'clock).
+struct Instrument {
+  InstrumentKind kind = InstrumentKind::none;
+  float extension_m = 0.010f;     //!< [m] how far the instrument tip is ahead of the lens, [0, 40] mm
+  float jaw_opening_deg = 25.0f;  //!< [deg] grasper jaw opening, [0, 60]
+};
+
+//! The trainee's head-up display; drawn on the black field around the round image.
+struct Overlay {
+  bool visible = false;
+  float elapsed_s = 0.0f;            //!< [s] session time
+  float force_n = 0.0f;              //!< [N] force on the instrument
+  float force_max_n = 4.0f;          //!< [N] full scale of the force gauge (device limit)
+  float pressure_pa = 0.0f;          //!< [Pa] distension pressure (shown in mmHg)
+  float pressure_max_pa = 20000.0f;  //!< [Pa] full scale of the pressure gauge (150 mmHg)
+  std::string briefing;              //!< task briefing, a few lines ('\n' separates lines)
+};
+
+//! Scene look that is not per vertex.
+struct Style {
+  bool polyp_petechiae = false;     //!< hemorrhagic spots (petechiae) on polyps (paper section 2.2)
+  float headlight_gain = 1.0f;      //!< light output relative to the default [-]
+  float fluid_extinction_per_m = 18.0f;  //!< [1/m] attenuation of the distension fluid along the light path
+};
+
+enum class ViewMode : std::uint8_t { endoscope, outside };
+
+struct RendererOptions {
+  int width = 640;            //!< [px] output frame, [64, 4096]
+  int height = 480;           //!< [px]
+  bool window = false;        //!< true: visible GLFW window; false: offscreen (hidden window + FBO)
+  std::string title = "hysim";
+  float supersampling = 1.0f;  //!< scene-pass resolution relative to the lens's centre magnification, [0.5, 2]
+};
+
+class Renderer {
+ public:
+  //! A renderer with its own GL context; an error (never a crash) when no OpenGL 3.3 core context
+  //! can be had (no display, GL too old) or the options are out of range.
+  static Result<std::unique_ptr<Renderer>> create(const RendererOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  //! Copies the mesh to the GPU (call once per frame with the current snapshot; the spans are not
+  //! kept). Normals are recomputed (area-weighted) unless the view carries them.
+  RenderStatus upload(const MeshView& mesh);
+
+  //! Draws the last uploaded mesh in the current view mode into the output frame.
+  RenderStatus draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
+
+  //! The output frame, top row first.
+  Image read_pixels() const;
+
+  Style& style();
+  ViewMode view_mode() const;
+  void set_view_mode(ViewMode mode);
+
+  //! Window mode: shows the frame, handles keys (O toggles the outside view, Esc closes). Offscreen: no-op.
+  void present();
+  //! False once the user closed the window; always true offscreen.
+  bool window_open() const;
+
+  int width() const;
+  int height() const;
+  //! GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
+  std::string gl_description() const;
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hysim::render
