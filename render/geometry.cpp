@@ -73,7 +73,7 @@ SceneMesh instrument_mesh(const Instrument& instrument) {
   const float ext = instrument.extension_m;
   const glm::vec3 end = channel + glm::vec3(0, 0, ext);
   constexpr Tissue steel = Tissue::instrument;
-  m.add_cylinder(channel - glm::vec3(0, 0, 0.002f), end, 0.00083f, steel, 20);
+  m.add_cylinder(channel, end, 0.00083f, steel, 20);
   m.add_ellipsoid(end, glm::vec3(0.00083f, 0.00083f, 0.0004f), steel, 8, 20);
   if (instrument.kind == InstrumentKind::grasper) {
     // Two jaws, each a slim rod opening symmetrically in the y-z plane.
@@ -119,7 +119,7 @@ SceneMesh make_cavity_phantom(const PhantomOptions& o) {
   for (const float side : {-1.0f, 1.0f}) {
     const glm::vec3 u = glm::normalize(glm::vec3(side * 0.62f, 0.0f, -0.78f));
     const glm::vec3 p = centre + radii * u;
-    m.ostia.push_back(Ostium{{p.x, p.y, p.z}, 0.0016f});
+    m.ostia.push_back(Ostium{{p.x, p.y, p.z}, 0.0018f});
   }
   return m;
 }

@@ -18,7 +18,7 @@ struct Ostium {
   float radius_m = 0.0015f;                //!< [m] radius of the dark opening (about 1-2 mm)
 };
 
-//! At most this many ostia are drawn (a uterus has two; more are ignored by check_mesh_view).
+//! At most this many ostia are drawn (a uterus has two; check_mesh_view rejects more).
 inline constexpr std::size_t kMaxOstia = 4;
 
 struct MeshView {
@@ -26,7 +26,7 @@ struct MeshView {
   std::span<const float> normals;        //!< unit, 3 per vertex (may be empty: renderer computes)
   std::span<const std::uint32_t> indices;  //!< 3 per triangle
   std::span<const Tissue> tissue;        //!< 1 per vertex (may be empty: all endometrium)
-  std::span<const Ostium> ostia;         //!< landmarks drawn as dark openings (may be empty), <= kMaxOstia
+  std::span<const Ostium> ostia{};       //!< landmarks drawn as dark openings (may be empty), <= kMaxOstia
 
   std::size_t vertex_count() const { return positions_m.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }

@@ -384,7 +384,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   Impl& r = *renderer->impl_;
   if (major * 10 + minor < 33)
     return RenderError{"OpenGL " + std::to_string(major) + "." + std::to_string(minor) + " is too old: need 3.3 core"};
-  auto scene = link(shaders::kSceneVertex, shaders::kSceneFragment, "scene");
+  const std::string scene_fragment = shaders::scene_fragment();
+  auto scene = link(shaders::kSceneVertex, scene_fragment.c_str(), "scene");
   if (!scene) return scene.error();
   r.scene_program = scene.value();
   auto lens = link(shaders::kLensVertex, shaders::kLensFragment, "lens");

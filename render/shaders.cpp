@@ -1,5 +1,9 @@
 #include "render/shaders.hpp"
 
+#include <cstdio>
+
+#include "render/tissue_look.hpp"
+
 namespace hysim::render::shaders {
 
 // World-space position, normal and tissue label per vertex; model maps instrument geometry.
@@ -23,7 +27,7 @@ void main() {
 
 // Headlight at the tip with distance falloff, wet Blinn-Phong speculars, procedural vessels and
 // petechiae in tissue space [mm], fluid attenuation, dark tubal ostia; tone-mapped to sRGB.
-const char* const kSceneFragment = R"(#version 330 core
+const char* const kSceneFragmentTemplate = R"(#version 330 core
 in vec3 v_world;
 in vec3 v_normal;
 flat in uint v_tissue;
@@ -38,15 +42,8 @@ uniform int u_ostia_count;
 uniform vec4 u_ostia[4];     // xyz centre [m], w radius [m]
 out vec4 o_color;
 
-const vec3 kAlbedo[5] = vec3[5](
-  vec3(0.74, 0.25, 0.24),   // endometrium: pink-red mucosa
-  vec3(0.52, 0.12, 0.11),   // myometrium: deeper red muscle
-  vec3(0.80, 0.70, 0.64),   // myoma: whitish, firm fibrous surface
-  vec3(0.66, 0.40, 0.20),   // polyp: tan
-  vec3(0.50, 0.51, 0.54));  // instrument: steel
-const float kSpecular[5] = float[5](0.55, 0.35, 0.22, 0.60, 0.90);
-const float kShininess[5] = float[5](70.0, 40.0, 25.0, 90.0, 60.0);
-const float kVessels[5] = float[5](0.60, 0.25, 0.35, 0.30, 0.0);
+// Tissue table, generated from render/tissue_look.hpp:
+// @TISSUE_LOOKS@
 const vec3 kVessel = vec3(0.36, 0.03, 0.05);
 const vec3 kBlood = vec3(0.30, 0.015, 0.02);
 const vec3 kFluid = vec3(0.93, 0.97, 1.0);  // saline tint per unit optical depth
@@ -103,7 +100,7 @@ void main() {
     vec3 g = vec3(noise(p_mm * 2.5 + vec3(e, 0, 0)) - noise(p_mm * 2.5 - vec3(e, 0, 0)),
                   noise(p_mm * 2.5 + vec3(0, e, 0)) - noise(p_mm * 2.5 - vec3(0, e, 0)),
                   noise(p_mm * 2.5 + vec3(0, 0, e)) - noise(p_mm * 2.5 - vec3(0, 0, e))) / (2.0 * e);
-    n = normalize(n - 0.06 * (g - dot(g, n) * n));
+    n = normalize(n - 0.15 * (g - dot(g, n) * n));
   }
   vec3 albedo = kAlbedo[t];
   float vessel = kVessels[t] * max(vessels(p_mm, 0.35, 0.035), 0.55 * vessels(p_mm + 17.0, 1.1, 0.03));
@@ -112,10 +109,12 @@ void main() {
   float ostium = 0.0;
   for (int i = 0; i < u_ostia_count; ++i) {
     float r = u_ostia[i].w;
-    ostium = max(ostium, 1.0 - smoothstep(0.35 * r, r, length(v_world - u_ostia[i].xyz)));
+    float dist = length(v_world - u_ostia[i].xyz);
+    // Dark opening inside 0.6 r, then the funnel of the cornual recess darkening out to 2 r.
+    ostium = max(ostium, max(1.0 - smoothstep(0.6 * r, r, dist), 0.45 * (1.0 - smoothstep(r, 2.0 * r, dist))));
   }
   float spec_gain = kSpecular[t] * (1.0 - ostium);
-  albedo *= 1.0 - 0.93 * ostium;
+  albedo *= 1.0 - 0.95 * ostium;
 
   // Headlight: inverse-square falloff softened at 8 mm, wide cone around the view axis.
   float d0 = 0.008;
@@ -185,5 +184,28 @@ in vec4 v_color;
 out vec4 o_color;
 void main() { o_color = v_color; }
 )";
+
+std::string scene_fragment() {
+  std::string albedo = "const vec3 kAlbedo[5] = vec3[5](", specular = "const float kSpecular[5] = float[5](",
+              shininess = "const float kShininess[5] = float[5](", vessels = "const float kVessels[5] = float[5](";
+  char number[64];
+  for (std::size_t i = 0; i < kTissueLooks.size(); ++i) {
+    const TissueLook& t = kTissueLooks[i];
+    const char* sep = i + 1 < kTissueLooks.size() ? ", " : ");\n";
+    std::snprintf(number, sizeof number, "vec3(%.4f, %.4f, %.4f)%s", static_cast<double>(t.albedo[0]),
+                  static_cast<double>(t.albedo[1]), static_cast<double>(t.albedo[2]), sep);
+    albedo += number;
+    std::snprintf(number, sizeof number, "%.4f%s", static_cast<double>(t.specular), sep);
+    specular += number;
+    std::snprintf(number, sizeof number, "%.4f%s", static_cast<double>(t.shininess), sep);
+    shininess += number;
+    std::snprintf(number, sizeof number, "%.4f%s", static_cast<double>(t.vessels), sep);
+    vessels += number;
+  }
+  std::string source = kSceneFragmentTemplate;
+  const std::string marker = "// @TISSUE_LOOKS@";
+  source.replace(source.find(marker), marker.size(), albedo + specular + shininess + vessels);
+  return source;
+}
 
 }  // namespace hysim::render::shaders

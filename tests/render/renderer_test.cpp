@@ -1,0 +1,324 @@
+#include "render/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "render/overlay.hpp"
+#include "render/support/render_support.hpp"
+
+namespace hysim::render {
+namespace {
+
+using test::make_renderer;
+
+Image render(Renderer& r, const SceneMesh& scene, const EndoscopeCamera& camera, const Instrument& tool = {},
+             const Overlay& overlay = {}) {
+  EXPECT_TRUE(r.upload(scene.view()));
+  const RenderStatus status = r.draw(camera, tool, overlay);
+  EXPECT_TRUE(status) << (status ? "" : status.error().message);
+  Image image = r.read_pixels();
+  if (const char* dir = std::getenv("HYSIM_RENDER_DUMP")) {
+    static int n = 0;
+    (void)save_png(image, std::string(dir) + "/" + std::to_string(n++) + ".png");
+  }
+  return image;
+}
+
+TEST(Renderer, RoundImageOnABlackField) {
+  auto r = make_renderer(512, 400);
+  ASSERT_TRUE(r);
+  const Image image = render(*r, test::golden_scene(), test::phantom_pose());
+  ASSERT_EQ(image.width, 512);
+  ASSERT_EQ(image.height, 400);
+  // Corners black.
+  for (const auto& [x0, y0] : {std::pair{0, 0}, {502, 0}, {0, 390}, {502, 390}})
+    for (int y = y0; y < y0 + 10; ++y)
+      for (int x = x0; x < x0 + 10; ++x) ASSERT_LE(test::luma(image, x, y), 1.0f) << x << "," << y;
+  // Centre lit; just outside the circle black all round; inside the rim mostly lit.
+  EXPECT_GT(test::luma(image, 256, 200), 8.0f);
+  const ImageCircle circle = image_circle(512, 400);
+  int lit_inside = 0;
+  for (int i = 0; i < 360; ++i) {
+    const float a = glm::radians(static_cast<float>(i));
+    const float ox = circle.centre_px.x + (circle.radius_px + 2.0f) * std::cos(a);
+    const float oy = circle.centre_px.y + (circle.radius_px + 2.0f) * std::sin(a);
+    EXPECT_LE(test::luma(image, static_cast<int>(ox), static_cast<int>(oy)), 1.0f) << "angle " << i;
+    const float ix = circle.centre_px.x + 0.85f * circle.radius_px * std::cos(a);
+    const float iy = circle.centre_px.y + 0.85f * circle.radius_px * std::sin(a);
+    lit_inside += test::luma(image, static_cast<int>(ix), static_cast<int>(iy)) > 5.0f ? 1 : 0;
+  }
+  EXPECT_GT(lit_inside, 340);
+}
+
+TEST(Renderer, SameInputSameImageAndTheImageChangesWhenTheScopeMoves) {
+  auto r = make_renderer(256, 256);
+  ASSERT_TRUE(r);
+  const SceneMesh scene = test::golden_scene();
+  EndoscopeCamera camera = test::phantom_pose();
+  const Image a = render(*r, scene, camera);
+  const Image again = render(*r, scene, camera);
+  EXPECT_TRUE(std::isinf(psnr(a, again)));
+
+  camera.tip_m.z -= 0.005f;  // 5 mm deeper
+  const Image deeper = render(*r, scene, camera);
+  EXPECT_GT(test::changed_fraction(a, deeper), 0.03);
+  camera = test::phantom_pose();
+  camera.lens_rotation_deg = 20.0f;
+  EXPECT_GT(test::changed_fraction(a, render(*r, scene, camera)), 0.03);
+}
+
+TEST(Renderer, PathologyInFrontAppearsInTheCentreInItsTissueColour) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  const EndoscopeCamera camera = test::phantom_pose();
+  const ImageCircle circle = image_circle(320, 320);
+  const float sample = 0.12f * circle.radius_px;
+  // Without a pathology, the fundus at the centre is endometrium.
+  const Image empty = render(*r, make_cavity_phantom(), camera);
+  EXPECT_EQ(test::nearest_tissue(test::mean_rgb(empty, 160, 160, sample)), Tissue::endometrium);
+  for (const Tissue t : {Tissue::myoma, Tissue::polyp}) {
+    SceneMesh scene = make_cavity_phantom();
+    scene.add_ellipsoid(camera.tip_m + glm::vec3(0, 0, -0.016f), glm::vec3(0.004f), t, 32, 48);
+    const Image image = render(*r, scene, camera);
+    const glm::vec3 centre = test::mean_rgb(image, 160, 160, sample);
+    EXPECT_EQ(test::nearest_tissue(centre), t) << "centre rgb " << centre.r << " " << centre.g << " " << centre.b;
+    // Close to the lens, brighter than the far fundus.
+    EXPECT_GT(centre.r + centre.g + centre.b, 1.2f * glm::dot(test::mean_rgb(empty, 160, 160, sample), glm::vec3(1)));
+  }
+}
+
+// A small white landmark (a myoma bead) in an otherwise empty scene; its image centroid [px].
+std::optional<glm::vec2> landmark_centroid(Renderer& r, const EndoscopeCamera& camera, const glm::vec3& at) {
+  SceneMesh bead;
+  bead.add_ellipsoid(at, glm::vec3(0.0006f), Tissue::myoma, 24, 32);
+  return test::bright_centroid(render(r, bead, camera), 20.0f);
+}
+
+TEST(Renderer, ObliqueAngleTurnsTheViewByTheRightAmount) {
+  constexpr int kSize = 512;
+  auto r = make_renderer(kSize, kSize);
+  ASSERT_TRUE(r);
+  EndoscopeCamera camera;  // at the origin, shaft along -z, up +y, fov 100 deg, kappa 0.4
+  const float radius = 0.5f * kImageCircleFraction * kSize;
+  const glm::vec3 on_axis{0.0f, 0.0f, -0.020f};
+  for (const float oblique : kObliqueAnglesDeg) {
+    camera.oblique_deg = oblique;
+    // The view tilts towards "up", so a point on the shaft axis sits `oblique` below the centre:
+    // r = tan(kappa alpha) / tan(kappa theta_max) with kappa = 0.4, theta_max = 50 deg.
+    const float expected_y = 0.5f * kSize + radius * std::tan(0.4f * glm::radians(oblique)) /
+                                                 std::tan(0.4f * glm::radians(50.0f));
+    const auto c = landmark_centroid(*r, camera, on_axis);
+    ASSERT_TRUE(c.has_value()) << oblique;
+    EXPECT_NEAR(c->x, 0.5f * kSize, 1.0f) << oblique;
+    EXPECT_NEAR(c->y, expected_y, 1.5f) << oblique;
+  }
+  // A 30 deg scope sees, at the centre, the point 30 deg off the shaft towards the lens's up,
+  // which turns with the lens: +y at 0 deg, +x at 90 deg (right-handed about -z), -y at 180 deg.
+  camera.oblique_deg = 30.0f;
+  const float s = 0.020f * std::sin(glm::radians(30.0f)), z = -0.020f * std::cos(glm::radians(30.0f));
+  for (const auto& [roll, at] : {std::pair{0.0f, glm::vec3(0, s, z)}, {90.0f, glm::vec3(s, 0, z)},
+                                 {180.0f, glm::vec3(0, -s, z)}, {270.0f, glm::vec3(-s, 0, z)}}) {
+    camera.lens_rotation_deg = roll;
+    const auto c = landmark_centroid(*r, camera, at);
+    ASSERT_TRUE(c.has_value()) << roll;
+    EXPECT_NEAR(c->x, 0.5f * kSize, 1.0f) << roll;
+    EXPECT_NEAR(c->y, 0.5f * kSize, 1.0f) << roll;
+  }
+}
+
+TEST(Renderer, LandmarksLandWhereTheLensModelProjectsThem) {
+  constexpr int kWidth = 640, kHeight = 480;
+  auto r = make_renderer(kWidth, kHeight);
+  ASSERT_TRUE(r);
+  EndoscopeCamera camera;
+  camera.tip_m = {0.002f, -0.001f, 0.003f};
+  camera.axis = {0.2f, 0.1f, -1.0f};
+  camera.up = {0.0f, 1.0f, 0.0f};
+  camera.oblique_deg = 12.0f;
+  camera.lens_rotation_deg = 63.0f;
+  camera.fov_deg = 105.0f;
+  camera.distortion = 0.3f;
+  for (const glm::vec3 at : {glm::vec3(0.008f, 0.006f, -0.018f), glm::vec3(-0.004f, -0.007f, -0.02f),
+                             glm::vec3(0.014f, -0.002f, -0.012f)}) {
+    const auto expected = project(camera, kWidth, kHeight, at);
+    ASSERT_TRUE(expected.has_value());
+    const auto c = landmark_centroid(*r, camera, at);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_NEAR(c->x, expected->x, 1.5f);
+    EXPECT_NEAR(c->y, expected->y, 1.5f);
+  }
+}
+
+TEST(Renderer, RecomputedNormalsMatchAnalyticOnesAndDeformationShows) {
+  auto r = make_renderer(256, 256);
+  ASSERT_TRUE(r);
+  SceneMesh scene = test::golden_scene();
+  const EndoscopeCamera camera = test::phantom_pose();
+  const Image analytic = render(*r, scene, camera);
+  SceneMesh no_normals = scene;
+  no_normals.normals.clear();
+  const Image recomputed = render(*r, no_normals, camera);
+  EXPECT_LT(test::changed_fraction(analytic, recomputed), 0.002);
+  // Push the myoma 3 mm towards the scope, as a deformation would: the image follows.
+  for (std::size_t v = 0; v < no_normals.vertex_count(); ++v)
+    if (no_normals.tissue[v] == Tissue::myoma) no_normals.positions_m[3 * v + 2] += 0.003f;
+  EXPECT_GT(test::changed_fraction(recomputed, render(*r, no_normals, camera)), 0.01);
+}
+
+TEST(Renderer, TubalOstiaAreDarkOpenings) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  SceneMesh scene = make_cavity_phantom();
+  EndoscopeCamera camera = test::phantom_pose();
+  const Ostium ostium = scene.ostia[1];
+  const glm::vec3 at(ostium.centre_m[0], ostium.centre_m[1], ostium.centre_m[2]);
+  camera.axis = at - camera.tip_m;  // look straight at the right ostium
+  const Image with = render(*r, scene, camera);
+  scene.ostia.clear();
+  const Image without = render(*r, scene, camera);
+  // Darkest luma near the image centre, where the ostium is seen.
+  const auto darkest = [](const Image& image) {
+    float m = 255.0f;
+    for (int y = 154; y < 166; ++y)
+      for (int x = 154; x < 166; ++x) m = std::min(m, test::luma(image, x, y));
+    return m;
+  };
+  const float lum_with = darkest(with), lum_without = darkest(without);
+  // Below a tenth of the wall in linear light: (0.1)^(1/2.2) = 0.35 in the sRGB-coded image.
+  EXPECT_LT(lum_with, 0.35f * lum_without);
+}
+
+TEST(Renderer, InstrumentAppearsAtTheBottomOfTheView) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  const SceneMesh scene = make_cavity_phantom();
+  const EndoscopeCamera camera = test::phantom_pose();
+  const Image without = render(*r, scene, camera);
+  for (const InstrumentKind kind : {InstrumentKind::grasper, InstrumentKind::loop}) {
+    const Image with = render(*r, scene, camera, Instrument{kind, 0.010f, 30.0f});
+    // The channel is 2.4 mm below the optic: the tool's tip at 10 mm is atan(2.4/10) below centre.
+    const auto tip = project(camera, 320, 320, camera.tip_m + glm::vec3(0, -0.0024f, -0.010f));
+    ASSERT_TRUE(tip.has_value());
+    int changed_below = 0, changed_above = 0;
+    for (int y = 0; y < 320; ++y)
+      for (int x = 0; x < 320; ++x) {
+        const bool changed = std::abs(test::luma(with, x, y) - test::luma(without, x, y)) > 10.0f;
+        (y > 160 ? changed_below : changed_above) += changed ? 1 : 0;
+      }
+    EXPECT_GT(changed_below, 300) << static_cast<int>(kind);
+    EXPECT_LT(changed_above, changed_below / 4) << static_cast<int>(kind);
+    EXPECT_GT(std::abs(test::luma(with, static_cast<int>(tip->x), static_cast<int>(tip->y) + 4) -
+                       test::luma(without, static_cast<int>(tip->x), static_cast<int>(tip->y) + 4)),
+              10.0f);
+  }
+}
+
+TEST(Renderer, OverlayGaugesShowForceAndPressure) {
+  constexpr int kWidth = 640, kHeight = 480;
+  auto r = make_renderer(kWidth, kHeight);
+  ASSERT_TRUE(r);
+  const OverlayLayout layout = overlay_layout(kWidth, kHeight);
+  Overlay overlay;
+  overlay.visible = true;
+  overlay.elapsed_s = 95.0f;
+  overlay.briefing = "Remove the polyp at the fundus\nKeep pressure below 100 mmHg";
+  for (const float fraction : {0.25f, 0.7f, 1.0f}) {
+    overlay.force_n = fraction * overlay.force_max_n;
+    overlay.pressure_pa = 0.5f * overlay.pressure_max_pa;
+    const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
+    // Count lit pixels along the gauge's middle row.
+    const auto filled = [&](const Rect& g) {
+      int n = 0;
+      const int y = static_cast<int>(g.y + 0.5f * g.h);
+      for (int x = static_cast<int>(g.x); x < static_cast<int>(g.x + g.w); ++x) n += test::luma(image, x, y) > 60.0f;
+      return n;
+    };
+    EXPECT_NEAR(filled(layout.force_gauge), fraction * layout.force_gauge.w, 2.0f) << fraction;
+    EXPECT_NEAR(filled(layout.pressure_gauge), 0.5f * layout.pressure_gauge.w, 2.0f);
+    // Red band at full scale, green at a quarter.
+    const std::uint8_t* p = image.at(static_cast<int>(layout.force_gauge.x + 2),
+                                     static_cast<int>(layout.force_gauge.y + 0.5f * layout.force_gauge.h));
+    if (fraction == 1.0f) {
+      EXPECT_GT(p[0], 2 * p[1]);
+    }
+    if (fraction == 0.25f) {
+      EXPECT_GT(p[1], 2 * p[0]);
+    }
+  }
+}
+
+TEST(Renderer, OutsideViewShowsTheOrganAndDiffersFromTheEndoscope) {
+  auto r = make_renderer(320, 240);
+  ASSERT_TRUE(r);
+  const SceneMesh scene = test::golden_scene();
+  const Image inside = render(*r, scene, test::phantom_pose());
+  r->set_view_mode(ViewMode::outside);
+  const Image outside = render(*r, scene, test::phantom_pose());
+  EXPECT_LT(psnr(inside, outside), 15.0);
+  // A background fills the corners (no round mask) and the organ covers the middle.
+  EXPECT_GT(test::luma(outside, 2, 2), 3.0f);
+  EXPECT_GT(test::luma(outside, 160, 120), test::luma(outside, 2, 2) + 10.0f);
+}
+
+TEST(Renderer, BadInputIsAnErrorValue) {
+  auto r = make_renderer(128, 128);
+  ASSERT_TRUE(r);
+  const std::vector<float> p{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::vector<std::uint32_t> bad{0, 1, 7};
+  const RenderStatus upload = r->upload({.positions_m = p, .normals = {}, .indices = bad, .tissue = {}});
+  ASSERT_FALSE(upload);
+  EXPECT_NE(upload.error().message.find("indices[2] = 7"), std::string::npos);
+  EndoscopeCamera camera;
+  camera.fov_deg = 10.0f;
+  const RenderStatus draw = r->draw(camera, {}, {});
+  ASSERT_FALSE(draw);
+  EXPECT_NE(draw.error().message.find("field of view"), std::string::npos);
+  EXPECT_FALSE(r->draw({}, Instrument{InstrumentKind::grasper, 0.5f, 20.0f}, {}));
+  EXPECT_FALSE(Renderer::create({.width = 10, .height = 10}));
+}
+
+TEST(Renderer, NoDisplayIsAClearErrorNotACrash) {
+  const char* display = std::getenv("DISPLAY");
+  const std::string saved = display ? display : "";
+  unsetenv("DISPLAY");
+  auto r = Renderer::create({});
+  if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("no OpenGL context"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("DISPLAY"), std::string::npos) << r.error().message;
+}
+
+TEST(Renderer, GoldenImagesOfTheFixedScene) {
+  auto r = make_renderer(480, 360);
+  ASSERT_TRUE(r);
+  r->style().polyp_petechiae = true;
+  EndoscopeCamera camera = test::phantom_pose();
+  camera.oblique_deg = 12.0f;
+  camera.lens_rotation_deg = 15.0f;
+  const SceneMesh scene = test::golden_scene();
+  Overlay overlay;
+  overlay.visible = true;
+  overlay.elapsed_s = 83.0f;
+  overlay.force_n = 1.3f;
+  overlay.pressure_pa = 10700.0f;
+  overlay.briefing = "Resect the polyp\nat the right cornu";
+  const Image endoscope = render(*r, scene, camera, Instrument{InstrumentKind::grasper, 0.009f, 30.0f}, overlay);
+  r->set_view_mode(ViewMode::outside);
+  const Image outside = render(*r, scene, camera, Instrument{InstrumentKind::grasper, 0.009f, 30.0f});
+  bool updated = false;
+  for (const auto& [image, name] : {std::pair{&endoscope, "phantom_endoscope"}, {&outside, "phantom_outside"}}) {
+    const std::string result = test::check_golden(*image, name, 42.0);
+    std::printf("golden %s: %s\n", name, result.empty() ? "matches" : result.c_str());
+    updated |= result == "updated";
+    EXPECT_TRUE(result.empty() || result == "updated") << result;
+  }
+  if (updated) GTEST_SKIP() << "golden images rewritten (HYSIM_UPDATE_GOLDEN=1); not compared";
+}
+
+}  // namespace
+}  // namespace hysim::render
