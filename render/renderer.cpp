@@ -5,8 +5,12 @@
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -27,6 +31,22 @@ std::string g_glfw_error;
 
 void on_glfw_error(int code, const char* text) {
   g_glfw_error = std::string(text ? text : "unknown") + " (GLFW error " + std::to_string(code) + ")";
+}
+
+// Keeps the loaded Mesa DRI driver mapped for the life of the process (RTLD_NODELETE on what is
+// already loaded): a later renderer does not reload Mesa and LLVM, and LeakSanitizer still sees
+// the driver's globals at exit instead of reporting their allocations as leaks after dlclose.
+void pin_gl_driver() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void*) {
+        const char* name = info->dlpi_name;
+        const std::size_t n = name ? std::strlen(name) : 0;
+        if (n > 7 && std::strcmp(name + n - 7, "_dri.so") == 0) {
+          if (void* handle = dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE)) dlclose(handle);
+        }
+        return 0;
+      },
+      nullptr);
 }
 
 constexpr float kSceneMarginRad = 0.02f;  // scene pass covers slightly more than the lens for bilinear taps
@@ -376,6 +396,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
     return RenderError{"no OpenGL 3.3 core context: " + g_glfw_error};
   }
   glfwMakeContextCurrent(impl->window);
+  pin_gl_driver();
   glfwSwapInterval(0);  // never block the caller on vsync
   GLint major = 0, minor = 0;
   glGetIntegerv(GL_MAJOR_VERSION, &major);
