@@ -116,7 +116,7 @@ PathologyParams with_defaults(const PathologyParams& params) {
   }
   PolypParams& q = p.polyp;
   if (q.base == PolypBase::pedunculated) {
-    if (!q.stalk_width_m) q.stalk_width_m = 0.3 * std::max(q.width1_m, q.width2_m);
+    if (!q.stalk_width_m) q.stalk_width_m = std::max(0.3 * std::max(q.width1_m, q.width2_m), 0.2e-3);
     if (!q.stalk_length_m) q.stalk_length_m = 0.35 * q.length_m;
   }
   return p;
@@ -278,7 +278,10 @@ Expected<Pathology> generate(const PathologyParams& input) {
     }
   }
   out.displacement_m[pole] = out.local_radius_m[pole] * pole_relative;
-  // Split tip (polyps): a cleft across the tip along phi0, deepest at the pole.
+  for (std::size_t v = 0; v < nv; ++v) mesh.vertices_m[v] += out.displacement_m[v] * normals0[v];
+  // Split tip (polyps, the paper's "tip seems to split"): a vertical cleft across the tip along phi0,
+  // deepest at the pole. It lowers points by depth · w(z) · g(phi) with w rising over a zone of 2 ·
+  // depth, so z still rises along every meridian (slope of the lowering <= 0.75) and nothing folds.
   if (params.type == PathologyType::polyp && params.polyp.split_tip > 0.0) {
     Rng split = rng.stream("split");
     const double phi0 = 2.0 * kPi * split.uniform01();
@@ -289,12 +292,11 @@ Expected<Pathology> generate(const PathologyParams& input) {
       if (w <= 0.0) continue;
       for (std::uint32_t i = 0; i < points; ++i) {
         const double phi = 2.0 * kPi * i / points;
-        out.displacement_m[vid(j, i)] -= depth * w * 0.5 * (1.0 + std::cos(2.0 * (phi - phi0)));
+        mesh.vertices_m[vid(j, i)].z() -= depth * w * 0.5 * (1.0 + std::cos(2.0 * (phi - phi0)));
       }
     }
-    out.displacement_m[pole] -= depth;
+    mesh.vertices_m[pole].z() -= depth;
   }
-  for (std::size_t v = 0; v < nv; ++v) mesh.vertices_m[v] += out.displacement_m[v] * normals0[v];
   out.normals = vertex_normals(mesh);
 
   // Measured sizes.
