@@ -1,0 +1,175 @@
+// Mesh files: round trips in every format (mm on disk, m in memory), PLY tissue labels, atomic
+// writes, deterministic bytes, and read errors that name the file and the problem.
+#include "pathology/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pathology/designer.hpp"
+#include "pathology/mesh_check.hpp"
+
+namespace hysim::pathology {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MeshIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hysim_mesh_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::size_t files_in_dir() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
+  static std::string bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+Pathology sample(std::uint64_t seed = 3) {
+  PathologyParams p;
+  p.type = PathologyType::polyp;
+  p.seed = seed;
+  auto r = generate(p);
+  EXPECT_TRUE(r.has_value());
+  return *r;
+}
+
+TEST_F(MeshIo, RoundTripEveryFormatInMillimetres) {
+  const TriangleMesh mesh = capped_surface(sample());
+  for (const char* ext : {".ply", ".obj", ".off", ".stl", ".PLY"}) {
+    const fs::path file = dir_ / (std::string("m") + ext);
+    ASSERT_TRUE(write_mesh(file, mesh).has_value()) << ext;
+    auto back = read_mesh(file);
+    ASSERT_TRUE(back.has_value()) << ext << ": " << back.error().message;
+    EXPECT_EQ(back->vertex_count(), mesh.vertex_count()) << ext;
+    ASSERT_EQ(back->triangle_count(), mesh.triangle_count()) << ext;
+    const MeshReport report = check_mesh(*back);
+    EXPECT_TRUE(report.closed_oriented_manifold()) << ext << ": " << report.summary();
+    EXPECT_NEAR(enclosed_volume_m3(*back), enclosed_volume_m3(mesh), 1e-4 * enclosed_volume_m3(mesh)) << ext;
+    if (std::string(ext) != ".stl") {  // STL has no shared vertices: OpenMesh re-merges them in its own order
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+        EXPECT_NEAR((back->vertices_m[v] - mesh.vertices_m[v]).norm(), 0.0, 1e-8) << ext;  // float in mm
+      EXPECT_EQ(back->triangles, mesh.triangles) << ext;
+    }
+  }
+  // Coordinates on disk are millimetres: the OFF text holds the tip height in mm.
+  const fs::path off = dir_ / "m.off";
+  double height_mm = 0;
+  std::ifstream in(off);
+  std::string magic;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  in >> magic >> nv >> nf >> ne;
+  for (std::size_t v = 0; v < nv; ++v) {
+    double x, y, z;
+    in >> x >> y >> z;
+    height_mm = std::max(height_mm, z);
+  }
+  EXPECT_EQ(magic, "OFF");
+  double height_m = 0;
+  for (const Vec3& v : mesh.vertices_m) height_m = std::max(height_m, v.z());
+  EXPECT_NEAR(height_mm, height_m * 1e3, 1e-4);
+}
+
+TEST_F(MeshIo, PlyKeepsTissueLabels) {
+  TriangleMesh mesh = sample().surface;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) mesh.tissue[v] = static_cast<Tissue>(v % 4);
+  const fs::path file = dir_ / "labels.ply";
+  ASSERT_TRUE(write_mesh(file, mesh).has_value());
+  EXPECT_NE(bytes(file).find("property uchar tissue"), std::string::npos);
+  auto back = read_mesh(file);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->tissue, mesh.tissue);
+  // No labels: no property, and none read back.
+  mesh.tissue.clear();
+  ASSERT_TRUE(write_mesh(file, mesh).has_value());
+  EXPECT_EQ(bytes(file).find("tissue"), std::string::npos);
+  EXPECT_TRUE(read_mesh(file)->tissue.empty());
+}
+
+TEST_F(MeshIo, SameMeshSameBytes) {
+  for (const char* ext : {".ply", ".obj", ".off", ".stl"}) {
+    const fs::path a = dir_ / (std::string("a") + ext), b = dir_ / (std::string("b") + ext);
+    ASSERT_TRUE(write_mesh(a, sample(9).surface).has_value());
+    ASSERT_TRUE(write_mesh(b, sample(9).surface).has_value());
+    EXPECT_EQ(bytes(a), bytes(b)) << ext;
+    ASSERT_TRUE(write_mesh(b, sample(10).surface).has_value());
+    EXPECT_NE(bytes(a), bytes(b)) << ext;
+  }
+}
+
+TEST_F(MeshIo, WritesAreAtomicAndFailuresLeaveNothing) {
+  const TriangleMesh mesh = sample().surface;
+  const fs::path file = dir_ / "out.ply";
+  ASSERT_TRUE(write_mesh(file, mesh).has_value());
+  EXPECT_EQ(files_in_dir(), 1u);  // no temporary left
+  const std::string before = bytes(file);
+  // A failing write leaves the old file untouched and no temporary.
+  TriangleMesh bad = mesh;
+  bad.vertices_m[5].x() = std::numeric_limits<double>::quiet_NaN();
+  const Status s = write_mesh(file, bad);
+  ASSERT_FALSE(s.has_value());
+  EXPECT_NE(s.error().message.find("out.ply"), std::string::npos);
+  EXPECT_EQ(bytes(file), before);
+  EXPECT_EQ(files_in_dir(), 1u);
+  // Missing folder, unknown extension, index out of range.
+  EXPECT_FALSE(write_mesh(dir_ / "missing" / "x.ply", mesh).has_value());
+  EXPECT_FALSE(write_mesh(dir_ / "x.vtk", mesh).has_value());
+  bad = mesh;
+  bad.triangles[0][1] = 1u << 30;
+  EXPECT_FALSE(write_mesh(dir_ / "y.ply", bad).has_value());
+  EXPECT_EQ(files_in_dir(), 1u);
+}
+
+TEST_F(MeshIo, ReadErrorsNameTheFileAndTheProblem) {
+  auto expect_error = [](const fs::path& p, const std::string& what) {
+    auto r = read_mesh(p);
+    ASSERT_FALSE(r.has_value()) << p;
+    EXPECT_NE(r.error().message.find(p.filename().string()), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
+  };
+  expect_error(dir_ / "nothing.ply", "no such file");
+  expect_error(dir_ / "mesh.xyz", "unsupported");
+  std::ofstream(dir_ / "empty.obj").close();
+  expect_error(dir_ / "empty.obj", "empty");
+  std::ofstream(dir_ / "garbage.ply") << "this is not a ply file\n";
+  expect_error(dir_ / "garbage.ply", "cannot parse");
+  std::ofstream(dir_ / "novert.off") << "OFF\n0 0 0\n";
+  auto r = read_mesh(dir_ / "novert.off");
+  EXPECT_FALSE(r.has_value());
+  // A tissue label outside the materials, in binary PLY (what write_mesh produces).
+  {
+    std::ofstream out(dir_ / "label.ply", std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+           "property float z\nproperty uchar tissue\nelement face 1\nproperty list uchar int vertex_indices\n"
+           "end_header\n";
+    const float corners[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const unsigned char labels[3] = {1, 9, 2};
+    for (int v = 0; v < 3; ++v) {
+      out.write(reinterpret_cast<const char*>(corners[v]), sizeof corners[v]);
+      out.write(reinterpret_cast<const char*>(&labels[v]), 1);
+    }
+    const unsigned char count = 3;
+    const std::int32_t face[3] = {0, 1, 2};
+    out.write(reinterpret_cast<const char*>(&count), 1);
+    out.write(reinterpret_cast<const char*>(face), sizeof face);
+  }
+  expect_error(dir_ / "label.ply", "tissue label 9");
+  fs::create_directories(dir_ / "folder.ply");
+  expect_error(dir_ / "folder.ply", "not a regular file");
+}
+
+}  // namespace
+}  // namespace hysim::pathology
