@@ -30,8 +30,7 @@ std::string check_camera(const EndoscopeCamera& c) {
     return "camera field of view: " + std::to_string(c.fov_deg) + " deg outside [40, 120]";
   if (!(c.distortion > 0.0f && c.distortion <= 1.0f))
     return "camera distortion kappa: " + std::to_string(c.distortion) + " outside (0, 1]";
-  if (!(c.near_m > 0.0f && c.far_m > c.near_m && std::isfinite(c.far_m)))
-    return "camera near/far: need 0 < near < far";
+  if (!(c.near_m > 0.0f && c.far_m > c.near_m && std::isfinite(c.far_m))) return "camera near/far: need 0 < near < far";
   return {};
 }
 

@@ -13,16 +13,16 @@ namespace hysim::render {
 inline constexpr float kObliqueAnglesDeg[] = {0.0f, 12.0f, 30.0f};
 
 struct EndoscopeCamera {
-  glm::vec3 tip_m{0.0f};                 //!< [m] lens position at the scope tip (world)
-  glm::vec3 axis{0.0f, 0.0f, -1.0f};     //!< scope shaft direction, handle -> tip (world, any length)
-  glm::vec3 up{0.0f, 1.0f, 0.0f};        //!< scope "up" at zero lens rotation: away from the light post
-  float lens_rotation_deg = 0.0f;        //!< [deg] lens (and image) roll about the shaft, right-handed
-  float oblique_deg = 0.0f;              //!< [deg] angle of the view direction off the shaft, towards "up"
-  float fov_deg = 100.0f;                //!< [deg] full field of view across the round image, [40, 120]
-  float distortion = 0.4f;               //!< lens family kappa in (0, 1]: 1 rectilinear, 0.5 stereographic,
-                                         //!< -> 0 equidistant; smaller = stronger barrel distortion
-  float near_m = 0.0005f;                //!< [m] nearest visible distance
-  float far_m = 0.25f;                   //!< [m] farthest visible distance
+  glm::vec3 tip_m{0.0f};              //!< [m] lens position at the scope tip (world)
+  glm::vec3 axis{0.0f, 0.0f, -1.0f};  //!< scope shaft direction, handle -> tip (world, any length)
+  glm::vec3 up{0.0f, 1.0f, 0.0f};     //!< scope "up" at zero lens rotation: away from the light post
+  float lens_rotation_deg = 0.0f;     //!< [deg] lens (and image) roll about the shaft, right-handed
+  float oblique_deg = 0.0f;           //!< [deg] angle of the view direction off the shaft, towards "up"
+  float fov_deg = 100.0f;             //!< [deg] full field of view across the round image, [40, 120]
+  float distortion = 0.4f;            //!< lens family kappa in (0, 1]: 1 rectilinear, 0.5 stereographic,
+                                      //!< -> 0 equidistant; smaller = stronger barrel distortion
+  float near_m = 0.0005f;             //!< [m] nearest visible distance
+  float far_m = 0.25f;                //!< [m] farthest visible distance
 };
 
 //! Orthonormal camera frame after lens rotation and oblique tilt (world vectors).

@@ -10,9 +10,9 @@
 namespace hysim::render {
 
 struct Image {
-  int width = 0;                    //!< [px]
-  int height = 0;                   //!< [px]
-  std::vector<std::uint8_t> rgb;    //!< 3 bytes per pixel, row-major, top row first
+  int width = 0;                  //!< [px]
+  int height = 0;                 //!< [px]
+  std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel, row-major, top row first
 
   const std::uint8_t* at(int x, int y) const { return &rgb[3 * (static_cast<std::size_t>(y) * width + x)]; }
 };

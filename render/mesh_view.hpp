@@ -22,11 +22,11 @@ struct Ostium {
 inline constexpr std::size_t kMaxOstia = 4;
 
 struct MeshView {
-  std::span<const float> positions_m;    //!< [m] 3 per vertex, xyz interleaved
-  std::span<const float> normals;        //!< unit, 3 per vertex (may be empty: renderer computes)
+  std::span<const float> positions_m;      //!< [m] 3 per vertex, xyz interleaved
+  std::span<const float> normals;          //!< unit, 3 per vertex (may be empty: renderer computes)
   std::span<const std::uint32_t> indices;  //!< 3 per triangle
-  std::span<const Tissue> tissue;        //!< 1 per vertex (may be empty: all endometrium)
-  std::span<const Ostium> ostia{};       //!< landmarks drawn as dark openings (may be empty), <= kMaxOstia
+  std::span<const Tissue> tissue;          //!< 1 per vertex (may be empty: all endometrium)
+  std::span<const Ostium> ostia{};         //!< landmarks drawn as dark openings (may be empty), <= kMaxOstia
 
   std::size_t vertex_count() const { return positions_m.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }

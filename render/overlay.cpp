@@ -62,11 +62,19 @@ Rgba gauge_colour(float fraction) {
   return {0.95f, 0.20f, 0.15f, 1.0f};
 }
 
-void add_gauge(std::vector<OverlayVertex>& out, const Rect& g, float fraction, const std::string& label, float scale) {
+float text_width(const std::string& text, float scale) {
+  std::string copy = text;
+  return static_cast<float>(stb_easy_font_width(copy.data())) * scale;
+}
+
+// A framed bar with its label above; the label is right-aligned for gauges on the right half.
+void add_gauge(std::vector<OverlayVertex>& out, const Rect& g, float fraction, const std::string& label, float scale,
+               bool right_aligned) {
   add_rect(out, {g.x - 4, g.y - 14 * scale - 4, g.w + 8, g.h + 14 * scale + 8}, {0.0f, 0.0f, 0.0f, 0.55f});
   add_frame(out, g, {0.8f, 0.8f, 0.8f, 1.0f});
   add_rect(out, {g.x, g.y, g.w * fraction, g.h}, gauge_colour(fraction));
-  add_text(out, g.x, g.y - 12 * scale, scale, label, {1.0f, 1.0f, 1.0f, 1.0f});
+  const float x = right_aligned ? g.x + g.w - text_width(label, scale) : g.x;
+  add_text(out, x, g.y - 12 * scale, scale, label, {1.0f, 1.0f, 1.0f, 1.0f});
 }
 
 }  // namespace
@@ -100,10 +108,10 @@ std::vector<OverlayVertex> build_overlay(const Overlay& overlay, int width, int 
   add_text(out, 10, 9, s, line, {1.0f, 1.0f, 1.0f, 1.0f});
   // Gauges, bottom corners.
   std::snprintf(line, sizeof line, "FORCE %.2f N", static_cast<double>(overlay.force_n));
-  add_gauge(out, layout.force_gauge, gauge_fraction(overlay.force_n, overlay.force_max_n), line, s);
+  add_gauge(out, layout.force_gauge, gauge_fraction(overlay.force_n, overlay.force_max_n), line, s, false);
   const double mmhg = static_cast<double>(overlay.pressure_pa) / 133.322;
   std::snprintf(line, sizeof line, "PRESSURE %.0f mmHg", mmhg);
-  add_gauge(out, layout.pressure_gauge, gauge_fraction(overlay.pressure_pa, overlay.pressure_max_pa), line, s);
+  add_gauge(out, layout.pressure_gauge, gauge_fraction(overlay.pressure_pa, overlay.pressure_max_pa), line, s, true);
   // Briefing, top right, one text line per '\n'.
   float y = 9;
   std::size_t start = 0;
@@ -111,8 +119,7 @@ std::vector<OverlayVertex> build_overlay(const Overlay& overlay, int width, int 
     std::size_t end = overlay.briefing.find('\n', start);
     if (end == std::string::npos) end = overlay.briefing.size();
     const std::string text = overlay.briefing.substr(start, end - start);
-    std::string copy = text;
-    const float text_w = static_cast<float>(stb_easy_font_width(copy.data())) * s;
+    const float text_w = text_width(text, s);
     const float x = static_cast<float>(width) - 10 - text_w;
     add_rect(out, {x - 4, y - 3, text_w + 8, 12 * s}, {0.0f, 0.0f, 0.0f, 0.55f});
     add_text(out, x, y, s, text, {1.0f, 0.95f, 0.8f, 1.0f});

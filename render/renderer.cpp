@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -288,12 +288,13 @@ struct Renderer::Impl {
     const float theta_scene = theta_max + kSceneMarginRad;
     // Scene texture resolution: the lens magnifies the centre by kappa tan(theta_max) / tan(kappa theta_max).
     const float k = camera.distortion;
-    const float magnification = k < 1e-3f ? std::tan(theta_max) / theta_max : k * std::tan(theta_max) / std::tan(k * theta_max);
+    const float magnification =
+        k < 1e-3f ? std::tan(theta_max) / theta_max : k * std::tan(theta_max) / std::tan(k * theta_max);
     const ImageCircle circle = image_circle(options.width, options.height);
-    const int size = std::clamp(static_cast<int>(std::ceil(2.0f * circle.radius_px * magnification *
-                                                           options.supersampling * std::tan(theta_scene) /
-                                                           std::tan(theta_max))),
-                                64, 4096);
+    const int size =
+        std::clamp(static_cast<int>(std::ceil(2.0f * circle.radius_px * magnification * options.supersampling *
+                                              std::tan(theta_scene) / std::tan(theta_max))),
+                   64, 4096);
     if (auto status = scene.resize(size, size); !status) return status;
     const CameraFrame f = camera_frame(camera);
     const glm::mat4 view = glm::lookAt(f.position, f.position + f.forward, f.up);
@@ -313,7 +314,8 @@ struct Renderer::Impl {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, scene.colour);
     glUniform1i(loc(lens_program, "u_scene"), 0);
-    glUniform2f(loc(lens_program, "u_centre"), circle.centre_px.x, static_cast<float>(options.height) - circle.centre_px.y);
+    glUniform2f(loc(lens_program, "u_centre"), circle.centre_px.x,
+                static_cast<float>(options.height) - circle.centre_px.y);
     glUniform1f(loc(lens_program, "u_radius"), circle.radius_px);
     glUniform1f(loc(lens_program, "u_kappa"), camera.distortion);
     glUniform1f(loc(lens_program, "u_theta_max"), theta_max);
@@ -437,8 +439,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
-    if (key == GLFW_KEY_O)
-      self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
+    if (key == GLFW_KEY_O) self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
   });
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
@@ -447,8 +448,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
 }
 
 RenderStatus Renderer::upload(const MeshView& view) {
-  if (const std::string problem = check_mesh_view(view); !problem.empty())
-    return RenderError{"mesh view: " + problem};
+  if (const std::string problem = check_mesh_view(view); !problem.empty()) return RenderError{"mesh view: " + problem};
   Impl& r = *impl_;
   glfwMakeContextCurrent(r.window);
   const std::size_t n = view.vertex_count();

@@ -35,17 +35,17 @@ struct Overlay {
 
 //! Scene look that is not per vertex.
 struct Style {
-  bool polyp_petechiae = false;     //!< hemorrhagic spots (petechiae) on polyps (paper section 2.2)
-  float headlight_gain = 1.0f;      //!< light output relative to the default [-]
+  bool polyp_petechiae = false;          //!< hemorrhagic spots (petechiae) on polyps (paper section 2.2)
+  float headlight_gain = 1.0f;           //!< light output relative to the default [-]
   float fluid_extinction_per_m = 18.0f;  //!< [1/m] attenuation of the distension fluid along the light path
 };
 
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
 struct RendererOptions {
-  int width = 640;            //!< [px] output frame, [64, 4096]
-  int height = 480;           //!< [px]
-  bool window = false;        //!< true: visible GLFW window; false: offscreen (hidden window + FBO)
+  int width = 640;      //!< [px] output frame, [64, 4096]
+  int height = 480;     //!< [px]
+  bool window = false;  //!< true: visible GLFW window; false: offscreen (hidden window + FBO)
   std::string title = "hysim";
   float supersampling = 1.0f;  //!< scene-pass resolution relative to the lens's centre magnification, [0.5, 2]
 };

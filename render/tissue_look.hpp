@@ -9,10 +9,10 @@
 namespace hysim::render {
 
 struct TissueLook {
-  float albedo[3];   //!< linear RGB reflectance [0, 1]
-  float specular;    //!< wet specular reflectance [-]
-  float shininess;   //!< Blinn-Phong exponent [-]; higher = smaller, sharper glints
-  float vessels;     //!< weight of the procedural vessel pattern [0, 1]
+  float albedo[3];  //!< linear RGB reflectance [0, 1]
+  float specular;   //!< wet specular reflectance [-]
+  float shininess;  //!< Blinn-Phong exponent [-]; higher = smaller, sharper glints
+  float vessels;    //!< weight of the procedural vessel pattern [0, 1]
 };
 
 //! Indexed by Tissue. Endometrium pink and glistening with a visible vessel network; myometrium

@@ -110,8 +110,8 @@ TEST(Renderer, ObliqueAngleTurnsTheViewByTheRightAmount) {
     camera.oblique_deg = oblique;
     // The view tilts towards "up", so a point on the shaft axis sits `oblique` below the centre:
     // r = tan(kappa alpha) / tan(kappa theta_max) with kappa = 0.4, theta_max = 50 deg.
-    const float expected_y = 0.5f * kSize + radius * std::tan(0.4f * glm::radians(oblique)) /
-                                                 std::tan(0.4f * glm::radians(50.0f));
+    const float expected_y =
+        0.5f * kSize + radius * std::tan(0.4f * glm::radians(oblique)) / std::tan(0.4f * glm::radians(50.0f));
     const auto c = landmark_centroid(*r, camera, on_axis);
     ASSERT_TRUE(c.has_value()) << oblique;
     EXPECT_NEAR(c->x, 0.5f * kSize, 1.0f) << oblique;
@@ -121,8 +121,10 @@ TEST(Renderer, ObliqueAngleTurnsTheViewByTheRightAmount) {
   // which turns with the lens: +y at 0 deg, +x at 90 deg (right-handed about -z), -y at 180 deg.
   camera.oblique_deg = 30.0f;
   const float s = 0.020f * std::sin(glm::radians(30.0f)), z = -0.020f * std::cos(glm::radians(30.0f));
-  for (const auto& [roll, at] : {std::pair{0.0f, glm::vec3(0, s, z)}, {90.0f, glm::vec3(s, 0, z)},
-                                 {180.0f, glm::vec3(0, -s, z)}, {270.0f, glm::vec3(-s, 0, z)}}) {
+  for (const auto& [roll, at] : {std::pair{0.0f, glm::vec3(0, s, z)},
+                                 {90.0f, glm::vec3(s, 0, z)},
+                                 {180.0f, glm::vec3(0, -s, z)},
+                                 {270.0f, glm::vec3(-s, 0, z)}}) {
     camera.lens_rotation_deg = roll;
     const auto c = landmark_centroid(*r, camera, at);
     ASSERT_TRUE(c.has_value()) << roll;
@@ -143,8 +145,8 @@ TEST(Renderer, LandmarksLandWhereTheLensModelProjectsThem) {
   camera.lens_rotation_deg = 63.0f;
   camera.fov_deg = 105.0f;
   camera.distortion = 0.3f;
-  for (const glm::vec3 at : {glm::vec3(0.008f, 0.006f, -0.018f), glm::vec3(-0.004f, -0.007f, -0.02f),
-                             glm::vec3(0.014f, -0.002f, -0.012f)}) {
+  for (const glm::vec3 at :
+       {glm::vec3(0.008f, 0.006f, -0.018f), glm::vec3(-0.004f, -0.007f, -0.02f), glm::vec3(0.014f, -0.002f, -0.012f)}) {
     const auto expected = project(camera, kWidth, kHeight, at);
     ASSERT_TRUE(expected.has_value());
     const auto c = landmark_centroid(*r, camera, at);

@@ -118,8 +118,8 @@ std::string check_golden(const Image& image, const std::string& name, double min
   if (db < min_psnr_db) {
     const std::string actual = std::string(HYSIM_BINARY_DIR) + "/" + name + ".actual.png";
     (void)save_png(image, actual);
-    return name + ": PSNR " + std::to_string(db) + " dB below " + std::to_string(min_psnr_db) +
-           " dB against " + path + "; this run's image: " + actual;
+    return name + ": PSNR " + std::to_string(db) + " dB below " + std::to_string(min_psnr_db) + " dB against " + path +
+           "; this run's image: " + actual;
   }
   return {};
 }
