@@ -324,3 +324,27 @@ TEST(Renderer, GoldenImagesOfTheFixedScene) {
 
 }  // namespace
 }  // namespace hysim::render
+
+namespace hysim::render {
+namespace {
+
+TEST(Renderer, WindowModeShowsTheSameFrameAsOffscreen) {
+  RendererOptions options;
+  options.width = 200;
+  options.height = 160;
+  options.window = true;
+  auto window = Renderer::create(options);
+  ASSERT_TRUE(window) << window.error().message;
+  auto offscreen = test::make_renderer(200, 160);
+  ASSERT_TRUE(offscreen);
+  const SceneMesh scene = test::golden_scene();
+  const EndoscopeCamera camera = test::phantom_pose();
+  const Image shown = render(*window.value(), scene, camera);
+  window.value()->present();
+  EXPECT_TRUE(window.value()->window_open());
+  EXPECT_EQ(window.value()->view_mode(), ViewMode::endoscope);
+  EXPECT_TRUE(std::isinf(psnr(shown, render(*offscreen, scene, camera))));
+}
+
+}  // namespace
+}  // namespace hysim::render
