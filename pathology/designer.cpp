@@ -53,7 +53,14 @@ Status check_mm(const char* flag, double value_m, double lo_mm, double hi_mm, bo
   const double v = value_m / kMm;
   if (auto s = check_finite(flag, v); !s) return s;
   const bool ok = v >= lo_mm && (hi_open ? v < hi_mm : v <= hi_mm);
-  if (!ok) return range_error(flag, v, "[" + number(lo_mm) + ", " + number(hi_mm) + (hi_open ? ") mm" : "] mm"), why);
+  if (!ok) {
+    std::string range = "[";  // built with += : GCC 12 warns falsely on "literal" + string&& at -O2
+    range += number(lo_mm);
+    range += ", ";
+    range += number(hi_mm);
+    range += hi_open ? ") mm" : "] mm";
+    return range_error(flag, v, range, why);
+  }
   return Status::ok();
 }
 
@@ -308,72 +315,92 @@ Expected<Pathology> generate(const PathologyParams& input) {
   out.height_m = hi.z();
   out.max_width_m = std::max(hi.x() - lo.x(), hi.y() - lo.y());
 
-  // Mass-spring model: surface vertices (same indices), then skeleton points.
-  physics::ModelBuilder builder;
+  // Mass-spring model: surface vertices (same indices), then skeleton points. The flat arrays are
+  // filled directly at their exact sizes (what ModelBuilder would do, without regrowth and the copy
+  // in build(); tests run the result through ModelBuilder::build's checks).
   const physics::MaterialPreset& preset = physics::preset(material);
-  const double volume_m3 = enclosed_volume_m3(capped_surface(out));
-  const double node_mass = preset.density_kg_m3 * std::max(volume_m3, 0.0) / static_cast<double>(nv + rings);
-  for (const Vec3& v : mesh.vertices_m) builder.add_node(v, node_mass, material);
+  // The cap's fan triangles touch the origin and add nothing to the divergence sum, so the open
+  // surface's sum is the capped volume.
+  const double volume_m3 = enclosed_volume_m3(mesh);
+  const std::size_t node_count = nv + rings;
+  const double node_mass = preset.density_kg_m3 * volume_m3 / static_cast<double>(node_count);
+  for (const Vec3& v : mesh.vertices_m)
+    if (!v.allFinite()) return fail("pathology: a vertex is not finite (parameters out of the tested range)");
+  if (!(node_mass > 0.0) || !std::isfinite(node_mass)) return fail("pathology: the designed volume is not positive");
+  physics::Model& model = out.model;
+  model.rest_position_m.resize(3 * node_count);
+  for (std::size_t n = 0; n < node_count; ++n) {
+    const Vec3& q = n < nv ? mesh.vertices_m[n] : out.skeleton_m[n - nv];
+    for (int c = 0; c < 3; ++c) model.rest_position_m[3 * n + static_cast<std::size_t>(c)] = q[c];
+  }
+  model.inv_mass_per_kg.assign(node_count, 1.0 / node_mass);
+  model.node_material.assign(node_count, material);
   const auto skeleton0 = static_cast<std::uint32_t>(nv);
-  for (const Vec3& s : out.skeleton_m) builder.add_node(s, node_mass, material);
-  for (std::uint32_t v : out.rim) builder.fix_node(v);
-  builder.fix_node(skeleton0);
-  // Grid edges: along each ring, along each meridian, meridians into the pole.
-  struct Edge {
-    std::uint32_t a, b;
-    SpringKind kind;
+  for (std::uint32_t v : out.rim) model.inv_mass_per_kg[v] = 0.0;  // held by the wall
+  model.inv_mass_per_kg[skeleton0] = 0.0;
+
+  const std::size_t spring_count = static_cast<std::size_t>(rings) * points * 2        // ring + meridian edges
+                                   + 2 * static_cast<std::size_t>(rings - 1) * points  // quad diagonals
+                                   + nv                                                // surface-skeleton
+                                   + (rings - 1);                                      // skeleton
+  model.spring_a.reserve(spring_count);
+  model.spring_b.reserve(spring_count);
+  model.spring_kind.reserve(spring_count);
+  auto add = [&model](std::uint32_t a, std::uint32_t b, SpringKind kind) {
+    model.spring_a.push_back(a);
+    model.spring_b.push_back(b);
+    model.spring_kind.push_back(kind);
   };
-  std::vector<Edge> edges;
-  edges.reserve(6 * nv);
+  // Grid edges: along each ring, along each meridian, meridians into the pole.
   for (std::uint32_t j = 0; j < rings; ++j)
     for (std::uint32_t i = 0; i < points; ++i) {
-      edges.push_back({vid(j, i), vid(j, i + 1), SpringKind::surface});
-      edges.push_back({vid(j, i), j + 1 < rings ? vid(j + 1, i) : pole, SpringKind::surface});
+      add(vid(j, i), vid(j, i + 1), SpringKind::surface);
+      add(vid(j, i), j + 1 < rings ? vid(j + 1, i) : pole, SpringKind::surface);
     }
   // Both diagonals of each quad: in-plane shear stiffness, without which a quad lattice is a mechanism.
   for (std::uint32_t j = 0; j + 1 < rings; ++j)
     for (std::uint32_t i = 0; i < points; ++i) {
-      edges.push_back({vid(j, i), vid(j + 1, i + 1), SpringKind::surface_shear});
-      edges.push_back({vid(j, i + 1), vid(j + 1, i), SpringKind::surface_shear});
+      add(vid(j, i), vid(j + 1, i + 1), SpringKind::surface_shear);
+      add(vid(j, i + 1), vid(j + 1, i), SpringKind::surface_shear);
     }
   for (std::uint32_t j = 0; j < rings; ++j)
-    for (std::uint32_t i = 0; i < points; ++i)
-      edges.push_back({vid(j, i), skeleton0 + j, SpringKind::surface_skeleton});
-  edges.push_back({pole, skeleton0 + rings - 1, SpringKind::surface_skeleton});
-  for (std::uint32_t j = 0; j + 1 < rings; ++j)
-    edges.push_back({skeleton0 + j, skeleton0 + j + 1, SpringKind::skeleton});
+    for (std::uint32_t i = 0; i < points; ++i) add(vid(j, i), skeleton0 + j, SpringKind::surface_skeleton);
+  add(pole, skeleton0 + rings - 1, SpringKind::surface_skeleton);
+  for (std::uint32_t j = 0; j + 1 < rings; ++j) add(skeleton0 + j, skeleton0 + j + 1, SpringKind::skeleton);
 
-  auto node_position = [&](std::uint32_t n) { return n < nv ? mesh.vertices_m[n] : out.skeleton_m[n - nv]; };
+  // Rest lengths in the designed shape; stiffness from the mean grid edge (k = E h per class factor).
+  const std::size_t s_count = model.spring_a.size();
+  model.spring_rest_m.resize(s_count);
   double mean_edge = 0.0;
   std::size_t surface_edges = 0;
-  for (const Edge& e : edges)
-    if (e.kind == SpringKind::surface) {
-      mean_edge += (node_position(e.a) - node_position(e.b)).norm();
+  for (std::size_t s = 0; s < s_count; ++s) {
+    const Vec3 d = model.rest_position(model.spring_a[s]) - model.rest_position(model.spring_b[s]);
+    model.spring_rest_m[s] = d.norm();
+    if (model.spring_kind[s] == SpringKind::surface) {
+      mean_edge += model.spring_rest_m[s];
       ++surface_edges;
     }
+  }
   mean_edge /= static_cast<double>(surface_edges);
   const double k0 = physics::lattice_spring_stiffness(material, mean_edge);
   const SpringFactors f = spring_factors(material);
-  for (const Edge& e : edges) {
-    const double factor = e.kind == SpringKind::surface            ? f.surface
-                          : e.kind == SpringKind::surface_skeleton ? f.surface_skeleton
-                          : e.kind == SpringKind::skeleton         ? f.skeleton
-                                                                   : f.shear;
-    const double k = factor * k0;
-    physics::SpringSpec spec;
-    spec.a = e.a;
-    spec.b = e.b;
-    spec.rest_length_m = (node_position(e.a) - node_position(e.b)).norm();
-    spec.stiffness_n_per_m = k;
-    // A fraction of critical damping for two nodes of mass m on a spring k: c = 2 zeta sqrt(k m / 2).
-    spec.damping_n_s_per_m = 2.0 * preset.damping_ratio * std::sqrt(k * node_mass / 2.0);
-    spec.kind = e.kind;
-    spec.material = material;
-    builder.add_spring(spec);
+  double k_of[physics::kSpringKindCount] = {};
+  double c_of[physics::kSpringKindCount] = {};
+  k_of[static_cast<std::size_t>(SpringKind::surface)] = f.surface * k0;
+  k_of[static_cast<std::size_t>(SpringKind::surface_skeleton)] = f.surface_skeleton * k0;
+  k_of[static_cast<std::size_t>(SpringKind::skeleton)] = f.skeleton * k0;
+  k_of[static_cast<std::size_t>(SpringKind::surface_shear)] = f.shear * k0;
+  // A fraction of critical damping for two nodes of mass m on a spring k: c = 2 zeta sqrt(k m / 2).
+  for (std::size_t k = 0; k < physics::kSpringKindCount; ++k)
+    c_of[k] = 2.0 * preset.damping_ratio * std::sqrt(k_of[k] * node_mass / 2.0);
+  model.spring_k_n_per_m.resize(s_count);
+  model.spring_c_n_s_per_m.resize(s_count);
+  model.spring_material.assign(s_count, material);
+  for (std::size_t s = 0; s < s_count; ++s) {
+    const auto kind = static_cast<std::size_t>(model.spring_kind[s]);
+    model.spring_k_n_per_m[s] = k_of[kind];
+    model.spring_c_n_s_per_m[s] = c_of[kind];
   }
-  auto model = builder.build();
-  if (!model) return fail("pathology model: " + model.error().message);
-  out.model = std::move(*model);
   return out;
 }
 

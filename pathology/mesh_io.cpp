@@ -47,8 +47,13 @@ std::string lower_extension(const std::filesystem::path& path) {
 // writer by extension).
 std::filesystem::path temporary_path(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
-  auto name = "." + target.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-              std::to_string(counter.fetch_add(1)) + target.extension().string();
+  std::string name = ".";  // built with += : GCC 12 warns falsely on "literal" + string&& at -O2
+  name += target.stem().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += "-";
+  name += std::to_string(counter.fetch_add(1));
+  name += target.extension().string();
   return target.parent_path() / name;
 }
 

@@ -31,17 +31,21 @@ std::vector<double> smoothed_noise(std::uint32_t rings, std::uint32_t points, do
   double sum_wp = 0.0;
   for (double w : wp) sum_wp += w;
   std::vector<double> along_phi(nr * np);
+  // Each ring padded with its own wrap-around (index modulo once per ring, not per tap).
   const auto pp = static_cast<std::ptrdiff_t>(np);
+  std::vector<double> padded(np + 2 * static_cast<std::size_t>(rp));
   for (std::size_t j = 0; j < nr; ++j) {
     const double* row = &noise[j * np];
-    for (std::ptrdiff_t i = 0; i < pp; ++i) {
+    for (std::ptrdiff_t q = -rp; q < pp + rp; ++q) {
+      std::ptrdiff_t w = q % pp;
+      if (w < 0) w += pp;
+      padded[static_cast<std::size_t>(q + rp)] = row[w];
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      const double* src = &padded[i];
       double acc = 0.0;
-      for (std::ptrdiff_t k = -rp; k <= rp; ++k) {
-        std::ptrdiff_t q = (i + k) % pp;
-        if (q < 0) q += pp;
-        acc += wp[static_cast<std::size_t>(k + rp)] * row[q];
-      }
-      along_phi[j * np + static_cast<std::size_t>(i)] = acc / sum_wp;
+      for (std::size_t k = 0; k < wp.size(); ++k) acc += wp[k] * src[k];
+      along_phi[j * np + i] = acc / sum_wp;
     }
   }
   // Along t: truncated at the socket and the tip, renormalised, so values stay within [-1, 1].

@@ -101,6 +101,10 @@ Expected<Profile> sessile_myoma(double radius, double center_z) {
   profile.sphere_radius_m = radius;
   profile.sphere_center_z_m = center_z;
   profile.sphere_start_t = starts.at(first_sphere_piece);
+  // Widest: the equator if the sphere part reaches it, else its lowest point; the fillet narrows
+  // from the socket inwards, so the socket competes too.
+  const double sphere_widest = sphere_start <= 0.0 ? radius : radius * std::cos(sphere_start);
+  profile.max_rho_m = std::max(rho_c, sphere_widest);
   return profile;
 }
 
@@ -135,6 +139,7 @@ Expected<Profile> pedunculated_myoma(double radius, double stalk_radius, double 
   profile.sphere_start_t = starts.at(first_sphere_piece);
   profile.stalk_end_t = starts.at(1);
   profile.stalk_rho_m = stalk_radius;
+  profile.max_rho_m = radius;  // the sphere starts below its equator (sphere_start < 0)
   return profile;
 }
 
@@ -169,6 +174,7 @@ Expected<Profile> polyp(const PolypParams& p) {
   profile.height_m = length;
   profile.stalk_end_t = stalk_end_t;
   profile.stalk_rho_m = stalk_rho;
+  profile.max_rho_m = half_w1;  // three control points at rho = 1, all others inside
   return profile;
 }
 
@@ -187,11 +193,6 @@ Expected<Profile> design_profile(const PathologyParams& params) {
   } else {
     profile = polyp(params.polyp);
   }
-  if (!profile) return profile;
-  // The largest radius, by dense sampling (exact for the designs above up to the sampling step).
-  double max_rho = 0.0;
-  for (int k = 0; k <= 4096; ++k) max_rho = std::max(max_rho, profile->curve.evaluate(k / 4096.0).x());
-  profile->max_rho_m = max_rho;
   return profile;
 }
 

@@ -174,6 +174,25 @@ TEST(Designer, MyomaBodyIsTheRequestedSphereBeforePerturbation) {
   }
 }
 
+TEST(Designer, ProfileMaxRadiusMatchesDenseSampling) {
+  for (const PathologyParams& p : variety()) {
+    auto prof = design_profile(with_defaults(p));
+    ASSERT_TRUE(prof.has_value());
+    double max_rho = 0;
+    for (int k = 0; k <= 20000; ++k) max_rho = std::max(max_rho, prof->curve.evaluate(k / 20000.0).x());
+    EXPECT_NEAR(prof->max_rho_m, max_rho, 1e-6 * max_rho);
+    EXPECT_NEAR(prof->curve.evaluate(1.0).x(), 0.0, 1e-15);  // the tip is on the axis
+    EXPECT_NEAR(prof->curve.evaluate(1.0).y(), prof->height_m, 1e-15);
+    // z rises monotonically along the profile: the surface never folds back (skeleton ordered).
+    double z = -1;
+    for (int k = 1; k <= 2000; ++k) {
+      const double zk = prof->curve.evaluate(k / 2000.0).y();
+      EXPECT_GT(zk, z);
+      z = zk;
+    }
+  }
+}
+
 TEST(Designer, PolypSizesHonouredBeforePerturbation) {
   for (PolypBase base : {PolypBase::sessile, PolypBase::pedunculated})
     for (auto [l, w1, w2] : {std::array<double, 3>{12, 6, 6}, {1, 0.5, 0.5}, {60, 40, 20}, {25, 8, 12}}) {
@@ -258,6 +277,28 @@ TEST(Designer, SpringClassesAndStiffnessOrdering) {
     }
     EXPECT_LT(k[0], k[1]);
     EXPECT_LT(k[1], k[2]);
+    // The model passes the physics module's own checks when rebuilt through ModelBuilder.
+    physics::ModelBuilder builder;
+    for (std::size_t n = 0; n < m.node_count(); ++n) {
+      const double inv = m.inv_mass_per_kg[n];
+      const auto id = builder.add_node(m.rest_position(n), inv > 0 ? 1.0 / inv : 1.0, m.node_material[n]);
+      if (inv == 0) builder.fix_node(id);
+    }
+    for (std::size_t s = 0; s < m.spring_count(); ++s)
+      builder.add_spring({m.spring_a[s], m.spring_b[s], m.spring_rest_m[s], m.spring_k_n_per_m[s],
+                          m.spring_c_n_s_per_m[s], m.spring_kind[s], m.spring_material[s]});
+    auto rebuilt = builder.build();
+    ASSERT_TRUE(rebuilt.has_value()) << rebuilt.error().message;
+    // Total mass = density x volume.
+    double mass = 0;
+    for (double inv : m.inv_mass_per_kg)
+      if (inv > 0) mass += 1.0 / inv;
+    const double node_mass =
+        mass / static_cast<double>(std::count_if(m.inv_mass_per_kg.begin(), m.inv_mass_per_kg.end(),
+                                                 [](double inv) { return inv > 0; }));
+    EXPECT_NEAR(node_mass * static_cast<double>(m.node_count()),
+                physics::preset(m.node_material[0]).density_kg_m3 * enclosed_volume_m3(capped_surface(r)),
+                1e-9 * node_mass * static_cast<double>(m.node_count()));
     for (auto v : r.rim) EXPECT_EQ(m.inv_mass_per_kg[v], 0.0);  // held by the wall
     EXPECT_GT(m.inv_mass_per_kg[nv - 1], 0.0);
   }
