@@ -12,15 +12,29 @@ using pathology::PathologyParams;
 using pathology::PathologyType;
 using pathology::PolypBase;
 
-// A whole-string number; `what` describes the expected form for the error.
+// The allowed range of a numeric flag, for errors found while parsing (validate() repeats it with
+// the consistency rules once the values are known).
+std::string range_hint(const std::string& flag) {
+  if (flag == "--diameter-mm") return "[2, 100] mm";
+  if (flag == "--intramural-fraction") return "[0, 0.95)";
+  if (flag == "--length-mm") return "[1, 60] mm";
+  if (flag == "--width-mm") return "[0.5, 40] mm and at most --length-mm, as W or W1,W2";
+  if (flag == "--stalk-width-mm") return "(0, body width) mm";
+  if (flag == "--stalk-length-mm") return "(0, diameter] mm for a myoma, (0, 0.8 x length] mm for a polyp";
+  if (flag == "--split-tip") return "[0, 0.3]";
+  if (flag == "--octaves") return "AMPLITUDE:FILTER_LENGTH pairs, amplitude in [0, 0.25], filter length in [0.01, 0.5]";
+  return "a finite number";
+}
+
+// A whole-string finite number.
 Expected<double> parse_double(const std::string& flag, const std::string& text) {
   double value = 0.0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec == std::errc::invalid_argument || ptr != end)
-    return fail(flag + " '" + text + "' is not a number");
-  if (ec == std::errc::result_out_of_range) return fail(flag + " '" + text + "' is out of range");
-  if (!std::isfinite(value)) return fail(flag + " '" + text + "' is not a finite number");
+    return fail(flag + " '" + text + "' is not a number: must be " + range_hint(flag));
+  if (ec == std::errc::result_out_of_range || !std::isfinite(value))
+    return fail(flag + " '" + text + "' is out of range: must be " + range_hint(flag));
   return value;
 }
 
@@ -128,6 +142,8 @@ Expected<PathologyParams> pathology_params_from_flags(const PathologyFlags& f) {
     }
     if (!f.width_mm.empty()) {
       const std::size_t comma = f.width_mm.find(',');
+      if (comma != std::string::npos && f.width_mm.find(',', comma + 1) != std::string::npos)
+        return fail("--width-mm '" + f.width_mm + "' is not allowed: give W or W1,W2 in " + range_hint("--width-mm"));
       auto w1 = parse_mm("--width-mm", f.width_mm.substr(0, comma));
       if (!w1) return w1.error();
       p.polyp.width1_m = p.polyp.width2_m = *w1;

@@ -34,7 +34,12 @@ void silence_openmesh() {
   omout().disable();
 }
 
-std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+std::string quoted(const std::filesystem::path& path) {
+  std::string out = "'";  // built with += : GCC 12 warns falsely on "literal" + string&& at -O2
+  out += path.string();
+  out += "'";
+  return out;
+}
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
