@@ -58,10 +58,7 @@ void ForceSafety::on_connect(double now_s) {
   seen_command_ = false;
 }
 
-void ForceSafety::on_disconnect() {
-  open_ = false;
-  phase_ = Phase::waiting_for_small;
-}
+void ForceSafety::on_disconnect() { open_ = false; }
 
 SafeOutput ForceSafety::filter(const ForceCommand& newest, double now_s) {
   SafeOutput out;

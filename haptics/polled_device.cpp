@@ -164,8 +164,8 @@ void PolledDevice::step(double now_s, int timeout_ms) {
 
   // Output: only to an open device, only through the safety filter.
   if (open_ && driver_->actuated()) {
-    // A stalled device keeps receiving zeros (so its own firmware watchdog stays quiet).
-    last_output_ = stalled_ ? SafeOutput{} : safety_.filter(commands_.read(), now_s);
+    // A stalled device's safety is closed: it keeps receiving zeros until input resumes.
+    last_output_ = safety_.filter(commands_.read(), now_s);
     if (!driver_->write_force(last_output_, now_s)) {
       lose(now_s, DeviceState::disconnected);
       return;

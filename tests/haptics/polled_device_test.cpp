@@ -210,36 +210,40 @@ TEST(PolledDevice, NaNSampleNeverReachesTheLoop) {
 
 TEST(PolledDevice, RealThreadStartsStopsAndJoinsCleanly) {
   auto hw = std::make_shared<MockHardware>();
-  PolledDeviceConfig c = config();
-  auto device = make_mock_device(hw, spec(), c);
+  auto device = make_mock_device(hw, spec(), config());
   ASSERT_TRUE(device->start());
-  // The "loop": commands and reads from this thread while the I/O thread runs.
+  // The "loop": commands and reads from this thread while the I/O thread runs; the hardware is
+  // unplugged and replugged meanwhile (waits are bounded, never asserted on wall-clock time).
   DeviceSample s;
   std::uint64_t seq = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-  bool reconnected = false;
-  while (std::chrono::steady_clock::now() < until) {
-    ForceCommand cmd;
-    cmd.sequence = ++seq;
-    cmd.force_n = {0.5, 0, 0};
-    device->command(cmd);
-    s.position_m[0] += 1e-6;
-    hw->set_sample(s);
-    if (seq == 50) hw->disconnect();
-    if (seq == 100) {
-      hw->reconnect();
-      reconnected = true;
+  auto loop_until = [&](auto done, double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!done() && std::chrono::steady_clock::now() < until) {
+      ForceCommand cmd;
+      cmd.sequence = ++seq;
+      cmd.force_n = {seq % 2 ? 0.1 : 5.0, 0, 0};
+      device->command(cmd);
+      s.position_m[0] += 1e-6;
+      hw->set_sample(s);
+      (void)device->latest();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    (void)device->latest();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_TRUE(reconnected);
+    return done();
+  };
+  ASSERT_TRUE(loop_until([&] { return device->latest().connected; }, 10.0));
+  hw->disconnect();
+  ASSERT_TRUE(loop_until([&] { return device->state() == DeviceState::disconnected; }, 10.0));
+  hw->reconnect();
+  ASSERT_TRUE(loop_until([&] { return device->counters().reconnects >= 1 && device->latest().connected; }, 10.0));
+  loop_until([] { return false; }, 0.05);
   device->stop();
   EXPECT_FALSE(hw->is_open());
-  EXPECT_GE(device->counters().disconnects, 1u);
+  EXPECT_EQ(device->counters().disconnects, 1u);
   EXPECT_EQ(hw->writes_while_closed(), 0u);
-  for (const ReceivedForce& f : hw->forces()) ASSERT_LE(norm(f.force_n), 3.0);
-  EXPECT_EQ(norm(hw->forces().back().force_n), 0.0);  // stop() leaves it at zero
+  const auto forces = hw->forces();
+  ASSERT_FALSE(forces.empty());
+  for (const ReceivedForce& f : forces) ASSERT_LE(norm(f.force_n), 3.0);
+  EXPECT_EQ(norm(forces.back().force_n), 0.0);  // stop() leaves it at zero
 }
 
 TEST(NullDevice, IsSafeToUse) {
