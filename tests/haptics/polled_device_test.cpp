@@ -8,6 +8,7 @@
 #include <cmath>
 #include <thread>
 
+#include "haptics/device_handler.hpp"
 #include "haptics/mock_device.hpp"
 #include "haptics/support/test_data.hpp"
 
@@ -254,6 +255,32 @@ TEST(NullDevice, IsSafeToUse) {
   EXPECT_TRUE(d.start());
   d.stop();
   EXPECT_NE(status_message(d).find("no device"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hysim::haptics
+
+namespace hysim::haptics {
+namespace {
+
+TEST(DeviceHandlerNoHardware, HandsOutANullDeviceNeverANullPointer) {
+  DeviceHandler handler(test::shipped_profiles());
+  bool instrument_connected = false;
+  for (const DeviceCandidate& c : handler.enumerate())
+    instrument_connected = instrument_connected || (c.profile && c.profile->spec.role != Role::endoscope);
+  if (instrument_connected) GTEST_SKIP() << "a haptic instrument is connected to this machine";
+  std::unique_ptr<Device> d = handler.open_role(Role::instrument);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->state(), DeviceState::absent);
+  EXPECT_EQ(d->info().backend, "null");
+  // An unmatched candidate also yields a null device with the reason.
+  DeviceCandidate unknown;
+  unknown.backend = "hidapi";
+  unknown.path = "/dev/hidraw99";
+  std::unique_ptr<Device> n = handler.open(unknown);
+  ASSERT_NE(n, nullptr);
+  EXPECT_EQ(n->state(), DeviceState::absent);
+  EXPECT_NE(static_cast<NullDevice&>(*n).reason().find("no profile"), std::string::npos);
 }
 
 }  // namespace
