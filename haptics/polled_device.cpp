@@ -112,9 +112,7 @@ void PolledDevice::step(double now_s, int timeout_ms) {
   if (!open_) {
     if (now_s < next_open_s_) return;
     if (!driver_->open(now_s)) {
-      next_open_s_ = now_s + config_.reconnect_interval_s;
-      if (state_.load(std::memory_order_relaxed) == DeviceState::connecting && ever_open_)
-        state_.store(DeviceState::disconnected, std::memory_order_release);
+      next_open_s_ = now_s + config_.reconnect_interval_s;  // stays connecting / disconnected
       return;
     }
     open_ = true;
