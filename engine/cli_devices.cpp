@@ -81,8 +81,10 @@ int run_decode(const DevicesOptions& o) {
   }
   std::vector<std::uint8_t> bytes;
   std::string error;
-  if (!hp::parse_hex(o.decode[1], bytes, error)) {
-    std::cerr << "hysim devices --decode: HEXBYTES '" << o.decode[1] << "': " << error << "\n";
+  std::string hex = o.decode[1];
+  for (std::size_t i = 2; i < o.decode.size(); ++i) hex += " " + o.decode[i];  // bytes given one per argument
+  if (!hp::parse_hex(hex, bytes, error)) {
+    std::cerr << "hysim devices --decode: HEXBYTES '" << hex << "': " << error << "\n";
     return kBadInput;
   }
   hp::DeviceSample sample;
@@ -210,8 +212,9 @@ void add_devices_command(CLI::App& root, Commands& commands) {
       ->needs(monitor);
   app->add_option("--script", o->script, "With --monitor: play a device script file instead of hardware")
       ->needs(monitor);
-  app->add_option("--decode", o->decode, "Decode one report: PROFILE (name or .toml path) and HEXBYTES")
-      ->expected(2)
+  app->add_option("--decode", o->decode,
+                  "Decode one report: PROFILE (name or .toml path) and HEXBYTES (one argument, or one per byte)")
+      ->expected(2, 4096)
       ->excludes(monitor);
   app->add_flag("--all", o->all, "Also list HID devices no profile matches");
   app->add_option("--profiles", o->profile_dir, "Profile directory (default: $HYSIM_PROFILE_DIR or the shipped ones)");

@@ -68,6 +68,9 @@ TEST_F(Cli, DecodesARealSpaceNavigatorReport) {
   EXPECT_NE(r.out.find("\"fields\":{\"tx\":100,\"ty\":-50,\"tz\":350}"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"translation_rate\":[0.285714286,-0.142857143,1]"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"report_id\":1"), std::string::npos);
+  const CliResult split = run("devices --decode spacemouse 01 64 00 ce ff 5e 01");  // one byte per argument
+  ASSERT_EQ(split.rc, 0) << split.err;
+  EXPECT_EQ(split.out, r.out);
   const CliResult b = run("devices --decode spacemouse 030100");
   ASSERT_EQ(b.rc, 0) << b.err;
   EXPECT_NE(b.out.find("\"buttons\":1"), std::string::npos) << b.out;
