@@ -8,6 +8,7 @@
 #include <cmath>
 #include <thread>
 
+#include "haptics/device_handler.hpp"
 #include "haptics/mock_device.hpp"
 #include "haptics/support/test_data.hpp"
 
@@ -210,36 +211,40 @@ TEST(PolledDevice, NaNSampleNeverReachesTheLoop) {
 
 TEST(PolledDevice, RealThreadStartsStopsAndJoinsCleanly) {
   auto hw = std::make_shared<MockHardware>();
-  PolledDeviceConfig c = config();
-  auto device = make_mock_device(hw, spec(), c);
+  auto device = make_mock_device(hw, spec(), config());
   ASSERT_TRUE(device->start());
-  // The "loop": commands and reads from this thread while the I/O thread runs.
+  // The "loop": commands and reads from this thread while the I/O thread runs; the hardware is
+  // unplugged and replugged meanwhile (waits are bounded, never asserted on wall-clock time).
   DeviceSample s;
   std::uint64_t seq = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-  bool reconnected = false;
-  while (std::chrono::steady_clock::now() < until) {
-    ForceCommand cmd;
-    cmd.sequence = ++seq;
-    cmd.force_n = {0.5, 0, 0};
-    device->command(cmd);
-    s.position_m[0] += 1e-6;
-    hw->set_sample(s);
-    if (seq == 50) hw->disconnect();
-    if (seq == 100) {
-      hw->reconnect();
-      reconnected = true;
+  auto loop_until = [&](auto done, double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!done() && std::chrono::steady_clock::now() < until) {
+      ForceCommand cmd;
+      cmd.sequence = ++seq;
+      cmd.force_n = {seq % 2 ? 0.1 : 5.0, 0, 0};
+      device->command(cmd);
+      s.position_m[0] += 1e-6;
+      hw->set_sample(s);
+      (void)device->latest();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    (void)device->latest();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_TRUE(reconnected);
+    return done();
+  };
+  ASSERT_TRUE(loop_until([&] { return device->latest().connected; }, 10.0));
+  hw->disconnect();
+  ASSERT_TRUE(loop_until([&] { return device->state() == DeviceState::disconnected; }, 10.0));
+  hw->reconnect();
+  ASSERT_TRUE(loop_until([&] { return device->counters().reconnects >= 1 && device->latest().connected; }, 10.0));
+  loop_until([] { return false; }, 0.05);
   device->stop();
   EXPECT_FALSE(hw->is_open());
-  EXPECT_GE(device->counters().disconnects, 1u);
+  EXPECT_EQ(device->counters().disconnects, 1u);
   EXPECT_EQ(hw->writes_while_closed(), 0u);
-  for (const ReceivedForce& f : hw->forces()) ASSERT_LE(norm(f.force_n), 3.0);
-  EXPECT_EQ(norm(hw->forces().back().force_n), 0.0);  // stop() leaves it at zero
+  const auto forces = hw->forces();
+  ASSERT_FALSE(forces.empty());
+  for (const ReceivedForce& f : forces) ASSERT_LE(norm(f.force_n), 3.0);
+  EXPECT_EQ(norm(forces.back().force_n), 0.0);  // stop() leaves it at zero
 }
 
 TEST(NullDevice, IsSafeToUse) {
@@ -250,6 +255,32 @@ TEST(NullDevice, IsSafeToUse) {
   EXPECT_TRUE(d.start());
   d.stop();
   EXPECT_NE(status_message(d).find("no device"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hysim::haptics
+
+namespace hysim::haptics {
+namespace {
+
+TEST(DeviceHandlerNoHardware, HandsOutANullDeviceNeverANullPointer) {
+  DeviceHandler handler(test::shipped_profiles());
+  bool instrument_connected = false;
+  for (const DeviceCandidate& c : handler.enumerate())
+    instrument_connected = instrument_connected || (c.profile && c.profile->spec.role != Role::endoscope);
+  if (instrument_connected) GTEST_SKIP() << "a haptic instrument is connected to this machine";
+  std::unique_ptr<Device> d = handler.open_role(Role::instrument);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->state(), DeviceState::absent);
+  EXPECT_EQ(d->info().backend, "null");
+  // An unmatched candidate also yields a null device with the reason.
+  DeviceCandidate unknown;
+  unknown.backend = "hidapi";
+  unknown.path = "/dev/hidraw99";
+  std::unique_ptr<Device> n = handler.open(unknown);
+  ASSERT_NE(n, nullptr);
+  EXPECT_EQ(n->state(), DeviceState::absent);
+  EXPECT_NE(static_cast<NullDevice&>(*n).reason().find("no profile"), std::string::npos);
 }
 
 }  // namespace
