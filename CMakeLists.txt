@@ -32,4 +32,6 @@ if(HYSIM_BUILD_TESTS)
 endif()
 
 # libFuzzer targets (tests/fuzz, `cmake --preset fuzz`): hooked here because tests/ is skipped when HYSIM_BUILD_TESTS=OFF.
-if(HYSIM_FUZZ) add_subdirectory(tests/fuzz) endif()
+if(HYSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -532,6 +532,32 @@ void check_placement(Checker& check, const CaseSpec& spec, const toml::node* pat
                 "at most " + std::to_string(kMaxPathologies) + " in one case");
 }
 
+// Checks the organ parameters the case sets against the uterus model's consistency rules.
+bool organ_ok(Checker& check, const CaseSpec& spec, const toml::table& organ) {
+  if (spec.organ.empty() || spec.organ.size() > 16) return true;
+  for (unsigned corner = 0; corner < (1u << spec.organ.size()); ++corner) {
+    OrganValues values;
+    for (const auto& info : organ_parameters()) values[std::string(info.name)] = info.default_value;
+    for (std::size_t i = 0; i < spec.organ.size(); ++i)
+      values[spec.organ[i].first] = (corner >> i) & 1u ? spec.organ[i].second.max : spec.organ[i].second.min;
+    const auto params = to_organ_params(values);
+    if (params) continue;
+    // The model's message starts with the parameter it blames: "cornual_depth 12 mm is ...".
+    const std::string& message = params.error().message;
+    const std::string name = message.substr(0, message.find(' '));
+    std::string key = name;
+    if (const auto info = find_organ_parameter(name)) key += "_" + std::string(info->unit);
+    const toml::node* node = organ.get(key);
+    check.error(node ? to_pos(node->source()) : to_pos(organ.source()), "organ." + key,
+                "inconsistent organ: " + message.substr(0, message.find(": must be")),
+                (message.find(": must be ") != std::string::npos ? message.substr(message.find(": must be ") + 10)
+                                                                 : std::string("what the uterus model accepts")) +
+                    ", at every value the ranges allow (other parameters at their defaults)");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CaseLoad parse_case(std::string_view text, std::string_view file) {
@@ -626,6 +652,9 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
           if (const auto r = check.range(*value, "organ." + key, Limit{p.min, p.max}, p.unit))
             spec.organ.emplace_back(std::string(p.name), *r);
       }
+      // The uterus model's consistency rules at every corner of the given ranges, the other
+      // parameters at their defaults (the resolver's fallback); the rules are linear comparisons.
+      (void)organ_ok(check, spec, *organ);
     } else {
       check.error(*node, "organ", "expected a table [organ], got " + std::string(type_name(*node)),
                   "[organ] with parameters in mm / deg");

@@ -31,7 +31,7 @@ inline constexpr Range kDefaultLengthOfWidth{1.25, 2.5};     //!< length / wides
 inline constexpr Range kDefaultWidth2OfWidth1{0.7, 1.0};     //!< ellipticity of the cross-section
 inline constexpr Range kDefaultStalkWidthOfBody{0.25, 0.5};  //!< stalk width / narrowest body width
 inline constexpr Range kDefaultStalkLengthOfPolyp{0.2, 0.4};
-inline constexpr Range kDefaultMyomaDiameterMm{10.0, 30.0};
+inline constexpr Range kDefaultMyomaDiameterMm{8.0, 25.0};  //!< fits the smallest organ's walls
 inline constexpr Range kDefaultStalkLengthOfMyoma{0.1, 0.3};
 inline constexpr Range kDefaultFigo1Fraction{0.05, 0.45};
 inline constexpr Range kDefaultFigo2Fraction{0.5, 0.85};

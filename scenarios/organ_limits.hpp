@@ -1,11 +1,16 @@
-// The organ parameters and surface regions a case file may name, with their clinical ranges.
-// This is the scenarios-side view of the uterus model's parameter table: the ranges a case is
-// validated against and drawn from (until pathology/uterus.hpp lands, the table lives here).
+// The organ parameters and surface regions a case file may name, with their clinical ranges: the
+// scenarios-side view of the uterus model's table (pathology/uterus.hpp), which owns the ranges.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+
+#include "pathology/uterus.hpp"
+#include "physics/expected.hpp"
 
 namespace hysim::scenarios {
 
@@ -24,6 +29,10 @@ std::span<const OrganParameterInfo> organ_parameters();
 
 //! The parameter whose name is `name`, if any.
 std::optional<OrganParameterInfo> find_organ_parameter(std::string_view name);
+
+//! The uterus model's parameters from values by table name in table units (mm, deg), checked by
+//! the model's own validate (ranges and consistency).
+Expected<pathology::OrganParams> to_organ_params(const std::map<std::string, double, std::less<>>& values);
 
 //! The named surface regions of the cavity (fundus, left-cornu, ..., cervical-canal).
 std::span<const std::string_view> region_names();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "pathology/random.hpp"
+#include "pathology/uterus.hpp"
 #include "scenarios/case_bounds.hpp"
 #include "scenarios/organ_limits.hpp"
 #include "scenarios/seed.hpp"
@@ -52,13 +53,32 @@ Expected<Session> resolve(const CaseSpec& spec, std::uint64_t seed) {
   session.task = spec.task;
   session.time_limit_s = spec.time_limit_s;
 
-  // Organ: each parameter on its own stream, from the case's range or the full clinical range.
-  for (const auto& info : organ_parameters()) {
-    Range range{info.min, info.max};
-    for (const auto& [name, r] : spec.organ)
-      if (name == info.name) range = r;
-    auto rng = root.stream("organ/" + std::string(info.name));
-    session.organ[std::string(info.name)] = draw(rng, range);
+  // Organ: the case's ranges drawn uniformly, one stream per parameter; the rest from the uterus
+  // model's clinical distribution, redrawn until the model's consistency rules hold with the
+  // case's values (validation guarantees the defaults do, the fallback).
+  OrganValues given;
+  for (const auto& [name, r] : spec.organ) {
+    auto rng = root.stream("organ/" + name);
+    given[name] = draw(rng, r);
+  }
+  auto organ_rng = root.stream("organ");
+  bool organ_ok = false;
+  for (int attempt = 0; attempt < 64 && !organ_ok; ++attempt) {
+    const pathology::OrganParams drawn = pathology::random_organ_params(organ_rng);
+    OrganValues values;
+    for (const auto& row : pathology::organ_param_table()) values[row.name] = pathology::organ_param_value(drawn, row);
+    for (const auto& [name, v] : given) values[name] = v;
+    if (to_organ_params(values)) {
+      session.organ = std::move(values);
+      organ_ok = true;
+    }
+  }
+  if (!organ_ok) {
+    for (const auto& info : organ_parameters()) session.organ[std::string(info.name)] = info.default_value;
+    for (const auto& [name, v] : given) session.organ[name] = v;
+    if (auto organ = to_organ_params(session.organ); !organ)
+      return fail(spec.file + ": the organ cannot be drawn with seed " + std::to_string(seed) + ": " +
+                  organ.error().message);
   }
 
   // Pathologies: count and type per entry, then every instance on its own stream.
