@@ -79,6 +79,26 @@ TEST(Resolve, LibraryCasesResolveInsideTheirRangesForManySeeds) {
   }
 }
 
+// What the resolver hands on is accepted downstream: the uterus model takes the organ, the
+// designer generates every pathology.
+TEST(Resolve, SessionsAreAcceptedByTheUterusModelAndTheDesigner) {
+  for (const auto& entry : fs::directory_iterator(kCases)) {
+    if (entry.path().extension() != ".toml") continue;
+    const CaseSpec spec = load(entry.path().stem().string());
+    for (std::uint64_t seed = 100; seed < 110; ++seed) {
+      const auto session = resolve(spec, seed);
+      ASSERT_TRUE(session);
+      const auto organ = to_organ_params(session->organ);
+      EXPECT_TRUE(organ) << entry.path() << ": " << organ.error().message;
+      for (const auto& p : session->pathologies) {
+        const auto designed = pathology::generate(to_designer(p));
+        ASSERT_TRUE(designed) << entry.path() << " seed " << seed << ": " << designed.error().message;
+        EXPECT_EQ(designed->type == pathology::PathologyType::myoma, p.type == PathologyType::myoma);
+      }
+    }
+  }
+}
+
 TEST(Resolve, SameSeedSameSessionOtherSeedOtherSession) {
   const CaseSpec spec = load("random");
   EXPECT_EQ(to_toml(*resolve(spec, 1234)), to_toml(*resolve(spec, 1234)));
