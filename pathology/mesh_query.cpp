@@ -145,6 +145,57 @@ MeshQuery::Closest MeshQuery::closest(const Vec3& x) const {
   return best;
 }
 
+std::size_t MeshQuery::crossings(const Vec3& origin, const Vec3& direction) const {
+  std::size_t count = 0;
+  const Vec3 inv(1.0 / direction.x(), 1.0 / direction.y(), 1.0 / direction.z());
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    bool miss = false;
+    for (int k = 0; k < 3 && !miss; ++k) {
+      double t0 = (node.box.min()[k] - origin[k]) * inv[k];
+      double t1 = (node.box.max()[k] - origin[k]) * inv[k];
+      if (t0 > t1) std::swap(t0, t1);
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+      miss = lo > hi;
+    }
+    if (miss) continue;
+    if (node.count > 0) {
+      for (std::uint32_t k = node.left; k < node.left + node.count; ++k) {
+        const auto t = items_[k];
+        const Vec3& a = vertices_[tris_[t][0]];
+        const Vec3 e1 = vertices_[tris_[t][1]] - a, e2 = vertices_[tris_[t][2]] - a;
+        const Vec3 pv = direction.cross(e2);
+        const double det = e1.dot(pv);
+        if (std::abs(det) < 1e-300) continue;
+        const Vec3 tv = origin - a;
+        const double u = tv.dot(pv) / det;
+        if (u < 0 || u > 1) continue;
+        const Vec3 qv = tv.cross(e1);
+        const double v = direction.dot(qv) / det;
+        if (v < 0 || u + v > 1) continue;
+        if (e2.dot(qv) / det > 0) ++count;
+      }
+    } else {
+      stack[top++] = node.left;
+      stack[top++] = node.left + 1;
+    }
+  }
+  return count;
+}
+
+bool MeshQuery::inside(const Vec3& x) const {
+  if (tris_.empty()) return false;
+  int odd = 0;
+  for (const Vec3& d : {Vec3(0.5773, 0.5774, 0.5775), Vec3(-0.6123, 0.3311, 0.7179), Vec3(0.2113, -0.8871, -0.4101)})
+    odd += static_cast<int>(crossings(x, d) % 2);
+  return odd >= 2;
+}
+
 std::optional<MeshQuery::Hit> MeshQuery::ray(const Vec3& origin, const Vec3& direction, double t_min,
                                              double t_max) const {
   std::optional<Hit> hit;

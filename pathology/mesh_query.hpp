@@ -33,7 +33,12 @@ class MeshQuery {
   //! First triangle hit with t in (t_min, t_max); direction need not be unit.
   std::optional<Hit> ray(const Vec3& origin, const Vec3& direction, double t_min, double t_max) const;
 
+  //! Whether x is inside the closed mesh: parity of ray crossings, majority of three directions.
+  bool inside(const Vec3& x) const;
+
   std::size_t triangle_count() const { return tris_.size(); }
+  //! Unit normal of a triangle (zero for a degenerate one).
+  const Vec3& face_normal(std::uint32_t triangle) const { return face_normal_[triangle]; }
 
  private:
   struct Node {
@@ -42,6 +47,7 @@ class MeshQuery {
     std::uint32_t count = 0;
   };
   void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end);
+  std::size_t crossings(const Vec3& origin, const Vec3& direction) const;
 
   std::vector<Vec3> vertices_;
   std::vector<Triangle> tris_;

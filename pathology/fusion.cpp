@@ -1,0 +1,694 @@
+// Fusion of a pathology into the cavity surface, along paper section 4 (see fusion.hpp and
+// docs/fusion.md for the choices where the paper is vague).
+#include "pathology/fusion.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "pathology/mesh_check.hpp"
+#include "pathology/mesh_query.hpp"
+#include "pathology/relax.hpp"
+#include "pathology/rim_triangulation.hpp"
+#include "physics/material.hpp"
+
+namespace hysim::pathology {
+namespace {
+
+std::uint64_t directed(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
+std::uint64_t undirected(std::uint32_t a, std::uint32_t b) { return directed(std::min(a, b), std::max(a, b)); }
+
+std::string mm(double metres) {
+  std::ostringstream out;
+  out.precision(3);
+  out << metres * 1e3 << " mm";
+  return out.str();
+}
+
+std::string describe(const Pathology& p) {
+  std::ostringstream out;
+  out.precision(3);
+  out << to_string(p.type) << " (base " << 2e3 * p.socket_semi_axis_x_m << " x " << 2e3 * p.socket_semi_axis_y_m
+      << " mm, height " << p.height_m * 1e3 << " mm)";
+  return out.str();
+}
+
+double quality(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double area = 0.5 * (b - a).cross(c - a).norm();
+  const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return longest > 0 ? area / longest : 0.0;
+}
+
+// Local frame at the placement: columns ex, ey, ez.
+Eigen::Matrix3d frame(const Placement& place) {
+  const Vec3 ez = place.normal.normalized();
+  Vec3 ex = place.reference - place.reference.dot(ez) * ez;
+  if (ex.norm() < 1e-6) ex = ez.unitOrthogonal();
+  ex.normalize();
+  Eigen::Matrix3d r;
+  r.col(0) = ex;
+  r.col(1) = ez.cross(ex);
+  r.col(2) = ez;
+  return r;
+}
+
+// Longest-edge bisection of organ cavity edges near p until they are no longer than target(d).
+template <class Target>
+void refine_around(WorkMesh& w, const Vec3& p, double radius, Target target) {
+  auto& m = w.mesh;
+  auto splittable = [&](std::uint32_t v) { return w.cavity[v] && !w.locked[v]; };
+  for (int pass = 0; pass < 60; ++pass) {
+    // Edge -> triangles, for triangles near p only.
+    std::unordered_map<std::uint64_t, std::array<std::int64_t, 2>> edges;
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+      const Triangle& tri = m.triangles[t];
+      bool near = false;
+      for (auto v : tri) near = near || (m.vertices_m[v] - p).norm() < radius;
+      if (!near) continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        auto& slot =
+            edges.try_emplace(undirected(tri[k], tri[(k + 1) % 3]), std::array<std::int64_t, 2>{-1, -1}).first->second;
+        (slot[0] < 0 ? slot[0] : slot[1]) = t;
+      }
+    }
+    auto longest_of = [&](std::int64_t t) {
+      const Triangle& tri = m.triangles[static_cast<std::size_t>(t)];
+      std::uint64_t best = 0;
+      double best_len = -1;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double len = (m.vertices_m[tri[k]] - m.vertices_m[tri[(k + 1) % 3]]).squaredNorm();
+        const std::uint64_t key = undirected(tri[k], tri[(k + 1) % 3]);
+        if (len > best_len || (len == best_len && key < best)) best_len = len, best = key;
+      }
+      return best;
+    };
+    struct Candidate {
+      double length;
+      std::uint64_t key;
+    };
+    std::vector<Candidate> candidates;
+    for (const auto& [key, tris] : edges) {
+      if (tris[1] < 0) continue;
+      const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+      if (!splittable(a) || !splittable(b)) continue;
+      const Vec3 mid = 0.5 * (m.vertices_m[a] + m.vertices_m[b]);
+      const double d = (mid - p).norm();
+      if (d > radius) continue;
+      const double len = (m.vertices_m[a] - m.vertices_m[b]).norm();
+      if (len <= target(d)) continue;
+      // Terminal edges only (longest of both triangles) keep the angles bounded (Rivara).
+      if (longest_of(tris[0]) != key || longest_of(tris[1]) != key) continue;
+      candidates.push_back({len, key});
+    }
+    if (candidates.empty()) break;
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+      return x.length != y.length ? x.length > y.length : x.key < y.key;
+    });
+    std::unordered_set<std::int64_t> touched;
+    for (const auto& c : candidates) {
+      const auto& tris = edges[c.key];
+      if (touched.count(tris[0]) || touched.count(tris[1])) continue;
+      touched.insert(tris[0]);
+      touched.insert(tris[1]);
+      const auto a = static_cast<std::uint32_t>(c.key >> 32), b = static_cast<std::uint32_t>(c.key & 0xffffffffu);
+      const std::uint32_t mid =
+          w.add_vertex(0.5 * (m.vertices_m[a] + m.vertices_m[b]), m.tissue[a], w.region[a], true, false);
+      w.wall_partner[mid] = w.wall_partner[a];
+      for (auto t : tris) {
+        Triangle& tri = m.triangles[static_cast<std::size_t>(t)];
+        // Rotate so that the split edge is tri[0] -> tri[1].
+        while (!((tri[0] == a && tri[1] == b) || (tri[0] == b && tri[1] == a))) tri = {tri[1], tri[2], tri[0]};
+        const Triangle old = tri;
+        tri = {old[0], mid, old[2]};
+        m.triangles.push_back({mid, old[1], old[2]});
+      }
+    }
+  }
+}
+
+struct Hole {
+  std::vector<std::uint32_t> rim;       // kept-mesh boundary, CCW about the normal
+  std::vector<std::uint8_t> removed;    // per triangle
+  std::vector<std::uint8_t> removed_v;  // per vertex
+};
+
+// Removes the cavity vertices inside the ellipse around p (flood fill from the origin vertex) and
+// repairs the hole until its boundary is one simple loop.
+Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::Matrix3d& R, double ha, double hb,
+                        const std::string& what) {
+  const auto& m = w.mesh;
+  const std::size_t nv = m.vertex_count();
+  std::vector<std::vector<std::uint32_t>> adjacency(nv);
+  std::vector<std::vector<std::uint32_t>> vertex_tris(nv);
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      adjacency[m.triangles[t][k]].push_back(m.triangles[t][(k + 1) % 3]);
+      vertex_tris[m.triangles[t][k]].push_back(t);
+    }
+  }
+  auto local = [&](std::uint32_t v) { return Vec3(R.transpose() * (m.vertices_m[v] - place.origin_m)); };
+  auto inside = [&](std::uint32_t v) {
+    const Vec3 l = local(v);
+    return (l.x() / ha) * (l.x() / ha) + (l.y() / hb) * (l.y() / hb) < 1.0 && std::abs(l.z()) < std::max(ha, hb);
+  };
+  Hole hole;
+  hole.removed_v.assign(nv, 0);
+  std::deque<std::uint32_t> queue{place.vertex};
+  hole.removed_v[place.vertex] = 1;
+  while (!queue.empty()) {
+    const std::uint32_t v = queue.front();
+    queue.pop_front();
+    for (auto u : adjacency[v]) {
+      if (!hole.removed_v[u] && inside(u)) {
+        hole.removed_v[u] = 1;
+        queue.push_back(u);
+      }
+    }
+  }
+  for (int round = 0; round < 32; ++round) {
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (!hole.removed_v[v]) continue;
+      if (w.locked[v]) return fail(what + " overlaps an earlier pathology's base: choose another location or size");
+      if (!w.cavity[v]) return fail(what + " reaches the outer wall: the base does not fit the cavity surface here");
+    }
+    hole.removed.assign(m.triangle_count(), 0);
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+      for (auto v : m.triangles[t]) hole.removed[t] |= hole.removed_v[v];
+    // Boundary half-edges of the kept triangles along removed ones.
+    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> next;
+    std::unordered_map<std::uint64_t, std::uint32_t> half;
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+      for (std::size_t k = 0; k < 3; ++k) half[directed(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = t;
+    std::size_t boundary_edges = 0;
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+      if (hole.removed[t]) continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::uint32_t a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+        auto twin = half.find(directed(b, a));
+        if (twin != half.end() && hole.removed[twin->second]) {
+          next[a].push_back(b);
+          ++boundary_edges;
+        }
+      }
+    }
+    bool grown = false;
+    for (const auto& [v, outs] : next) {
+      if (outs.size() > 1) hole.removed_v[v] = 1, grown = true;  // pinched: the loop touches itself
+    }
+    if (grown) continue;
+    if (boundary_edges < 3) return fail(what + ": the hole for the base is degenerate at this location");
+    // Chain from the boundary vertex with the smallest index.
+    std::uint32_t start = std::numeric_limits<std::uint32_t>::max();
+    for (const auto& [v, outs] : next) start = std::min(start, v);
+    std::vector<std::uint32_t> loop{start};
+    for (std::uint32_t v = next[start][0]; v != start && loop.size() <= boundary_edges; v = next[v][0]) {
+      loop.push_back(v);
+      if (!next.count(v)) return fail(what + ": the hole boundary is broken at this location");
+    }
+    if (loop.size() != boundary_edges) {
+      // Islands of kept triangles inside the hole: remove every boundary vertex off the main loop.
+      std::unordered_set<std::uint32_t> on_loop(loop.begin(), loop.end());
+      std::vector<std::uint32_t> islands;
+      for (const auto& [v, outs] : next)
+        if (!on_loop.count(v)) islands.push_back(v);
+      // Keep the loop farthest from p (the outer one) and remove the rest.
+      double loop_r = 0, island_r = 0;
+      for (auto v : loop) loop_r = std::max(loop_r, (m.vertices_m[v] - place.origin_m).norm());
+      for (auto v : islands) island_r = std::max(island_r, (m.vertices_m[v] - place.origin_m).norm());
+      for (auto v : island_r > loop_r ? loop : islands) hole.removed_v[v] = 1;
+      continue;
+    }
+    // Orientation: counter-clockwise about the normal.
+    double area = 0;
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const Vec3 a = local(loop[k]), b = local(loop[(k + 1) % loop.size()]);
+      area += a.x() * b.y() - a.y() * b.x();
+    }
+    if (area < 0) std::reverse(loop.begin(), loop.end());
+    hole.rim = std::move(loop);
+    return hole;
+  }
+  return fail(what + ": could not cut a simple hole for the base at this location (surface too curved)");
+}
+
+double mean_stiffness(const physics::Model& model, physics::SpringKind kind) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t s = 0; s < model.spring_count(); ++s)
+    if (model.spring_kind[s] == kind) sum += model.spring_k_n_per_m[s], ++count;
+  return count ? sum / static_cast<double>(count) : 1.0;
+}
+
+// The myoma (or polyp) surface closed by a fan at its rim's centroid, for inside tests.
+TriangleMesh closed_pathology(const std::vector<Vec3>& positions, const Pathology& p) {
+  TriangleMesh closed;
+  closed.vertices_m = positions;
+  closed.triangles = p.surface.triangles;
+  Vec3 centre = Vec3::Zero();
+  for (auto v : p.rim) centre += positions[v];
+  centre /= static_cast<double>(p.rim.size());
+  const auto c = static_cast<std::uint32_t>(closed.vertices_m.size());
+  closed.vertices_m.push_back(centre);
+  for (std::size_t k = 0; k < p.rim.size(); ++k)  // rim is CCW from +z: the cap faces -z
+    closed.triangles.push_back({p.rim[(k + 1) % p.rim.size()], p.rim[k], c});
+  // The cap must continue the surface's orientation along the rim edges.
+  if (!check_mesh(closed).consistently_oriented) {
+    for (std::size_t k = p.surface.triangle_count(); k < closed.triangles.size(); ++k)
+      std::swap(closed.triangles[k][0], closed.triangles[k][1]);
+  }
+  return closed;
+}
+
+}  // namespace
+
+WorkMesh WorkMesh::from_organ(const Organ& organ) {
+  WorkMesh w;
+  w.mesh = organ.mesh;
+  w.region = organ.region;
+  w.cavity = organ.cavity;
+  w.locked.assign(organ.mesh.vertex_count(), 0);
+  w.wall_partner = organ.wall_partner;
+  w.wall_thickness_m = organ.from_file ? 0.006 : organ.params.wall_thickness_m;
+  return w;
+}
+
+std::uint32_t WorkMesh::add_vertex(const Vec3& x, Tissue tissue, Region reg, bool is_cavity, bool is_locked) {
+  mesh.vertices_m.push_back(x);
+  mesh.tissue.push_back(tissue);
+  region.push_back(reg);
+  cavity.push_back(is_cavity ? 1 : 0);
+  locked.push_back(is_locked ? 1 : 0);
+  wall_partner.push_back(-1);
+  return static_cast<std::uint32_t>(mesh.vertices_m.size() - 1);
+}
+
+double free_depth(const WorkMesh& work, const Placement& place) {
+  const MeshQuery query(work.mesh);
+  const auto hit =
+      query.ray(place.origin_m + 1e-6 * place.normal, place.normal, 0.0, std::numeric_limits<double>::infinity());
+  return hit ? hit->t : std::numeric_limits<double>::infinity();
+}
+
+Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, const Placement& place,
+                                        FusionStages* stages) {
+  const std::string what = describe(path) + " at " + to_string(place.region);
+  if (place.vertex >= w.mesh.vertex_count() || !w.cavity[place.vertex] || w.locked[place.vertex]) {
+    return fail(what + ": the origin point is not a free point of the cavity surface");
+  }
+  const Eigen::Matrix3d R = frame(place);
+  const double a = path.socket_semi_axis_x_m, b = path.socket_semi_axis_y_m;
+  const auto n_rim = static_cast<double>(path.rim.size());
+  const double rim_spacing = 2.0 * std::numbers::pi * std::sqrt(0.5 * (a * a + b * b)) / n_rim;
+  // Hole: the base ellipse grown by a gap of about two rim spacings (at least 15 %).
+  const double gap = std::max(2.0 * rim_spacing, 0.15 * std::max(a, b));
+  const double ha = a + gap, hb = b + gap;
+
+  // The height must fit the free cavity depth in front of the origin.
+  const double depth = free_depth(w, place);
+  if (path.height_m > 0.9 * depth) {
+    return fail(what + " is larger than the cavity here: height " + mm(path.height_m) + " exceeds 90 % of the free " +
+                "depth " + mm(depth) + " in front of the wall");
+  }
+  const MeshQuery before(w.mesh);  // the scene before this fusion, for the polyp's collisions
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&clock]() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - clock).count();
+    clock = now;
+    return ms;
+  };
+  double refine_ms = 0, cut_ms = 0, strip_ms = 0, relax_ms = 0;
+
+  // Refine around p to the rim's resolution, graded outwards.
+  const double radius = 2.0 * std::max(ha, hb) + 4.0 * rim_spacing;
+  refine_around(w, place.origin_m, radius, [&](double d) {
+    return d < std::max(ha, hb) + rim_spacing ? 1.2 * rim_spacing
+                                              : 1.2 * rim_spacing + 0.6 * (d - std::max(ha, hb) - rim_spacing);
+  });
+  refine_ms = lap();
+  // The origin vertex may have been split around: take the nearest free cavity vertex.
+  Placement at = place;
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v) {
+      if (!w.cavity[v] || w.locked[v]) continue;
+      const double d = (w.mesh.vertices_m[v] - place.origin_m).squaredNorm();
+      if (d < best) best = d, at.vertex = v;
+    }
+  }
+  auto hole = cut_hole(w, at, R, ha, hb, what);
+  if (!hole) return hole.error();
+  const std::vector<std::uint32_t>& rim = hole->rim;
+  cut_ms = lap();
+
+  // Transform T: Sigma at the rim's mean height over the tangent plane (the local surface level).
+  double sigma = 0;
+  for (auto v : rim) sigma += (R.transpose() * (w.mesh.vertices_m[v] - place.origin_m)).z();
+  sigma /= static_cast<double>(rim.size());
+  const Vec3 origin = place.origin_m + sigma * R.col(2);
+  auto to_local = [&](const Vec3& x) { return Vec3(R.transpose() * (x - origin)); };
+  auto to_organ = [&](const Vec3& x) { return Vec3(origin + R * x); };
+
+  // Project R_organ onto Sigma by rotating each point about its closest pathology rim segment.
+  const std::size_t n = path.rim.size(), m_rim = rim.size();
+  std::vector<Vec2> q(n), qn(n), p2(m_rim);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3& x = path.surface.vertices_m[path.rim[j]];
+    q[j] = Vec2(x.x(), x.y());
+    Vec2 nn(path.normals[path.rim[j]].x(), path.normals[path.rim[j]].y());
+    if (nn.norm() < 1e-6) nn = q[j];
+    qn[j] = nn.normalized();
+  }
+  for (std::size_t i = 0; i < m_rim; ++i) {
+    const Vec3 l = to_local(w.mesh.vertices_m[rim[i]]);
+    double best = std::numeric_limits<double>::infinity();
+    Vec2 projected = Vec2(l.x(), l.y());
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3 s0(q[j].x(), q[j].y(), 0), s1(q[(j + 1) % n].x(), q[(j + 1) % n].y(), 0);
+      const Vec3 u = (s1 - s0).normalized();
+      const double along = std::clamp((l - s0).dot(u), 0.0, (s1 - s0).norm());
+      const double d = (l - (s0 + along * u)).norm();
+      if (d < best) {
+        best = d;
+        const Vec3 foot = s0 + (l - s0).dot(u) * u;  // on the segment's line
+        const double rho = (l - foot).norm();
+        const Vec2 outward(u.y(), -u.x());
+        projected = Vec2(foot.x(), foot.y()) + rho * outward;
+      }
+    }
+    p2[i] = projected;
+  }
+  const RimStrip strip = triangulate_rims(p2, q, qn);
+  strip_ms = lap();
+
+  // Merge: pathology vertices (transformed), its triangles, the strip; drop the hole's triangles.
+  FusedPathology fused;
+  fused.type = path.type;
+  fused.params = path.params;
+  fused.region = place.region;
+  fused.origin_m = place.origin_m;
+  fused.axis = R.col(2);
+  fused.socket_depth_m = -sigma;
+  fused.height_m = path.height_m;
+  fused.hole_semi_axes_m[0] = ha;
+  fused.hole_semi_axes_m[1] = hb;
+  const auto base = static_cast<std::uint32_t>(w.mesh.vertex_count());
+  fused.first_vertex = base;
+  fused.vertex_count = static_cast<std::uint32_t>(path.surface.vertex_count());
+  for (std::size_t v = 0; v < path.surface.vertex_count(); ++v) {
+    w.add_vertex(to_organ(path.surface.vertices_m[v]),
+                 path.surface.tissue.empty() ? Tissue(path.type == PathologyType::myoma ? Tissue::myoma : Tissue::polyp)
+                                             : path.surface.tissue[v],
+                 place.region, false, true);
+  }
+  {
+    std::vector<Triangle> kept;
+    kept.reserve(w.mesh.triangle_count() + path.surface.triangle_count() + m_rim + n);
+    for (std::size_t t = 0; t < w.mesh.triangle_count(); ++t)
+      if (!hole->removed[t]) kept.push_back(w.mesh.triangles[t]);
+    w.mesh.triangles = std::move(kept);
+  }
+  for (auto v : rim) w.locked[v] = 1;
+  for (const Triangle& t : path.surface.triangles) w.mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  if (stages) stages->before_merge = w.mesh;
+  auto strip_id = [&](std::uint32_t k) { return k < m_rim ? rim[k] : base + path.rim[k - m_rim]; };
+  for (const auto& t : strip.triangles) {
+    const Triangle tri{strip_id(t[0]), strip_id(t[1]), strip_id(t[2])};
+    w.mesh.triangles.push_back(tri);
+    fused.strip.push_back(tri);
+  }
+  if (stages) stages->rim_connections = w.mesh;
+  for (auto v : rim) fused.organ_rim.push_back(v);
+  for (auto v : path.rim) fused.pathology_rim.push_back(base + v);
+
+  // Relaxation network: pathology surface + skeleton free, organ rim fixed.
+  const std::size_t ns = path.surface.vertex_count();
+  SpringNetwork net;
+  net.position_m.reserve(ns + path.skeleton_m.size() + m_rim);
+  for (std::size_t v = 0; v < ns; ++v) net.position_m.push_back(w.mesh.vertices_m[base + v]);
+  for (const auto& s : path.skeleton_m) net.position_m.push_back(to_organ(s));
+  const auto rim_node0 = static_cast<std::uint32_t>(net.position_m.size());
+  for (auto v : rim) net.position_m.push_back(w.mesh.vertices_m[v]);
+  net.fixed.assign(net.position_m.size(), 0);
+  for (std::size_t k = rim_node0; k < net.position_m.size(); ++k) net.fixed[k] = 1;
+  const physics::Model& model = path.model;
+  for (std::size_t s = 0; s < model.spring_count(); ++s) {
+    net.springs.push_back({model.spring_a[s], model.spring_b[s], model.spring_rest_m[s], model.spring_k_n_per_m[s]});
+  }
+  const std::size_t pathology_springs = net.springs.size();
+  const double k_surface = mean_stiffness(model, physics::SpringKind::surface);
+  const std::vector<Vec3> start_positions = net.position_m;
+  // Zero-length springs, softened until no strip triangle flips or loses more than half its quality.
+  auto strip_pos = [&](std::uint32_t k) {
+    return k < m_rim ? net.position_m[rim_node0 + k] : net.position_m[path.rim[k - m_rim]];
+  };
+  std::vector<double> quality_before;
+  std::vector<Vec3> normal_before;
+  for (const auto& t : strip.triangles) {
+    quality_before.push_back(quality(strip_pos(t[0]), strip_pos(t[1]), strip_pos(t[2])));
+    normal_before.push_back((strip_pos(t[1]) - strip_pos(t[0])).cross(strip_pos(t[2]) - strip_pos(t[0])));
+  }
+  const double tolerance = 1e-3 * rim_spacing;
+  double factor = 0.25;
+  RelaxResult relaxed;
+  bool relaxed_ok = false;
+  double pull = 0.0;
+  for (int attempt = 0; attempt < 4 && !relaxed_ok; ++attempt, factor *= 0.5) {
+    pull = factor;
+    net.position_m = start_positions;
+    net.springs.resize(pathology_springs);
+    for (const auto& c : strip.connections)
+      net.springs.push_back({rim_node0 + c[0], path.rim[c[1]], 0.0, factor * k_surface});
+    relaxed = relax(net, 200, tolerance);
+    relaxed_ok = true;
+    for (std::size_t k = 0; k < strip.triangles.size(); ++k) {
+      const auto& t = strip.triangles[k];
+      const Vec3 nrm = (strip_pos(t[1]) - strip_pos(t[0])).cross(strip_pos(t[2]) - strip_pos(t[0]));
+      const double q_after = quality(strip_pos(t[0]), strip_pos(t[1]), strip_pos(t[2]));
+      if (nrm.dot(normal_before[k]) <= 0 || q_after < std::min(0.02, 0.5 * quality_before[k])) {
+        if (std::getenv("HYSIM_DEBUG_FUSION"))
+          std::fprintf(stderr, "attempt %d tri %zu q %g -> %g dot %g\n", attempt, k, quality_before[k], q_after,
+                       nrm.normalized().dot(normal_before[k].normalized()));
+        relaxed_ok = false;
+      }
+    }
+  }
+  if (!relaxed_ok) {  // no pull at all: the strip as the DP made it
+    pull = 0.0;
+    net.position_m = start_positions;
+    net.springs.resize(pathology_springs);
+    relaxed = RelaxResult{};
+  }
+  relax_ms = lap();
+  fused.fusion_stiffness_n_per_m = pull > 0 ? pull * k_surface : 0.25 * k_surface;
+  fused.relax_diagnostic_force_n = max_free_force(net);
+  fused.relax_iterations = relaxed.iterations;
+  fused.relax_residual_n = relaxed.residual_n;
+
+  // Collisions, Table 1.
+  const double clearance = std::max(1e-4, 0.5 * rim_spacing);
+  if (path.type == PathologyType::myoma) {
+    // Myoma: every pathology point fixed; the cavity surface is corrected by organ edge springs.
+    const TriangleMesh closed = closed_pathology(
+        std::vector<Vec3>(net.position_m.begin(), net.position_m.begin() + static_cast<std::ptrdiff_t>(ns)), path);
+    const MeshQuery myoma(closed);
+    Vec3 centre = Vec3::Zero();
+    for (std::size_t v = 0; v < ns; ++v) centre += net.position_m[v];
+    centre /= static_cast<double>(ns);
+    double bound = 0;
+    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (net.position_m[v] - centre).norm());
+    const double reach = bound + 4.0 * rim_spacing + w.wall_thickness_m;
+    std::vector<std::uint32_t> region_nodes;  // organ vertices that may move
+    std::unordered_map<std::uint32_t, std::uint32_t> node_of;
+    const auto organ_count = static_cast<std::uint32_t>(base);
+    for (std::uint32_t v = 0; v < organ_count; ++v) {
+      if (!w.cavity[v] || w.locked[v] || (v < hole->removed_v.size() && hole->removed_v[v])) continue;
+      if ((w.mesh.vertices_m[v] - centre).norm() < reach && !w.locked[v]) {
+        node_of[v] = static_cast<std::uint32_t>(region_nodes.size());
+        region_nodes.push_back(v);
+      }
+    }
+    std::vector<Vec3> original(region_nodes.size());
+    for (std::size_t k = 0; k < region_nodes.size(); ++k) original[k] = w.mesh.vertices_m[region_nodes[k]];
+    SpringNetwork organ_net;
+    std::vector<std::uint8_t> contact(region_nodes.size(), 0);
+    std::size_t corrected = 0;
+    for (int round = 0; round < 8; ++round) {
+      bool any = false;
+      for (std::size_t k = 0; k < region_nodes.size(); ++k) {
+        const Vec3 x = w.mesh.vertices_m[region_nodes[k]];
+        const auto c = myoma.closest(x);
+        if (myoma.inside(x) || c.distance_m < clearance) {
+          if (std::getenv("HYSIM_DEBUG_FUSION") && round == 0)
+            std::fprintf(stderr, "contact v %u sd %g mm dist-to-centre %g mm bound %g\n", region_nodes[k],
+                         c.signed_distance_m * 1e3, (x - centre).norm() * 1e3, bound * 1e3);
+          // Out along the surface normal of the closest point, or radially from the centre.
+          Vec3 out = myoma.face_normal(c.triangle);
+          if ((x - centre).dot(out) < 0) out = (x - centre).normalized();
+          w.mesh.vertices_m[region_nodes[k]] = c.point + clearance * out;
+          if (!contact[k]) ++corrected;
+          contact[k] = 1;
+          any = true;
+        }
+      }
+      if (!any) break;
+      // Relax the organ's edge springs with the contact points held.
+      organ_net = SpringNetwork{};
+      std::unordered_map<std::uint32_t, std::uint32_t> local_of = node_of;
+      organ_net.position_m.reserve(region_nodes.size());
+      for (auto v : region_nodes) organ_net.position_m.push_back(w.mesh.vertices_m[v]);
+      organ_net.fixed = contact;
+      std::unordered_set<std::uint64_t> seen;
+      for (const Triangle& t : w.mesh.triangles) {
+        for (std::size_t e = 0; e < 3; ++e) {
+          const std::uint32_t va = t[e], vb = t[(e + 1) % 3];
+          const std::uint64_t key = undirected(va, vb);
+          if (!seen.insert(key).second) continue;
+          auto ia = local_of.find(va), ib = local_of.find(vb);
+          if (ia == local_of.end() && ib == local_of.end()) continue;
+          // Edges to vertices outside the region: add the outside vertex as a fixed node.
+          for (auto* it : {&ia, &ib}) {
+            if (*it == local_of.end()) {
+              const std::uint32_t outside = (it == &ia) ? va : vb;
+              const auto idx = static_cast<std::uint32_t>(organ_net.position_m.size());
+              organ_net.position_m.push_back(w.mesh.vertices_m[outside]);
+              organ_net.fixed.push_back(1);
+              *it = local_of.emplace(outside, idx).first;
+            }
+          }
+          const Vec3 ra = ia->second < original.size() ? original[ia->second] : organ_net.position_m[ia->second];
+          const Vec3 rb = ib->second < original.size() ? original[ib->second] : organ_net.position_m[ib->second];
+          organ_net.springs.push_back({ia->second, ib->second, (ra - rb).norm(), 1.0});
+        }
+      }
+      relax(organ_net, 300, 1e-8);
+      for (std::size_t k = 0; k < region_nodes.size(); ++k)
+        w.mesh.vertices_m[region_nodes[k]] = organ_net.position_m[k];
+    }
+    double largest = 0;
+    for (std::size_t k = 0; k < region_nodes.size(); ++k)
+      largest = std::max(largest, (w.mesh.vertices_m[region_nodes[k]] - original[k]).norm());
+    fused.collision_corrected = corrected;
+    fused.collision_max_move_m = largest;
+    if (largest > 0.5 * w.wall_thickness_m) {
+      return fail(what + " pushes the cavity wall by " + mm(largest) + ", more than half the wall thickness " +
+                  mm(w.wall_thickness_m) + ": the cavity is too small for it here");
+    }
+  } else {
+    // Polyp: the organ stays; only the polyp's springs relax around the points pushed back.
+    const std::uint32_t points = path.params.points;
+    std::vector<std::uint8_t> contact(ns, 0);
+    std::size_t corrected = 0;
+    double largest = 0;
+    for (int round = 0; round < 8; ++round) {
+      bool any = false;
+      for (std::uint32_t v = 2 * points; v < ns; ++v) {
+        const auto c = before.closest(net.position_m[v]);
+        if (before.inside(net.position_m[v]) || c.distance_m < clearance) {
+          const Vec3 target = c.point + clearance * before.face_normal(c.triangle);
+          largest = std::max(largest, (target - start_positions[v]).norm());
+          net.position_m[v] = target;
+          if (!contact[v]) ++corrected;
+          contact[v] = 1;
+          net.fixed[v] = 1;
+          any = true;
+        }
+      }
+      if (!any) break;
+      relax(net, 300, 1e-8);
+    }
+    fused.collision_corrected = corrected;
+    fused.collision_max_move_m = largest;
+    fused.relax_residual_n = max_free_force(net);
+  }
+  for (std::size_t v = 0; v < ns; ++v) w.mesh.vertices_m[base + v] = net.position_m[v];
+  for (std::size_t k = 0; k < path.skeleton_m.size(); ++k) fused.skeleton_m.push_back(net.position_m[ns + k]);
+
+  // Scene springs: the designer's, then the zero-length fusion springs.
+  for (std::size_t s = 0; s < model.spring_count(); ++s) {
+    auto map = [&](std::uint32_t node) {
+      return node < ns ? base + node : kSkeletonNode | (node - static_cast<std::uint32_t>(ns));
+    };
+    fused.springs.push_back({map(model.spring_a[s]), map(model.spring_b[s]), model.spring_rest_m[s],
+                             model.spring_k_n_per_m[s], model.spring_c_n_s_per_m[s], model.spring_kind[s],
+                             model.spring_material[s]});
+  }
+  const physics::Material material =
+      path.type == PathologyType::myoma ? physics::Material::myoma : physics::Material::polyp;
+  for (const auto& c : strip.connections) {
+    fused.springs.push_back({rim[c[0]], base + path.rim[c[1]], 0.0, fused.fusion_stiffness_n_per_m, 0.0,
+                             physics::SpringKind::fusion, material});
+  }
+  // Local check: the new surface and what surrounds it must not intersect.
+  {
+    Vec3 centre = Vec3::Zero();
+    for (std::size_t v = 0; v < ns; ++v) centre += w.mesh.vertices_m[base + v];
+    centre /= static_cast<double>(ns);
+    double bound = 0;
+    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (w.mesh.vertices_m[base + v] - centre).norm());
+    for (auto v : rim) bound = std::max(bound, (w.mesh.vertices_m[v] - centre).norm());
+    TriangleMesh near;
+    near.vertices_m = w.mesh.vertices_m;
+    for (const Triangle& t : w.mesh.triangles) {
+      bool close = false;
+      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * rim_spacing;
+      if (close) near.triangles.push_back(t);
+    }
+    if (auto hits = self_intersections(near, 1); hits.any()) {
+      return fail(what + " collides with the cavity wall here (" + std::to_string(hits.pair_count) +
+                  " intersecting triangle pairs after fusion)");
+    }
+  }
+  fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, lap()};
+  if (stages) stages->after_relaxation = w.mesh;
+  return fused;
+}
+
+std::vector<std::int64_t> compact(WorkMesh& w, std::vector<FusedPathology>& fused) {
+  const std::size_t nv = w.mesh.vertex_count();
+  std::vector<std::int64_t> map(nv, -1);
+  for (const Triangle& t : w.mesh.triangles)
+    for (auto v : t) map[v] = 0;
+  std::int64_t next = 0;
+  for (auto& m : map)
+    if (m == 0) m = next++;
+  WorkMesh out;
+  out.wall_thickness_m = w.wall_thickness_m;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (map[v] < 0) continue;
+    out.mesh.vertices_m.push_back(w.mesh.vertices_m[v]);
+    out.mesh.tissue.push_back(w.mesh.tissue[v]);
+    out.region.push_back(w.region[v]);
+    out.cavity.push_back(w.cavity[v]);
+    out.locked.push_back(w.locked[v]);
+    const std::int32_t partner = w.wall_partner[v];
+    out.wall_partner.push_back(partner >= 0 && map[static_cast<std::size_t>(partner)] >= 0
+                                   ? static_cast<std::int32_t>(map[static_cast<std::size_t>(partner)])
+                                   : -1);
+  }
+  auto remap = [&](std::uint32_t v) { return static_cast<std::uint32_t>(map[v]); };
+  for (const Triangle& t : w.mesh.triangles) out.mesh.triangles.push_back({remap(t[0]), remap(t[1]), remap(t[2])});
+  for (auto& f : fused) {
+    f.first_vertex = remap(f.first_vertex);
+    for (auto& v : f.organ_rim) v = remap(v);
+    for (auto& v : f.pathology_rim) v = remap(v);
+    for (auto& t : f.strip) t = {remap(t[0]), remap(t[1]), remap(t[2])};
+    for (auto& s : f.springs) {
+      if (!(s.a & kSkeletonNode)) s.a = remap(s.a);
+      if (!(s.b & kSkeletonNode)) s.b = remap(s.b);
+    }
+  }
+  w = std::move(out);
+  return map;
+}
+
+}  // namespace hysim::pathology

@@ -1,0 +1,38 @@
+// Static relaxation of a spring network: the equilibrium of springs (rest lengths, stiffnesses)
+// with some nodes held fixed, by nonlinear Gauss-Seidel (each free node moves to the minimiser of
+// its springs' energy with the springs' current directions; the energy never increases). Used by
+// fusion for the zero-length rim springs and the collision corrections; the physics solver
+// (issue 5) steps the same springs dynamically during a session.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "pathology/mesh.hpp"
+
+namespace hysim::pathology {
+
+struct SpringNetwork {
+  std::vector<Vec3> position_m;     //!< [m] node positions, relaxed in place
+  std::vector<std::uint8_t> fixed;  //!< 1 = held
+  struct Spring {
+    std::uint32_t a, b;
+    double rest_m;     //!< [m]
+    double k_n_per_m;  //!< [N/m] > 0
+  };
+  std::vector<Spring> springs;
+};
+
+struct RelaxResult {
+  int iterations = 0;        //!< sweeps done
+  double residual_n = 0.0;   //!< largest net spring force on a free node at the end [N]
+  double last_step_m = 0.0;  //!< largest node move of the last sweep [m]
+};
+
+//! Sweeps until no node moves more than tolerance_m in a sweep, or max_iterations.
+RelaxResult relax(SpringNetwork& network, int max_iterations, double tolerance_m);
+
+//! Largest net force on a free node [N].
+double max_free_force(const SpringNetwork& network);
+
+}  // namespace hysim::pathology

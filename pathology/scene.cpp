@@ -1,0 +1,293 @@
+// The scene pipeline (see scene.hpp and docs/fusion.md).
+#include "pathology/scene.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_set>
+
+#include "pathology/mesh_check.hpp"
+#include "physics/material.hpp"
+
+namespace hysim::pathology {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since_ms(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+double log_uniform(Rng& rng, double lo, double hi) { return lo * std::exp(rng.uniform01() * std::log(hi / lo)); }
+
+// Vertices of a region that can hold a pathology origin, in index order.
+std::vector<std::uint32_t> region_vertices(const WorkMesh& w, Region region) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v)
+    if (w.cavity[v] && !w.locked[v] && w.region[v] == region) out.push_back(v);
+  return out;
+}
+
+bool is_fit_error(const std::string& message) {
+  return message.find("larger than the cavity") != std::string::npos ||
+         message.find("does not fit") != std::string::npos || message.find("overlaps") != std::string::npos ||
+         message.find("pushes the cavity wall") != std::string::npos || message.find("hole") != std::string::npos ||
+         message.find("collides") != std::string::npos || message.find("curved") != std::string::npos;
+}
+
+// Per-vertex lumped area [m^2] (a third of each incident triangle).
+std::vector<double> vertex_areas(const TriangleMesh& m) {
+  std::vector<double> area(m.vertex_count(), 0.0);
+  for (const Triangle& t : m.triangles) {
+    const double a =
+        0.5 * (m.vertices_m[t[1]] - m.vertices_m[t[0]]).cross(m.vertices_m[t[2]] - m.vertices_m[t[0]]).norm();
+    for (auto v : t) area[v] += a / 3.0;
+  }
+  return area;
+}
+
+}  // namespace
+
+Region random_region(Rng& rng, PathologyType type) {
+  // Polyps: mostly fundal, usually cornual (paper 2.2); myomas: corpus walls and fundus.
+  static constexpr std::array<double, kRegionCount> polyp = {0.35, 0.15, 0.15, 0.10, 0.10, 0.05, 0.05, 0.05, 0.0};
+  static constexpr std::array<double, kRegionCount> myoma = {0.25, 0.0, 0.0, 0.25, 0.25, 0.10, 0.10, 0.05, 0.0};
+  const auto& weights = type == PathologyType::polyp ? polyp : myoma;
+  double u = rng.uniform01();
+  for (std::size_t i = 0; i < kRegionCount; ++i) {
+    if (u < weights[i]) return static_cast<Region>(i);
+    u -= weights[i];
+  }
+  return Region::fundus;
+}
+
+PathologyParams random_pathology_params(Rng& rng, const Organ& organ) {
+  PathologyParams p;
+  p.seed = rng.next();
+  // The cavity's smaller size bounds what fits (ap_depth is the tightest at most places).
+  const double room = organ.from_file ? 0.010 : organ.params.ap_depth_m;
+  if (rng.uniform01() < 0.45) {
+    p.type = PathologyType::myoma;
+    // FIGO 0 : 1 : 2 = 86 : 298 : 81 (Lasmar et al. 2011).
+    const double u = rng.uniform01() * 465.0;
+    p.myoma.figo = u < 86.0 ? 0 : (u < 384.0 ? 1 : 2);
+    const double protrusion = p.myoma.figo == 0 ? 1.25 : (p.myoma.figo == 1 ? 0.75 : 0.4);
+    const double largest = std::clamp(0.8 * room / protrusion, 0.004, 0.04);
+    p.myoma.diameter_m = log_uniform(rng, std::min(0.004, 0.9 * largest), largest);
+  } else {
+    p.type = PathologyType::polyp;
+    const double largest = std::clamp(0.8 * room, 0.003, 0.015);  // rarely over 15 mm (paper 2.2)
+    p.polyp.length_m = log_uniform(rng, std::min(0.003, 0.9 * largest), largest);
+    p.polyp.width1_m = p.polyp.length_m * rng.uniform(0.35, 0.7);
+    p.polyp.width2_m = p.polyp.width1_m * rng.uniform(0.7, 1.0);
+    p.polyp.base = rng.uniform01() < 0.5 ? PolypBase::pedunculated : PolypBase::sessile;
+    if (rng.uniform01() < 0.15) p.polyp.split_tip = rng.uniform(0.05, 0.2);
+  }
+  return with_defaults(p);
+}
+
+SceneResult build_scene(const SceneRequest& request) {
+  SceneResult result;
+  auto bad = [&](std::string message, bool bad_input = true) {
+    result.error = SceneError{std::move(message), bad_input};
+    return result;
+  };
+  Scene scene;
+  const Rng root(request.seed);
+  auto t0 = Clock::now();
+  if (request.organ) {
+    scene.organ = *request.organ;
+  } else {
+    Rng organ_rng = root.stream("organ");
+    const OrganParams params = request.organ_params ? *request.organ_params : random_organ_params(organ_rng);
+    auto organ = build_organ(params);
+    if (!organ) return bad(organ.error().message);
+    scene.organ = std::move(*organ);
+  }
+  scene.timings.organ_ms = since_ms(t0);
+
+  // The list of pathologies: given ones, then seed-drawn ones up to the count.
+  std::vector<PathologyRequest> wanted = request.pathologies;
+  Rng count_rng = root.stream("count");
+  std::size_t total = wanted.size();
+  if (request.count) {
+    if (*request.count < wanted.size())
+      return bad("--pathologies " + std::to_string(*request.count) + " is smaller than the " +
+                 std::to_string(wanted.size()) + " pathologies given");
+    total = *request.count;
+  } else if (wanted.empty()) {
+    total = 1;
+  }
+  while (wanted.size() < total) wanted.push_back({});
+  for (auto& w : wanted)
+    if (!w.region && request.location) w.region = request.location;
+
+  WorkMesh work = WorkMesh::from_organ(scene.organ);
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const bool drawn = !wanted[k].params.has_value();
+    Rng prng = root.stream("pathology/" + std::to_string(k));
+    Rng place_rng = root.stream("placement/" + std::to_string(k));
+    PathologyParams params = drawn ? random_pathology_params(prng, scene.organ) : *wanted[k].params;
+    // About 20 % of polyps are multiple: a drawn single polyp gets siblings.
+    if (drawn && !request.count && request.pathologies.empty() && k == 0 && params.type == PathologyType::polyp &&
+        count_rng.uniform01() < 0.2) {
+      const std::size_t extra = 1 + count_rng.below(2);
+      for (std::size_t e = 0; e < extra; ++e) wanted.push_back({});
+    }
+    std::string last_error;
+    bool placed = false;
+    const int attempts = 12;
+    for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
+      auto td = Clock::now();
+      if (drawn && attempt > 0 && attempt % 3 == 0) {
+        // Sized to fit: shrink a drawn pathology that keeps failing.
+        params.myoma.diameter_m = std::max(0.003, 0.75 * params.myoma.diameter_m);
+        params.polyp.length_m = std::max(0.002, 0.75 * params.polyp.length_m);
+        params.polyp.width1_m *= 0.75;
+        params.polyp.width2_m *= 0.75;
+        params.myoma.stalk_width_m.reset();
+        params.myoma.stalk_length_m.reset();
+        params.polyp.stalk_width_m.reset();
+        params.polyp.stalk_length_m.reset();
+        params = with_defaults(params);
+      }
+      auto designed = generate(params);
+      scene.timings.design_ms += since_ms(td);
+      if (!designed) return bad(designed.error().message);
+      const Region region = wanted[k].region ? *wanted[k].region : random_region(place_rng, params.type);
+      const auto candidates = region_vertices(work, region);
+      if (candidates.empty()) {
+        if (wanted[k].region) return bad(std::string("no free cavity surface left in region ") + to_string(region));
+        continue;
+      }
+      const std::uint32_t v = candidates[place_rng.below(candidates.size())];
+      const auto normals = vertex_normals(work.mesh);
+      Placement place;
+      place.vertex = v;
+      place.origin_m = work.mesh.vertices_m[v];
+      // Average normal over the base area: robust against one tilted vertex.
+      Vec3 n = Vec3::Zero();
+      const double reach = std::max(designed->socket_semi_axis_x_m, designed->socket_semi_axis_y_m);
+      for (std::uint32_t u = 0; u < work.mesh.vertex_count(); ++u)
+        if (work.cavity[u] && (work.mesh.vertices_m[u] - place.origin_m).norm() < reach) n += normals[u];
+      place.normal = n.norm() > 0 ? Vec3(n.normalized()) : normals[v];
+      // The pathology's first width lies along a seed-drawn direction in the tangent plane.
+      const Vec3 e1 = place.normal.unitOrthogonal(), e2 = place.normal.cross(e1);
+      const double spin = 2.0 * std::numbers::pi * place_rng.uniform01();
+      place.reference = std::cos(spin) * e1 + std::sin(spin) * e2;
+      place.region = region;
+      WorkMesh trial = work;
+      auto tf = Clock::now();
+      auto fused = fuse_pathology(trial, *designed, place, k == 0 && request.keep_stages ? &scene.stages : nullptr);
+      scene.timings.fusion_ms += since_ms(tf);
+      if (!fused) {
+        last_error = fused.error().message;
+        if (!is_fit_error(last_error)) return bad(last_error, false);
+        continue;
+      }
+      work = std::move(trial);
+      scene.pathologies.push_back(std::move(*fused));
+      placed = true;
+    }
+    if (!placed && drawn && k > 0 && !request.count && request.pathologies.empty()) continue;  // a sibling polyp
+    if (!placed) {
+      return bad(last_error.empty()
+                     ? std::string("pathology ") + std::to_string(k + 1) + " found no place in the cavity"
+                     : "pathology " + std::to_string(k + 1) + ": " + last_error);
+    }
+  }
+  compact(work, scene.pathologies);
+
+  // Combined physics model: mesh vertices, then each pathology's skeleton.
+  auto tm = Clock::now();
+  physics::ModelBuilder builder;
+  const std::vector<double> area = vertex_areas(work.mesh);
+  const double sheet_m = 1e-3;  // lumped thickness of a surface node [m]
+  for (std::size_t v = 0; v < work.mesh.vertex_count(); ++v) {
+    const Tissue tissue = work.mesh.tissue[v];
+    const double mass = std::max(1e-9, physics::preset(tissue).density_kg_m3 * area[v] * sheet_m);
+    builder.add_node(work.mesh.vertices_m[v], mass, tissue);
+    if (!work.cavity[v] && (tissue == Tissue::endometrium || tissue == Tissue::myometrium)) {
+      builder.fix_node(static_cast<std::uint32_t>(v));  // the outer wall is anchored
+    }
+  }
+  for (const auto& f : scene.pathologies) {
+    scene.skeleton_first.push_back(static_cast<std::uint32_t>(builder.node_count()));
+    double mean_mass = 0;
+    for (std::uint32_t v = f.first_vertex; v < f.first_vertex + f.vertex_count; ++v)
+      mean_mass += physics::preset(work.mesh.tissue[v]).density_kg_m3 * area[v] * sheet_m;
+    mean_mass = std::max(1e-9, mean_mass / std::max<std::uint32_t>(1, f.vertex_count));
+    const Tissue tissue = f.type == PathologyType::myoma ? Tissue::myoma : Tissue::polyp;
+    for (const auto& s : f.skeleton_m) builder.add_node(s, mean_mass, tissue);
+  }
+  auto damping = [&](double k, std::uint32_t a, std::uint32_t b, Tissue material) {
+    const auto& model_so_far = builder;
+    (void)model_so_far;
+    const double m = std::max(1e-9, 0.5 * physics::preset(material).density_kg_m3 * (area[a] + area[b]) * sheet_m);
+    return 2.0 * physics::preset(material).damping_ratio * std::sqrt(k * m);
+  };
+  // Organ edges (not the pathology's own, not the strip: those are the designer's and fusion springs).
+  std::unordered_set<std::uint64_t> seen;
+  const auto nv = static_cast<std::uint32_t>(work.mesh.vertex_count());
+  std::vector<std::uint8_t> is_pathology(nv, 0);
+  for (const auto& f : scene.pathologies)
+    for (std::uint32_t v = f.first_vertex; v < f.first_vertex + f.vertex_count; ++v) is_pathology[v] = 1;
+  for (const Triangle& t : work.mesh.triangles) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      const std::uint32_t a = std::min(t[e], t[(e + 1) % 3]), b = std::max(t[e], t[(e + 1) % 3]);
+      if (is_pathology[a] || is_pathology[b]) continue;
+      if (!seen.insert((static_cast<std::uint64_t>(a) << 32) | b).second) continue;
+      const double len = (work.mesh.vertices_m[a] - work.mesh.vertices_m[b]).norm();
+      const Tissue material = work.cavity[a] && work.cavity[b] ? Tissue::endometrium : Tissue::myometrium;
+      const double k = physics::lattice_spring_stiffness(material, len);
+      builder.add_spring({a, b, len, k, damping(k, a, b, material), physics::SpringKind::organ_edge, material});
+    }
+  }
+  // Anchors: each cavity vertex to its outer-wall partner, through the myometrium.
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    const std::int32_t partner = work.wall_partner[v];
+    if (!work.cavity[v] || partner < 0) continue;
+    const auto b = static_cast<std::uint32_t>(partner);
+    const double len = (work.mesh.vertices_m[v] - work.mesh.vertices_m[b]).norm();
+    if (len <= 0) continue;
+    const double k = physics::lattice_spring_stiffness(Tissue::myometrium, len);
+    builder.add_spring(
+        {v, b, len, k, damping(k, v, b, Tissue::myometrium), physics::SpringKind::anchor, Tissue::myometrium});
+  }
+  for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
+    const auto& f = scene.pathologies[p];
+    auto node = [&](std::uint32_t id) {
+      return id & kSkeletonNode ? scene.skeleton_first[p] + (id & ~kSkeletonNode) : id;
+    };
+    for (const auto& s : f.springs) {
+      builder.add_spring({node(s.a), node(s.b), s.rest_m, s.k_n_per_m, s.c_n_s_per_m, s.kind, s.material});
+    }
+  }
+  auto model = builder.build();
+  if (!model) return bad("scene physics model: " + model.error().message, false);
+  scene.model = std::move(*model);
+  scene.timings.model_ms = since_ms(tm);
+
+  scene.mesh = std::move(work.mesh);
+  scene.region = std::move(work.region);
+  if (request.verify) {
+    auto tv = Clock::now();
+    const MeshReport report = check_mesh(scene.mesh);
+    if (!report.closed_oriented_manifold() || !report.degenerate_triangles.empty()) {
+      return bad("fused scene is not a valid closed mesh: " + report.summary(), false);
+    }
+    const IntersectionReport hits = self_intersections(scene.mesh, 1);
+    if (hits.any()) {
+      const bool several = scene.pathologies.size() > 1;
+      return bad(std::string(several ? "the pathologies collide with each other or the cavity: "
+                                     : "the fused scene intersects itself: ") +
+                     std::to_string(hits.pair_count) + " triangle pairs" +
+                     (several ? " (use fewer, smaller or farther apart pathologies)" : ""),
+                 several);
+    }
+    scene.timings.verify_ms = since_ms(tv);
+  }
+  result.scene = std::move(scene);
+  return result;
+}
+
+}  // namespace hysim::pathology
