@@ -8,9 +8,11 @@ namespace hysim::engine {
 using CommandRegistrar = void (*)(CLI::App& root, Commands& commands);
 
 void add_info_command(CLI::App& root, Commands& commands);
+void add_bench_command(CLI::App& root, Commands& commands);
 
 inline constexpr CommandRegistrar kCommandRegistrars[] = {
     add_info_command,
+    add_bench_command,
 };
 
 }  // namespace hysim::engine

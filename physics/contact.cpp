@@ -31,6 +31,25 @@ void clear_tool(State& s) {
   s.in_contact = false;
 }
 
+// The coupling force at the current tissue positions: the proxy moves with the weighted contact
+// point since the tick began, F = K (proxy - device) + damping, zero once it would pull, clamped.
+void coupling_force(const Model& m, State& s) {
+  Vec3 q = Vec3::Zero();
+  for (std::size_t i = 0; i < s.tool_contact_count; ++i) {
+    const ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) q += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+  }
+  const Vec3 xd = s.tool.device_position_m;
+  const Vec3 p = s.proxy_tick_m + (q - s.contact_origin_m);
+  Vec3 force = s.coupling_stiffness_used_n_per_m * (p - xd) + s.coupling_damping_force_n;
+  if ((p - xd).dot(s.proxy_tick_m - xd) <= 0.0 || !force.allFinite()) force.setZero();
+  const double fmax = std::max(0.0, s.haptic.max_force_n);
+  if (force.norm() > fmax) force *= fmax / force.norm();
+  s.proxy_position_m = p;
+  s.device_force_n = force;
+  s.tissue_force_n = -force;
+}
+
 }  // namespace
 
 double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
@@ -59,7 +78,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
   for (std::size_t k = 0; k < shapes; ++k) {
     const Capsule& c = tool.shapes[k];
-    const double r = c.radius_m + kToolSkin;
+    const double r = c.radius_m + tool_skin(c.radius_m);
     for (const Vec3* origin : {&xd, &prev}) {
       grow(q, *origin + tool.device_rotation * c.a_m, r);
       grow(q, *origin + tool.device_rotation * c.b_m, r);
@@ -92,8 +111,8 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
         if (side <= 0.0 && st.distance_m < cap.radius_m) {
           push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
                                       : Vec3(-n * cap.radius_m);
-        } else if (side > 0.0 && st.distance_m < cap.radius_m + kPathologyMaxDepth) {
-          push = -n * (side + cap.radius_m);  // crossed the plane: back out along the face normal
+        } else if (side > 0.0 && st.on_triangle.wa > 0.0 && st.on_triangle.wb > 0.0 && st.on_triangle.wc > 0.0) {
+          push = -n * (side + cap.radius_m);  // crossed the plane over the face: back out along its normal
         }
         if (push.squaredNorm() > 1e-24) {
           p += push;
@@ -117,7 +136,8 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
       const Capsule& cap = tool.shapes[k];
       const SegmentTriangle st =
           closest_segment_triangle(p + tool.device_rotation * cap.a_m, p + tool.device_rotation * cap.b_m, a, b, c);
-      const double w = std::clamp((cap.radius_m + kToolSkin - st.distance_m) / kToolSkin, 0.0, 1.0);
+      const double skin = tool_skin(cap.radius_m);
+      const double w = std::clamp((cap.radius_m + skin - st.distance_m) / skin, 0.0, 1.0);
       if (w > best) {
         best = w;
         where = st.on_triangle;
@@ -132,29 +152,35 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     total += best;
   }
 
-  // Virtual coupling, limited by passivity and the model's planned K, then by the device's max force.
+  // Virtual coupling, limited by passivity and the model's planned K; the force itself is evaluated
+  // every substep (accumulate_contact_forces) with the proxy riding on its contact points.
   const double k = coupling_stiffness_limit(s.haptic, tick_s, m.options.coupling_stiffness_n_per_m);
   s.coupling_stiffness_used_n_per_m = k;
-  const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_position_m) / tick_s) : Vec3::Zero();
+  const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_tick_m) / tick_s) : Vec3::Zero();
+  s.proxy_tick_m = p;
   s.proxy_position_m = p;
   s.proxy_valid = true;
-  if (count == 0 || total <= 0.0) {
+  if (count == 0 || total <= 0.0 || (p - xd).squaredNorm() == 0.0) {
     clear_tool(s);
     return;
   }
   const double b =
       std::clamp(s.haptic.coupling_damping_n_s_per_m, 0.0, std::max(0.0, s.haptic.device_damping_n_s_per_m));
-  Vec3 force = k * (p - xd) + b * (proxy_velocity - tool.device_velocity_m_s);
-  const double fmax = std::max(0.0, s.haptic.max_force_n);
-  if (!force.allFinite()) force.setZero();
-  if (force.norm() > fmax) force *= fmax / force.norm();
-  s.device_force_n = force;
-  s.tissue_force_n = -force;
+  s.coupling_damping_force_n = b * (proxy_velocity - tool.device_velocity_m_s);
+  if (!s.coupling_damping_force_n.allFinite()) s.coupling_damping_force_n.setZero();
   s.in_contact = true;
   s.tool_contact_count = count;
   const float inv_total = static_cast<float>(1.0 / total);
-  for (std::size_t i = 0; i < count; ++i)
-    for (float& w : s.tool_contacts[i].w) w *= inv_total;
+  Vec3 origin = Vec3::Zero();
+  for (std::size_t i = 0; i < count; ++i) {
+    ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) {
+      tc.w[j] *= inv_total;
+      origin += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+    }
+  }
+  s.contact_origin_m = origin;
+  coupling_force(m, s);
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
@@ -188,8 +214,9 @@ void update_pathology_pairs(const Model& m, State& s) {
 
 void accumulate_contact_forces(const Model& m, State& s) {
   float* f = s.f.data();
-  // The tool's force on the tissue, fixed for the tick, spread over the contact triangles.
+  // The tool's force on the tissue, re-evaluated at this substep, spread over the contact triangles.
   if (s.in_contact) {
+    coupling_force(m, s);
     const float tf[3] = {static_cast<float>(s.tissue_force_n.x()), static_cast<float>(s.tissue_force_n.y()),
                          static_cast<float>(s.tissue_force_n.z())};
     for (std::size_t i = 0; i < s.tool_contact_count; ++i) {

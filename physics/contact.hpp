@@ -9,16 +9,20 @@ namespace hysim::physics {
 
 //! Largest pathology penetration handled [m]; deeper vertex-triangle pairs are taken as not in contact.
 inline constexpr double kPathologyMaxDepth = 3.0e-3;
-//! Contact skin [m]: triangles within radius + skin of a tool shape share the tool's force.
-inline constexpr double kToolSkin = 0.2e-3;
+//! Contact skin [m] of a shape of radius r [m]: triangles within r + skin share the tool's force,
+//! weighted (r + skin - distance) / skin. A skin as wide as the radius spreads the force like a contact
+//! patch and keeps the weights smooth as the tissue moves (a thin skin lets the contact set flip
+//! between ticks, a tick-rate limit cycle on fast, unscaled tissue).
+inline double tool_skin(double radius_m) { return radius_m > 0.2e-3 ? radius_m : 0.2e-3; }
 
 //! Coupling stiffness actually used [N/m]: min(requested, margin * 2 (b - B) / T, the model's planned K),
 //! the passivity bound of Colgate & Schenkel (b > K T / 2 + B) for device damping b, virtual damping B.
 double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, double planned_n_per_m);
 
-//! Once per tick: refits the BVH boxes, moves the proxy onto the surface (god-object), sets the device
-//! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, and the
-//! tissue contacts that receive minus that force.
+//! Once per tick: refits the BVH boxes, moves the proxy onto the surface (god-object) and picks the
+//! contact triangles. Every substep the proxy then rides on its contact points and the coupling
+//! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, goes to the
+//! device and, negated, into the tissue.
 void update_tool_contact(const Model& model, State& state, double tick_s);
 
 //! Every few ticks: pathology vertices near cavity triangles (not fused neighbours at rest).

@@ -34,10 +34,9 @@ std::vector<NodeRow> gershgorin_rows(const Model& m) {
     rows[b].stiffness_n_per_m += k * (a_free ? 2.0 : 1.0);
     rows[b].damping_n_s_per_m += c * (a_free ? 2.0 : 1.0);
   }
-  // Contact: the haptic coupling acts once per tick, which for stability weighs like a stiffness
-  // K * substeps^2 at the substep; pathology contact acts every substep.
-  const double steps = o.mass_scaling ? static_cast<double>(o.substeps_per_tick) : 1.0;
-  const double contact = o.coupling_stiffness_n_per_m * steps * steps + o.pathology_contact_n_per_m;
+  // Contact: the haptic coupling (re-evaluated every substep) and the pathology penalty both act as
+  // stiffness on the collision nodes.
+  const double contact = o.coupling_stiffness_n_per_m + o.pathology_contact_n_per_m;
   for (const std::uint32_t v : m.collide_nodes) rows[v].stiffness_n_per_m += contact;
   return rows;
 }

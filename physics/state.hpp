@@ -92,6 +92,9 @@ struct State {
   // Outputs.
   Vec3 device_force_n = Vec3::Zero();            //!< force to send to the device [N], finite and clamped
   Vec3 proxy_position_m = Vec3::Zero();          //!< god-object position of the tool frame origin [m]
+  Vec3 proxy_tick_m = Vec3::Zero();              //!< proxy as placed at the start of the tick [m]
+  Vec3 contact_origin_m = Vec3::Zero();          //!< weighted contact point at the start of the tick [m]
+  Vec3 coupling_damping_force_n = Vec3::Zero();  //!< B (proxy velocity - device velocity) this tick [N]
   Vec3 tissue_force_n = Vec3::Zero();            //!< force the tool applies to the tissue this tick [N]
   double coupling_stiffness_used_n_per_m = 0.0;  //!< K after the passivity and model limits [N/m]
   bool proxy_valid = false;

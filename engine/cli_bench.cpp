@@ -1,0 +1,185 @@
+// `hysim bench physics`: spring evaluations per second on lattices of 10^3-10^6 springs (hysim's loop
+// and the plain SoA double loop), the per-tick time of the default scene with a myoma and with a
+// polyp by phase, substeps per region, and the myoma/polyp force-displacement curves, as one JSON
+// object (--json) or a short report.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "engine/commands.hpp"
+#include "physics/bench.hpp"
+#include "physics/probe.hpp"
+#include "physics/scene.hpp"
+#include "physics/step.hpp"
+
+namespace hysim::engine {
+
+namespace {
+
+struct BenchOptions {
+  bool json = false;
+  int ticks = 4000;
+  int substeps = 1;
+  double tick_ms = 1.0;
+  double pressure_mmhg = 60.0;
+  bool quick = false;
+};
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string one;
+  f >> one;
+  return one.empty() ? "null" : one;
+}
+
+std::string timing_json(const physics::TickTiming& t) {
+  std::ostringstream o;
+  o << "{\"tick_median_ms\": " << num(t.median_ms) << ", \"tick_p99_ms\": " << num(t.p99_ms)
+    << ", \"tick_mean_ms\": " << num(t.mean_ms) << ", \"ticks\": " << t.ticks
+    << ", \"substeps_per_tick\": " << num(t.substeps_per_tick) << ", \"blowups\": " << t.blowups
+    << ", \"max_device_force_n\": " << num(t.max_device_force_n) << ", \"phases\": {\"springs\": " << num(t.springs_ms)
+    << ", \"pressure\": " << num(t.pressure_ms) << ", \"collisions\": " << num(t.collisions_ms)
+    << ", \"integration\": " << num(t.integration_ms) << ", \"unit\": \"ms per tick (mean)\"}}";
+  return o.str();
+}
+
+int run_bench(const BenchOptions& opt) {
+  using namespace physics;
+  std::ostringstream j;
+  // Lattices 10^3 .. 10^6 springs.
+  const std::size_t sizes[] = {1000, 10000, 100000, 1000000};
+  std::string lattices = "[";
+  LatticeSpeed largest;
+  for (const std::size_t target : sizes) {
+    if (opt.quick && target > 100000) continue;
+    const Model lattice = make_speed_lattice(target);
+    const LatticeSpeed r = measure_lattice(lattice, opt.quick ? 0.2 : 1.0);
+    lattices += std::string(lattices.size() > 1 ? ", " : "") + "{\"springs\": " + std::to_string(r.springs) +
+                ", \"evals_per_s\": " + num(r.evals_per_s) +
+                ", \"baseline_evals_per_s\": " + num(r.baseline_evals_per_s) + "}";
+    largest = r;
+  }
+  lattices += "]";
+
+  // The default scene: the physics stand-in cavity with a myoma, and with a polyp.
+  SolverOptions o = default_scene_options();
+  o.tick_s = opt.tick_ms * 1e-3;
+  o.substeps_per_tick = opt.substeps;
+  const auto build = [&](Pathology p) -> Expected<std::pair<Model, CavityScene>> {
+    CavitySpec spec;
+    spec.pathology = p;
+    CavityScene scene = make_cavity(spec);
+    auto model = scene.builder.build(o);
+    if (!model) return model.error();
+    return std::make_pair(std::move(*model), std::move(scene));
+  };
+  auto myoma = build(Pathology::myoma);
+  if (!myoma) {
+    std::cerr << "hysim bench physics: " << myoma.error().message << "\n";
+    return kBadInput;
+  }
+  auto polyp = build(Pathology::polyp);
+  if (!polyp) {
+    std::cerr << "hysim bench physics: " << polyp.error().message << "\n";
+    return kBadInput;
+  }
+  const double pressure = mmhg_to_pa(opt.pressure_mmhg);
+  const auto ticks = static_cast<std::size_t>(opt.ticks);
+  const auto time_scene = [&](const std::pair<Model, CavityScene>& s) {
+    ToolPath path{
+        .point_m = s.second.pathology_apex_m, .outward = s.second.pathology_normal, .depth_m = 2.5e-3, .period_s = 1.0};
+    return measure_ticks(s.first, path, pressure, ticks, 200);
+  };
+  const TickTiming tm = time_scene(*myoma);
+  const TickTiming tp = time_scene(*polyp);
+  const Model& m = myoma->first;
+
+  // Force-displacement at the device: myoma and polyp tissue blocks, same sphere, same coupling.
+  const double disp[] = {0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3};
+  BlockSpec block;
+  block.nx = block.ny = 13;
+  block.nz = 6;
+  ProbeSpec probe;
+  probe.surface_point_m = Vec3(6e-3, 6e-3, 5e-3);
+  probe.settle_ticks = opt.quick ? 400 : 1500;
+  std::string dmm = "[", fm = "[", fp = "[", ratio = "[";
+  block.material = Material::myoma;
+  const auto cm = probe_curve(*make_block(block).build(default_scene_options()), probe, disp);
+  block.material = Material::polyp;
+  const auto cp = probe_curve(*make_block(block).build(default_scene_options()), probe, disp);
+  for (std::size_t i = 0; i < cm.size(); ++i) {
+    const std::string sep = i ? ", " : "";
+    dmm += sep + num(disp[i] * 1e3);
+    fm += sep + num(cm[i].device_force_n);
+    fp += sep + num(cp[i].device_force_n);
+    ratio += sep + num(cm[i].device_force_n / cp[i].device_force_n);
+  }
+
+  std::string regions = "{";
+  for (std::size_t k = 0; k < kMaterialCount; ++k) {
+    const RegionPlan& r = m.regions[k];
+    if (r.nodes == 0) continue;
+    regions += std::string(regions.size() > 1 ? ", " : "") + "\"" + to_string(static_cast<Material>(k)) +
+               "\": {\"nodes\": " + std::to_string(r.nodes) + ", \"substeps\": " + std::to_string(r.substeps) +
+               ", \"substeps_unscaled\": " + std::to_string(r.substeps_unscaled) +
+               ", \"min_critical_step_us\": " + num(r.min_critical_step_s * 1e6) +
+               ", \"max_mass_factor\": " + num(r.max_mass_factor) +
+               ", \"added_mass_fraction\": " + num(r.added_mass_fraction) + "}";
+  }
+  regions += "}";
+
+  j << "{\"spring_evals_per_s\": " << num(largest.evals_per_s) << ", \"lattice_springs\": " << largest.springs
+    << ", \"baseline_soa_evals_per_s\": " << num(largest.baseline_evals_per_s)
+    << ", \"speedup_vs_baseline\": " << num(largest.evals_per_s / largest.baseline_evals_per_s)
+    << ", \"lattices\": " << lattices
+    << ", \"scene\": \"physics stand-in make_cavity (closed 4-layer ellipsoidal wall, outer layer fixed)\""
+    << ", \"scene_nodes\": " << m.node_count() << ", \"scene_springs\": " << m.spring_count()
+    << ", \"scene_triangles\": " << m.triangle_count() << ", \"tick_ms\": " << num(opt.tick_ms)
+    << ", \"pressure_mmhg\": " << num(opt.pressure_mmhg) << ", \"scene_tick_median_ms\": " << num(tm.median_ms)
+    << ", \"scene_tick_p99_ms\": " << num(tm.p99_ms) << ", \"substeps_per_tick\": " << m.substeps_per_tick
+    << ", \"phases\": {\"springs\": " << num(tm.springs_ms) << ", \"pressure\": " << num(tm.pressure_ms)
+    << ", \"collisions\": " << num(tm.collisions_ms) << ", \"integration\": " << num(tm.integration_ms)
+    << ", \"unit\": \"ms per tick (mean)\"}, \"regions\": " << regions << ", \"myoma_scene\": " << timing_json(tm)
+    << ", \"polyp_scene\": " << timing_json(tp) << ", \"probe\": {\"displacement_mm\": " << dmm
+    << "], \"myoma_force_n\": " << fm << "], \"polyp_force_n\": " << fp << "], \"ratio\": " << ratio
+    << "], \"coupling_n_per_m\": 600, \"tool_radius_mm\": 2}, \"load_average_1min\": " << load_average() << "}";
+  if (opt.json) {
+    std::cout << j.str() << "\n";
+  } else {
+    std::cout << "springs: " << num(largest.evals_per_s) << " evals/s on " << largest.springs << " springs ("
+              << num(largest.evals_per_s / largest.baseline_evals_per_s) << "x the plain SoA loop)\n"
+              << "scene (" << m.node_count() << " nodes, " << m.spring_count() << " springs, myoma): tick median "
+              << num(tm.median_ms) << " ms, p99 " << num(tm.p99_ms) << " ms\n"
+              << "polyp scene: tick median " << num(tp.median_ms) << " ms, p99 " << num(tp.p99_ms) << " ms\n"
+              << "(--json for every figure)\n";
+  }
+  return (tm.blowups == 0 && tp.blowups == 0) ? kOk : kFailure;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& root, Commands& commands) {
+  auto* bench = root.add_subcommand("bench", "Measure the speed of a module");
+  bench->require_subcommand(1);
+  auto* physics = bench->add_subcommand("physics", "Spring evaluations/s, scene tick time by phase, probe curves");
+  auto opt = std::make_shared<BenchOptions>();
+  physics->add_flag("--json", opt->json, "Print one JSON object");
+  physics->add_option("--ticks", opt->ticks, "Timed ticks per scene")->check(CLI::Range(100, 1000000));
+  physics->add_option("--substeps", opt->substeps, "Substeps per tick (mass scaling covers the rest)")
+      ->check(CLI::Range(1, 64));
+  physics->add_option("--tick-ms", opt->tick_ms, "Tick [ms]")->check(CLI::Range(0.25, 2.0));
+  physics->add_option("--pressure-mmhg", opt->pressure_mmhg, "Distension pressure [mmHg]")
+      ->check(CLI::Range(0.0, 200.0));
+  physics->add_flag("--quick", opt->quick, "Smaller lattices and shorter runs (for smoke tests)");
+  commands.push_back({physics, [opt] { return run_bench(*opt); }});
+}
+
+}  // namespace hysim::engine

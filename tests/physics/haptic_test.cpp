@@ -1,0 +1,140 @@
+// Tool contact and the force at the device: the proxy stays on the surface, the coupling obeys the
+// passivity bound and the force limit, a myoma feels markedly stiffer than a polyp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/contact.hpp"
+#include "physics/material.hpp"
+#include "physics/probe.hpp"
+#include "physics/scene.hpp"
+#include "physics/step.hpp"
+
+namespace hysim::physics {
+namespace {
+
+Model block(Material material, int nx, int nz, SolverOptions o) {
+  BlockSpec spec;
+  spec.nx = spec.ny = nx;
+  spec.nz = nz;
+  spec.material = material;
+  auto model = make_block(spec).build(o);
+  EXPECT_TRUE(model) << model.error().message;
+  return std::move(*model);
+}
+
+ProbeSpec centre_probe(int nx, int nz) {
+  ProbeSpec p;
+  const double h = BlockSpec{}.spacing_m;
+  p.surface_point_m = Vec3(h * (nx - 1) / 2.0, h * (nx - 1) / 2.0, h * (nz - 1));
+  p.outward = Vec3::UnitZ();
+  return p;
+}
+
+TEST(Coupling, PassivityBoundAndPlannedStiffnessLimitK) {
+  HapticParams h;
+  h.coupling_stiffness_n_per_m = 5000.0;
+  h.device_damping_n_s_per_m = 0.5;
+  h.coupling_damping_n_s_per_m = 0.1;
+  h.passivity_margin = 0.9;
+  EXPECT_NEAR(coupling_stiffness_limit(h, 1e-3, 1e9), 0.9 * 2.0 * (0.5 - 0.1) / 1e-3, 1e-9);  // K < 2 (b - B) / T
+  EXPECT_NEAR(coupling_stiffness_limit(h, 0.5e-3, 1e9), 0.9 * 2.0 * 0.4 / 0.5e-3, 1e-9);
+  EXPECT_DOUBLE_EQ(coupling_stiffness_limit(h, 1e-3, 300.0), 300.0);  // what the model was planned for
+  h.coupling_stiffness_n_per_m = 100.0;
+  EXPECT_DOUBLE_EQ(coupling_stiffness_limit(h, 1e-3, 1e9), 100.0);
+  h.device_damping_n_s_per_m = 0.0;
+  EXPECT_DOUBLE_EQ(coupling_stiffness_limit(h, 1e-3, 1e9), 0.0);  // no damping, no stiffness
+}
+
+TEST(Coupling, ProxyStaysOnTheSurfaceAndForceIsClamped) {
+  const int nx = 9, nz = 4;
+  const Model model = block(Material::myoma, nx, nz, default_scene_options());
+  const ProbeSpec p = centre_probe(nx, nz);
+  State s = make_state(model);
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 1.5e-3};
+  s.haptic.max_force_n = 0.5;
+  s.tool.device_position_m = p.surface_point_m + Vec3(0, 0, 3e-3);
+  step(model, s);
+  EXPECT_FALSE(s.in_contact);
+  EXPECT_TRUE(s.device_force_n.isZero());
+  // One tick after the device jumps 2 mm into the tissue: the proxy is held on the (still undeformed)
+  // surface, one radius above it, and the force points out of the tissue.
+  s.tool.device_position_m = p.surface_point_m + Vec3(0, 0, 1.5e-3 - 2e-3);
+  step(model, s);
+  EXPECT_TRUE(s.in_contact);
+  EXPECT_NEAR(s.proxy_position_m.z(), p.surface_point_m.z() + 1.5e-3, 1e-5);
+  EXPECT_NEAR(s.proxy_position_m.x(), p.surface_point_m.x(), 1e-6);
+  EXPECT_NEAR(s.device_force_n.norm(), 0.5, 1e-9);  // K * 2 mm = 1.2 N, clamped to max force
+  EXPECT_GT(s.device_force_n.z(), 0.49);
+  EXPECT_NEAR((s.tissue_force_n + s.device_force_n).norm(), 0.0, 1e-12);
+  // Deep push: the proxy never crosses the surface.
+  for (int t = 0; t < 300; ++t) {
+    s.tool.device_position_m.z() -= 2e-5;
+    step(model, s);
+    ASSERT_GT(s.proxy_position_m.z(), s.tool.device_position_m.z());
+  }
+  double lowest_top = 1.0;
+  for (std::size_t i = 0; i < model.node_count(); ++i)
+    if (std::abs(model.rest_position(i).z() - p.surface_point_m.z()) < 1e-9)
+      lowest_top = std::min(lowest_top, s.position(i).z());
+  EXPECT_GT(s.proxy_position_m.z() - lowest_top, 1.5e-3 * 0.9);  // still a radius outside the tissue
+}
+
+TEST(Coupling, CapsuleShaftTouchesAsWellAsTheTip) {
+  const int nx = 9, nz = 3;
+  const Model model = block(Material::polyp, nx, nz, default_scene_options());
+  const ProbeSpec p = centre_probe(nx, nz);
+  State s = make_state(model);
+  s.tool.active = true;
+  s.tool.shape_count = 1;  // a horizontal shaft lying on the surface, no tip sphere
+  s.tool.shapes[0] = {.a_m = Vec3(-3e-3, 0, 0), .b_m = Vec3(3e-3, 0, 0), .radius_m = 0.8e-3};
+  s.tool.device_position_m = p.surface_point_m + Vec3(0.3e-3, 0.2e-3, 0.8e-3 - 0.5e-3);
+  step(model, s);
+  EXPECT_TRUE(s.in_contact);
+  EXPECT_GT(s.tool_contact_count, 4u);  // the shaft lies across several triangles
+  EXPECT_NEAR(s.proxy_position_m.z(), p.surface_point_m.z() + 0.8e-3, 1e-5);
+}
+
+TEST(Probe, MyomaFeelsMarkedlyStifferThanPolyp) {
+  const int nx = 13, nz = 6;
+  const double displacements[] = {0.5e-3, 1.0e-3, 1.5e-3};
+  const ProbeSpec p = centre_probe(nx, nz);
+  const auto myoma = probe_curve(block(Material::myoma, nx, nz, default_scene_options()), p, displacements);
+  const auto polyp = probe_curve(block(Material::polyp, nx, nz, default_scene_options()), p, displacements);
+  for (std::size_t i = 0; i < myoma.size(); ++i) {
+    const double ratio = myoma[i].device_force_n / polyp[i].device_force_n;
+    EXPECT_GE(ratio, 3.0) << "at " << displacements[i] << " m";  // docs/physics.md: 3.6 - 4.4 at the device
+    // Tissue alone: the lattice is linear in E, so at comparable deflection its stiffness ratio is
+    // E_myoma / E_polyp = 9.4; read it through the series coupling F = d / (1/K + 1/k_t).
+    const double k_myoma = myoma[i].device_force_n / myoma[i].tissue_deflection_m;
+    const double k_polyp = polyp[i].device_force_n / polyp[i].tissue_deflection_m;
+    EXPECT_NEAR(k_myoma / k_polyp,
+                preset(Material::myoma).youngs_modulus_pa / preset(Material::polyp).youngs_modulus_pa, 0.25 * 9.4)
+        << "at " << displacements[i] << " m";
+    EXPECT_NEAR(myoma[i].device_force_n, 600.0 * (myoma[i].displacement_m - myoma[i].tissue_deflection_m), 2e-3);
+  }
+  EXPECT_LT(myoma[0].device_force_n, myoma[1].device_force_n);  // monotone curves
+  EXPECT_LT(polyp[1].device_force_n, polyp[2].device_force_n);
+}
+
+TEST(Probe, MassScalingLeavesTheForceDisplacementCurveUnchanged) {
+  const int nx = 7, nz = 5;  // thick enough that the lattice does not buckle under the tool
+  const double displacements[] = {0.4e-3, 0.8e-3};
+  ProbeSpec p = centre_probe(nx, nz);
+  p.settle_ticks = 600;
+  SolverOptions scaled = default_scene_options();
+  SolverOptions uniform = scaled;
+  uniform.mass_scaling = false;
+  const Model a = block(Material::polyp, nx, nz, scaled);
+  const Model b = block(Material::polyp, nx, nz, uniform);
+  ASSERT_GT(a.regions[static_cast<std::size_t>(Material::polyp)].max_mass_factor, 3.0);
+  ASSERT_GT(b.substeps_per_tick, 3);
+  const auto fa = probe_curve(a, p, displacements);
+  const auto fb = probe_curve(b, p, displacements);
+  for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_NEAR(fa[i].device_force_n / fb[i].device_force_n, 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace hysim::physics
