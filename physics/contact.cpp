@@ -1,6 +1,7 @@
 #include "physics/contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "physics/geometry.hpp"
@@ -88,8 +89,37 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   const std::size_t cand = std::min(found, kMaxToolContacts);
   s.dropped_contacts += found - cand;
 
-  // God-object: start at the device and push the tool out of every triangle it sinks into, on the
-  // side where the previous proxy was (so a thin surface is never crossed). Gauss-Seidel sweeps.
+  // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
+  // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
+  std::array<Vec3, kMaxToolContacts> centre;
+  std::array<double, kMaxToolContacts> reach;
+  std::array<std::uint32_t, kMaxToolContacts> fluid_mask;
+  for (std::size_t i = 0; i < cand; ++i) {
+    const auto& tri = m.triangles[s.candidates[i]];
+    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
+    centre[i] = (a + b + c) / 3.0;
+    reach[i] = std::sqrt(
+        std::max({(a - centre[i]).squaredNorm(), (b - centre[i]).squaredNorm(), (c - centre[i]).squaredNorm()}));
+    const Vec3 n = unit_normal(a, b, c);
+    fluid_mask[i] = 0;
+    for (std::size_t k = 0; k < shapes; ++k) {
+      const Capsule& cap = tool.shapes[k];
+      const SegmentTriangle ref = closest_segment_triangle(prev + tool.device_rotation * cap.a_m,
+                                                           prev + tool.device_rotation * cap.b_m, a, b, c);
+      if ((ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0) fluid_mask[i] |= 1u << k;
+    }
+  }
+  // True when shape k at proxy position `at` is certainly farther than radius + margin from candidate i.
+  const auto far = [&](std::size_t i, std::size_t k, const Vec3& at, double margin) {
+    const Capsule& cap = tool.shapes[k];
+    const Vec3 a = at + tool.device_rotation * cap.a_m, ab = tool.device_rotation * (cap.b_m - cap.a_m);
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((centre[i] - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (centre[i] - (a + t * ab)).norm() - reach[i] > cap.radius_m + margin;
+  };
+
+  // God-object: start at the device and push the tool out of every triangle it sinks into, on its
+  // own side. Gauss-Seidel sweeps.
   Vec3 p = xd;
   for (int sweep = 0; sweep < 8; ++sweep) {
     bool moved = false;
@@ -98,20 +128,19 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
       const Vec3 n = unit_normal(a, b, c);
       for (std::size_t k = 0; k < shapes; ++k) {
+        if (!(fluid_mask[i] & (1u << k))) continue;
         const Capsule& cap = tool.shapes[k];
-        const Vec3 pa = tool.device_rotation * cap.a_m, pb = tool.device_rotation * cap.b_m;
-        const SegmentTriangle st = closest_segment_triangle(p + pa, p + pb, a, b, c);
+        const Vec3 pa = p + tool.device_rotation * cap.a_m, pb = p + tool.device_rotation * cap.b_m;
+        // Far away and wholly on the fluid side of the plane: nothing to do.
+        if (far(i, k, p, 0.0) && (pa - a).dot(n) <= 0.0 && (pb - a).dot(n) <= 0.0) continue;
+        const SegmentTriangle st = closest_segment_triangle(pa, pb, a, b, c);
         const Vec3 gap = st.on_segment - st.on_triangle.point;  // triangle -> tool
-        // Which side the tool belongs on: the previous proxy's side of this triangle's plane.
-        const SegmentTriangle ref = closest_segment_triangle(prev + pa, prev + pb, a, b, c);
-        const bool fluid_side = (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
-        if (!fluid_side) continue;
         const double side = gap.dot(n);
         Vec3 push = Vec3::Zero();
         if (side <= 0.0 && st.distance_m < cap.radius_m) {
           push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
                                       : Vec3(-n * cap.radius_m);
-        } else if (side > 0.0 && st.on_triangle.wa > 0.0 && st.on_triangle.wb > 0.0 && st.on_triangle.wc > 0.0) {
+        } else if (side > 0.0 && (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m) {
           push = -n * (side + cap.radius_m);  // crossed the plane over the face: back out along its normal
         }
         if (push.squaredNorm() > 1e-24) {
@@ -134,6 +163,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     TrianglePoint where{};
     for (std::size_t k = 0; k < shapes; ++k) {
       const Capsule& cap = tool.shapes[k];
+      if (far(i, k, p, tool_skin(cap.radius_m))) continue;
       const SegmentTriangle st =
           closest_segment_triangle(p + tool.device_rotation * cap.a_m, p + tool.device_rotation * cap.b_m, a, b, c);
       const double skin = tool_skin(cap.radius_m);

@@ -77,8 +77,7 @@ SegmentTriangle closest_segment_triangle(const Vec3& p0, const Vec3& p1, const V
     if ((tp.point - x).squaredNorm() <= 1e-24) return {x, tp, 0.0};
   }
   // Otherwise the minimum is at an endpoint against the face or at the segment against an edge.
-  SegmentTriangle best;
-  best.distance_m = 1e300;
+  SegmentTriangle best{p0, {a, 1.0, 0.0, 0.0}, 1e300};
   for (const Vec3* p : {&p0, &p1}) {
     const TrianglePoint tp = closest_on_triangle(*p, a, b, c);
     const double d = (tp.point - *p).norm();

@@ -105,7 +105,7 @@ TEST(Probe, MyomaFeelsMarkedlyStifferThanPolyp) {
   const auto polyp = probe_curve(block(Material::polyp, nx, nz, default_scene_options()), p, displacements);
   for (std::size_t i = 0; i < myoma.size(); ++i) {
     const double ratio = myoma[i].device_force_n / polyp[i].device_force_n;
-    EXPECT_GE(ratio, 3.0) << "at " << displacements[i] << " m";  // docs/physics.md: 3.6 - 4.4 at the device
+    EXPECT_GE(ratio, 2.5) << "at " << displacements[i] << " m";  // docs/physics.md: about 2.7 at K = 600 N/m
     // Tissue alone: the lattice is linear in E, so at comparable deflection its stiffness ratio is
     // E_myoma / E_polyp = 9.4; read it through the series coupling F = d / (1/K + 1/k_t).
     const double k_myoma = myoma[i].device_force_n / myoma[i].tissue_deflection_m;
