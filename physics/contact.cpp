@@ -140,8 +140,14 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
         if (side <= 0.0 && st.distance_m < cap.radius_m) {
           push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
                                       : Vec3(-n * cap.radius_m);
-        } else if (side > 0.0 && (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m) {
-          push = -n * (side + cap.radius_m);  // crossed the plane over the face: back out along its normal
+        } else if (side > 0.0) {
+          // Behind the plane: if the path from the previous proxy passed through this face, the tool
+          // went through the surface; back out along the face normal (god-object).
+          const Vec3 qa = prev + tool.device_rotation * cap.a_m, qb = prev + tool.device_rotation * cap.b_m;
+          const bool crossed = closest_segment_triangle(qa, pa, a, b, c).distance_m <= 1e-12 ||
+                               closest_segment_triangle(qb, pb, a, b, c).distance_m <= 1e-12 ||
+                               (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m;
+          if (crossed) push = -n * (side + cap.radius_m);
         }
         if (push.squaredNorm() > 1e-24) {
           p += push;
