@@ -1,0 +1,128 @@
+// The SSE spring loop against the scalar reference, the pressure load against the derivative of the
+// enclosed volume, the refitted BVH against brute force, and the cavity opening with pressure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "physics/bvh.hpp"
+#include "physics/scene.hpp"
+#include "physics/springs.hpp"
+#include "physics/step.hpp"
+
+namespace hysim::physics {
+namespace {
+
+Model small_cavity(Pathology p) {
+  CavitySpec spec;
+  spec.around = 24;
+  spec.rings = 10;
+  spec.pathology = p;
+  return *make_cavity(spec).builder.build(default_scene_options());
+}
+
+void deform(const Model& m, State& s) {
+  for (std::size_t i = 0; i < m.node_count(); ++i) {
+    const double t = 0.37 * static_cast<double>(i);
+    s.set_position(i, s.position(i) + 4e-4 * Vec3(std::sin(t), std::cos(1.3 * t), std::sin(2.1 * t)));
+    s.set_velocity(i, 0.01 * Vec3(std::cos(t), std::sin(0.7 * t), 0.5));
+  }
+}
+
+TEST(Springs, SimdLoopMatchesScalarReference) {
+  const Model m = small_cavity(Pathology::myoma);
+  State s = make_state(m);
+  deform(m, s);
+  std::vector<float> f1(s.f.size(), 0.0f), f2(s.f.size(), 0.0f);
+  accumulate_spring_forces(m, s.x.data(), s.v.data(), f1.data());
+  accumulate_spring_forces_scalar(m, s.x.data(), s.v.data(), f2.data());
+  double scale = 0.0;
+  for (const float f : f2) scale = std::max(scale, static_cast<double>(std::abs(f)));
+  ASSERT_GT(scale, 0.0);
+  for (std::size_t i = 0; i < f1.size(); ++i) ASSERT_NEAR(f1[i], f2[i], 1e-4 * scale) << i;
+}
+
+TEST(Pressure, ForceIsPressureTimesVolumeGradient) {
+  // Virtual work: the pressure force on a node is p dV/dx_i (central differences of enclosed_volume).
+  const Model m = small_cavity(Pathology::none);
+  State s = make_state(m);
+  s.cavity_pressure_pa = 8000.0;
+  s.v.assign(s.v.size(), 0.0f);
+  const std::vector<float> x0 = s.x;
+  State springs_only = s;
+  springs_only.cavity_pressure_pa = 0.0;
+  compute_forces(m, s);
+  compute_forces(m, springs_only);
+  double total[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < m.node_count(); ++i)
+    for (std::size_t c = 0; c < 3; ++c) total[c] += s.f[4 * i + c] - springs_only.f[4 * i + c];
+  for (const double t : total) EXPECT_NEAR(t, 0.0, 1e-6);  // closed surface: no net force
+  for (const std::size_t i : {std::size_t{0}, std::size_t{5}, std::size_t{77}, std::size_t{150}}) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      State probe = s;
+      const double h = 1e-5;
+      probe.x[4 * i + c] = x0[4 * i + c] + static_cast<float>(h);
+      const double vp = enclosed_volume(m, probe);
+      probe.x[4 * i + c] = x0[4 * i + c] - static_cast<float>(h);
+      const double vm = enclosed_volume(m, probe);
+      const double expected = 8000.0 * (vp - vm) / (2 * h);
+      EXPECT_NEAR(s.f[4 * i + c] - springs_only.f[4 * i + c], expected, 1e-3 * std::abs(expected) + 1e-7);
+    }
+  }
+}
+
+TEST(Pressure, CavityOpensWithPressureAndCollapsesWhenItFalls) {
+  const Model m = small_cavity(Pathology::myoma);
+  State s = make_state(m);
+  const double v0 = enclosed_volume(m, s);
+  ASSERT_GT(v0, 0.0);
+  s.cavity_pressure_pa = mmhg_to_pa(100.0);
+  for (int t = 0; t < 1500; ++t) ASSERT_EQ(step(m, s), StepStatus::ok);
+  const double open = enclosed_volume(m, s);
+  EXPECT_GT(open, 1.05 * v0);
+  s.cavity_pressure_pa = mmhg_to_pa(30.0);
+  for (int t = 0; t < 1500; ++t) ASSERT_EQ(step(m, s), StepStatus::ok);
+  const double lower = enclosed_volume(m, s);
+  EXPECT_LT(lower, open);
+  EXPECT_GT(lower, v0);
+  s.cavity_pressure_pa = 0.0;
+  for (int t = 0; t < 3000; ++t) ASSERT_EQ(step(m, s), StepStatus::ok);
+  EXPECT_NEAR(enclosed_volume(m, s) / v0, 1.0, 0.01);  // back to the unloaded shape
+}
+
+TEST(Bvh, RefittedQueryFindsEveryOverlappingTriangle) {
+  const Model m = small_cavity(Pathology::polyp);
+  State s = make_state(m);
+  deform(m, s);
+  refit_bvh(m, s.x.data(), 0.0f, s.bvh_boxes);
+  std::vector<std::uint32_t> out(m.triangle_count());
+  for (int q = 0; q < 20; ++q) {
+    const Vec3 c = s.position(static_cast<std::size_t>(q * 37) % m.node_count());
+    const float r = 2e-3f + 1e-4f * static_cast<float>(q);
+    Box box{{static_cast<float>(c.x()) - r, static_cast<float>(c.y()) - r, static_cast<float>(c.z()) - r},
+            {static_cast<float>(c.x()) + r, static_cast<float>(c.y()) + r, static_cast<float>(c.z()) + r}};
+    const std::size_t n = query_bvh(m, s.bvh_boxes, box, out);
+    std::vector<std::uint32_t> got(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n)), want;
+    for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+      bool overlap = true;
+      for (int k = 0; k < 3; ++k) {
+        float lo = 1e30f, hi = -1e30f;
+        for (const std::uint32_t v : m.triangles[t]) {
+          lo = std::min(lo, s.x[4 * v + static_cast<std::size_t>(k)]);
+          hi = std::max(hi, s.x[4 * v + static_cast<std::size_t>(k)]);
+        }
+        overlap = overlap && lo <= box.hi[k] && box.lo[k] <= hi;
+      }
+      if (overlap) want.push_back(t);
+    }
+    // Leaves are returned whole: no overlapping triangle may be missed, few extra may come along.
+    std::sort(got.begin(), got.end());
+    EXPECT_TRUE(std::includes(got.begin(), got.end(), want.begin(), want.end())) << "query " << q;
+    EXPECT_LE(got.size(), 4 * want.size() + 8) << "query " << q;
+    EXPECT_FALSE(want.empty());
+  }
+}
+
+}  // namespace
+}  // namespace hysim::physics
