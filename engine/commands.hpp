@@ -12,6 +12,7 @@ void add_generate_command(CLI::App& root, Commands& commands);
 void add_validate_command(CLI::App& root, Commands& commands);
 void add_devices_command(CLI::App& root, Commands& commands);
 void add_render_command(CLI::App& root, Commands& commands);
+void add_bench_command(CLI::App& root, Commands& commands);
 
 inline constexpr CommandRegistrar kCommandRegistrars[] = {
     add_info_command,
@@ -19,6 +20,7 @@ inline constexpr CommandRegistrar kCommandRegistrars[] = {
     add_validate_command,
     add_devices_command,
     add_render_command,
+    add_bench_command,
 };
 
 }  // namespace hysim::engine

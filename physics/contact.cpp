@@ -1,6 +1,7 @@
 #include "physics/contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "physics/geometry.hpp"
@@ -31,6 +32,25 @@ void clear_tool(State& s) {
   s.in_contact = false;
 }
 
+// The coupling force at the current tissue positions: the proxy moves with the weighted contact
+// point since the tick began, F = K (proxy - device) + damping, zero once it would pull, clamped.
+void coupling_force(const Model& m, State& s) {
+  Vec3 q = Vec3::Zero();
+  for (std::size_t i = 0; i < s.tool_contact_count; ++i) {
+    const ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) q += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+  }
+  const Vec3 xd = s.tool.device_position_m;
+  const Vec3 p = s.proxy_tick_m + (q - s.contact_origin_m);
+  Vec3 force = s.coupling_stiffness_used_n_per_m * (p - xd) + s.coupling_damping_force_n;
+  if ((p - xd).dot(s.proxy_tick_m - xd) <= 0.0 || !force.allFinite()) force.setZero();
+  const double fmax = std::max(0.0, s.haptic.max_force_n);
+  if (force.norm() > fmax) force *= fmax / force.norm();
+  s.proxy_position_m = p;
+  s.device_force_n = force;
+  s.tissue_force_n = -force;
+}
+
 }  // namespace
 
 double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
@@ -59,7 +79,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
   for (std::size_t k = 0; k < shapes; ++k) {
     const Capsule& c = tool.shapes[k];
-    const double r = c.radius_m + kToolSkin;
+    const double r = c.radius_m + tool_skin(c.radius_m);
     for (const Vec3* origin : {&xd, &prev}) {
       grow(q, *origin + tool.device_rotation * c.a_m, r);
       grow(q, *origin + tool.device_rotation * c.b_m, r);
@@ -69,8 +89,37 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   const std::size_t cand = std::min(found, kMaxToolContacts);
   s.dropped_contacts += found - cand;
 
-  // God-object: start at the device and push the tool out of every triangle it sinks into, on the
-  // side where the previous proxy was (so a thin surface is never crossed). Gauss-Seidel sweeps.
+  // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
+  // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
+  std::array<Vec3, kMaxToolContacts> centre;
+  std::array<double, kMaxToolContacts> reach;
+  std::array<std::uint32_t, kMaxToolContacts> fluid_mask;
+  for (std::size_t i = 0; i < cand; ++i) {
+    const auto& tri = m.triangles[s.candidates[i]];
+    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
+    centre[i] = (a + b + c) / 3.0;
+    reach[i] = std::sqrt(
+        std::max({(a - centre[i]).squaredNorm(), (b - centre[i]).squaredNorm(), (c - centre[i]).squaredNorm()}));
+    const Vec3 n = unit_normal(a, b, c);
+    fluid_mask[i] = 0;
+    for (std::size_t k = 0; k < shapes; ++k) {
+      const Capsule& cap = tool.shapes[k];
+      const SegmentTriangle ref = closest_segment_triangle(prev + tool.device_rotation * cap.a_m,
+                                                           prev + tool.device_rotation * cap.b_m, a, b, c);
+      if ((ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0) fluid_mask[i] |= 1u << k;
+    }
+  }
+  // True when shape k at proxy position `at` is certainly farther than radius + margin from candidate i.
+  const auto far = [&](std::size_t i, std::size_t k, const Vec3& at, double margin) {
+    const Capsule& cap = tool.shapes[k];
+    const Vec3 a = at + tool.device_rotation * cap.a_m, ab = tool.device_rotation * (cap.b_m - cap.a_m);
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((centre[i] - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (centre[i] - (a + t * ab)).norm() - reach[i] > cap.radius_m + margin;
+  };
+
+  // God-object: start at the device and push the tool out of every triangle it sinks into, on its
+  // own side. Gauss-Seidel sweeps.
   Vec3 p = xd;
   for (int sweep = 0; sweep < 8; ++sweep) {
     bool moved = false;
@@ -79,21 +128,26 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
       const Vec3 n = unit_normal(a, b, c);
       for (std::size_t k = 0; k < shapes; ++k) {
+        if (!(fluid_mask[i] & (1u << k))) continue;
         const Capsule& cap = tool.shapes[k];
-        const Vec3 pa = tool.device_rotation * cap.a_m, pb = tool.device_rotation * cap.b_m;
-        const SegmentTriangle st = closest_segment_triangle(p + pa, p + pb, a, b, c);
+        const Vec3 pa = p + tool.device_rotation * cap.a_m, pb = p + tool.device_rotation * cap.b_m;
+        // Far away and wholly on the fluid side of the plane: nothing to do.
+        if (far(i, k, p, 0.0) && (pa - a).dot(n) <= 0.0 && (pb - a).dot(n) <= 0.0) continue;
+        const SegmentTriangle st = closest_segment_triangle(pa, pb, a, b, c);
         const Vec3 gap = st.on_segment - st.on_triangle.point;  // triangle -> tool
-        // Which side the tool belongs on: the previous proxy's side of this triangle's plane.
-        const SegmentTriangle ref = closest_segment_triangle(prev + pa, prev + pb, a, b, c);
-        const bool fluid_side = (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
-        if (!fluid_side) continue;
         const double side = gap.dot(n);
         Vec3 push = Vec3::Zero();
         if (side <= 0.0 && st.distance_m < cap.radius_m) {
           push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
                                       : Vec3(-n * cap.radius_m);
-        } else if (side > 0.0 && st.distance_m < cap.radius_m + kPathologyMaxDepth) {
-          push = -n * (side + cap.radius_m);  // crossed the plane: back out along the face normal
+        } else if (side > 0.0) {
+          // Behind the plane: if the path from the previous proxy passed through this face, the tool
+          // went through the surface; back out along the face normal (god-object).
+          const Vec3 qa = prev + tool.device_rotation * cap.a_m, qb = prev + tool.device_rotation * cap.b_m;
+          const bool crossed = closest_segment_triangle(qa, pa, a, b, c).distance_m <= 1e-12 ||
+                               closest_segment_triangle(qb, pb, a, b, c).distance_m <= 1e-12 ||
+                               (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m;
+          if (crossed) push = -n * (side + cap.radius_m);
         }
         if (push.squaredNorm() > 1e-24) {
           p += push;
@@ -115,9 +169,11 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     TrianglePoint where{};
     for (std::size_t k = 0; k < shapes; ++k) {
       const Capsule& cap = tool.shapes[k];
+      if (far(i, k, p, tool_skin(cap.radius_m))) continue;
       const SegmentTriangle st =
           closest_segment_triangle(p + tool.device_rotation * cap.a_m, p + tool.device_rotation * cap.b_m, a, b, c);
-      const double w = std::clamp((cap.radius_m + kToolSkin - st.distance_m) / kToolSkin, 0.0, 1.0);
+      const double skin = tool_skin(cap.radius_m);
+      const double w = std::clamp((cap.radius_m + skin - st.distance_m) / skin, 0.0, 1.0);
       if (w > best) {
         best = w;
         where = st.on_triangle;
@@ -132,29 +188,35 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     total += best;
   }
 
-  // Virtual coupling, limited by passivity and the model's planned K, then by the device's max force.
+  // Virtual coupling, limited by passivity and the model's planned K; the force itself is evaluated
+  // every substep (accumulate_contact_forces) with the proxy riding on its contact points.
   const double k = coupling_stiffness_limit(s.haptic, tick_s, m.options.coupling_stiffness_n_per_m);
   s.coupling_stiffness_used_n_per_m = k;
-  const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_position_m) / tick_s) : Vec3::Zero();
+  const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_tick_m) / tick_s) : Vec3::Zero();
+  s.proxy_tick_m = p;
   s.proxy_position_m = p;
   s.proxy_valid = true;
-  if (count == 0 || total <= 0.0) {
+  if (count == 0 || total <= 0.0 || (p - xd).squaredNorm() == 0.0) {
     clear_tool(s);
     return;
   }
   const double b =
       std::clamp(s.haptic.coupling_damping_n_s_per_m, 0.0, std::max(0.0, s.haptic.device_damping_n_s_per_m));
-  Vec3 force = k * (p - xd) + b * (proxy_velocity - tool.device_velocity_m_s);
-  const double fmax = std::max(0.0, s.haptic.max_force_n);
-  if (!force.allFinite()) force.setZero();
-  if (force.norm() > fmax) force *= fmax / force.norm();
-  s.device_force_n = force;
-  s.tissue_force_n = -force;
+  s.coupling_damping_force_n = b * (proxy_velocity - tool.device_velocity_m_s);
+  if (!s.coupling_damping_force_n.allFinite()) s.coupling_damping_force_n.setZero();
   s.in_contact = true;
   s.tool_contact_count = count;
   const float inv_total = static_cast<float>(1.0 / total);
-  for (std::size_t i = 0; i < count; ++i)
-    for (float& w : s.tool_contacts[i].w) w *= inv_total;
+  Vec3 origin = Vec3::Zero();
+  for (std::size_t i = 0; i < count; ++i) {
+    ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) {
+      tc.w[j] *= inv_total;
+      origin += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+    }
+  }
+  s.contact_origin_m = origin;
+  coupling_force(m, s);
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
@@ -188,8 +250,9 @@ void update_pathology_pairs(const Model& m, State& s) {
 
 void accumulate_contact_forces(const Model& m, State& s) {
   float* f = s.f.data();
-  // The tool's force on the tissue, fixed for the tick, spread over the contact triangles.
+  // The tool's force on the tissue, re-evaluated at this substep, spread over the contact triangles.
   if (s.in_contact) {
+    coupling_force(m, s);
     const float tf[3] = {static_cast<float>(s.tissue_force_n.x()), static_cast<float>(s.tissue_force_n.y()),
                          static_cast<float>(s.tissue_force_n.z())};
     for (std::size_t i = 0; i < s.tool_contact_count; ++i) {
