@@ -1,0 +1,248 @@
+// `hysim scene`: an organ with one or more fused pathologies (paper section 4) as one mesh file in
+// millimetres with tissue labels (PLY property + a separate JSON), an optional JSON summary and
+// the Figure 2 stage meshes.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "engine/commands.hpp"
+#include "engine/pathology_flags.hpp"
+#include "pathology/mesh_io.hpp"
+#include "pathology/random.hpp"
+#include "pathology/scene.hpp"
+
+namespace hysim::engine {
+namespace {
+
+using namespace hysim::pathology;
+
+struct SceneOptions {
+  std::map<std::string, std::vector<std::string>> values;  // per pathology flag, every occurrence
+  std::string location, pathologies, seed = "1", organ, out, stages;
+  bool json = false;
+};
+
+constexpr const char* kPathologyFlags[] = {
+    "--type",       "--diameter-mm", "--figo",           "--intramural-fraction", "--length-mm",
+    "--width-mm",   "--base",        "--stalk-width-mm", "--stalk-length-mm",     "--split-tip",
+    "--resolution", "--octaves"};
+
+std::string& field(PathologyFlags& f, const std::string& flag) {
+  if (flag == "--type") return f.type;
+  if (flag == "--diameter-mm") return f.diameter_mm;
+  if (flag == "--figo") return f.figo;
+  if (flag == "--intramural-fraction") return f.intramural_fraction;
+  if (flag == "--length-mm") return f.length_mm;
+  if (flag == "--width-mm") return f.width_mm;
+  if (flag == "--base") return f.base;
+  if (flag == "--stalk-width-mm") return f.stalk_width_mm;
+  if (flag == "--stalk-length-mm") return f.stalk_length_mm;
+  if (flag == "--split-tip") return f.split_tip;
+  if (flag == "--resolution") return f.resolution;
+  return f.octaves;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string vec_mm(const Vec3& v) {
+  std::ostringstream o;
+  o << "[" << v.x() * 1e3 << ", " << v.y() * 1e3 << ", " << v.z() * 1e3 << "]";
+  return o.str();
+}
+
+int bad_input(const std::string& message) {
+  std::cerr << "hysim scene: " << message << "\n";
+  return kBadInput;
+}
+
+int run_scene(CLI::App* app, const SceneOptions& o) {
+  SceneRequest request;
+  {
+    std::uint64_t seed = 0;
+    std::istringstream in(o.seed);
+    if (!(in >> seed) || !in.eof() || o.seed.empty() || o.seed[0] == '-')
+      return bad_input("--seed '" + o.seed + "' is out of range: must be an unsigned 64-bit integer");
+    request.seed = seed;
+  }
+  if (o.out.empty()) return bad_input("--out is required");
+  if (auto fmt = mesh_format_from_path(o.out); !fmt) return bad_input("--out " + fmt.error().message);
+  if (!o.location.empty()) {
+    auto r = region_from_string(o.location);
+    if (!r) return bad_input("--location " + r.error().message);
+    request.location = *r;
+  }
+  if (!o.pathologies.empty()) {
+    std::istringstream in(o.pathologies);
+    unsigned n = 0;
+    if (!(in >> n) || !in.eof() || n < 1 || n > 8 || o.pathologies[0] == '-')
+      return bad_input("--pathologies '" + o.pathologies + "' is out of range: must be an integer in [1, 8]");
+    request.count = n;
+  }
+  // Group the pathology flags: each --type starts a pathology; flags before the first --type are an error.
+  std::vector<PathologyFlags> groups;
+  std::map<std::string, std::size_t> used;
+  for (const CLI::Option* opt : app->parse_order()) {
+    const std::string flag = "--" + opt->get_single_name();
+    if (!o.values.count(flag)) continue;
+    const std::string value = o.values.at(flag)[used[flag]++];
+    if (flag == "--type") groups.emplace_back();
+    if (groups.empty()) return bad_input(flag + " given before any --type: each pathology starts with --type");
+    std::string& slot = field(groups.back(), flag);
+    if (!slot.empty()) return bad_input(flag + " given twice for pathology " + std::to_string(groups.size()));
+    slot = value;
+  }
+  const Rng root(request.seed);
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    groups[k].seed = std::to_string(derive_seed(request.seed, "design/" + std::to_string(k)));
+    auto params = pathology_params_from_flags(groups[k]);
+    if (!params) return bad_input("pathology " + std::to_string(k + 1) + ": " + params.error().message);
+    request.pathologies.push_back({*params, std::nullopt});
+  }
+  if (!o.organ.empty()) {
+    auto organ = load_organ(o.organ);
+    if (!organ) return bad_input("--organ " + organ.error().message);
+    request.organ = std::move(*organ);
+  }
+  request.keep_stages = !o.stages.empty();
+  const auto t0 = std::chrono::steady_clock::now();
+  SceneResult result = build_scene(request);
+  if (!result.scene) {
+    if (result.error->bad_input) return bad_input(result.error->message);
+    std::cerr << "hysim scene: " << result.error->message << "\n";
+    return kFailure;
+  }
+  const Scene& scene = *result.scene;
+  // Outputs: the mesh (atomic), the labels JSON, the stages.
+  auto tw = std::chrono::steady_clock::now();
+  const std::filesystem::path out(o.out);
+  std::filesystem::path labels = out;
+  labels.replace_extension(".labels.json");
+  if (!o.stages.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.stages, ec);
+    if (ec) return bad_input("--stages '" + o.stages + "': cannot create the folder: " + ec.message());
+  }
+  if (auto s = write_mesh(out, scene.mesh); !s) {
+    std::cerr << "hysim scene: " << s.error().message << "\n";
+    return kFailure;
+  }
+  {
+    std::ostringstream j;
+    j << "{\"vertices\": " << scene.mesh.vertex_count() << ", \"tissue\": [";
+    for (std::size_t v = 0; v < scene.mesh.vertex_count(); ++v)
+      j << (v ? "," : "") << "\"" << physics::to_string(scene.mesh.tissue[v]) << "\"";
+    j << "], \"region\": [";
+    for (std::size_t v = 0; v < scene.region.size(); ++v)
+      j << (v ? "," : "") << "\"" << to_string(scene.region[v]) << "\"";
+    j << "]}\n";
+    const std::filesystem::path tmp = labels.string() + ".tmp";
+    std::ofstream f(tmp);
+    f << j.str();
+    f.close();
+    if (!f) {
+      std::filesystem::remove(out);
+      std::cerr << "hysim scene: cannot write '" << labels.string() << "'\n";
+      return kFailure;
+    }
+    std::filesystem::rename(tmp, labels);
+  }
+  if (!o.stages.empty()) {
+    const std::filesystem::path dir(o.stages);
+    for (auto [name, mesh] : {std::pair{"before_merge.ply", &scene.stages.before_merge},
+                              std::pair{"rim_connections.ply", &scene.stages.rim_connections},
+                              std::pair{"after_relaxation.ply", &scene.stages.after_relaxation}}) {
+      if (auto s = write_mesh(dir / name, *mesh); !s) {
+        std::cerr << "hysim scene: " << s.error().message << "\n";
+        return kFailure;
+      }
+    }
+  }
+  const double write_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
+  (void)t0;
+  if (o.json) {
+    std::ostringstream j;
+    j.precision(10);
+    j << "{\"seed\": " << request.seed << ", \"organ\": {\"source\": \"" << json_escape(scene.organ.source) << "\"";
+    if (!scene.organ.from_file)
+      for (const auto& row : organ_param_table())
+        j << ", \"" << row.name << "\": " << organ_param_value(scene.organ.params, row);
+    j << ", \"cavity_volume_ml\": " << scene.organ.cavity_volume_m3 * 1e6
+      << ", \"left_ostium_mm\": " << vec_mm(scene.organ.left_ostium.position_m)
+      << ", \"right_ostium_mm\": " << vec_mm(scene.organ.right_ostium.position_m) << "}, \"pathologies\": [";
+    double relax_ms = 0;
+    for (std::size_t k = 0; k < scene.pathologies.size(); ++k) {
+      const auto& p = scene.pathologies[k];
+      relax_ms += p.timings_ms[3];
+      j << (k ? ", " : "") << "{\"type\": \"" << to_string(p.type) << "\", \"region\": \"" << to_string(p.region)
+        << "\", \"origin_mm\": " << vec_mm(p.origin_m) << ", \"axis\": [" << p.axis.x() << ", " << p.axis.y() << ", "
+        << p.axis.z() << "], \"height_mm\": " << p.height_m * 1e3
+        << ", \"socket_depth_mm\": " << p.socket_depth_m * 1e3;
+      if (p.type == PathologyType::myoma) {
+        j << ", \"diameter_mm\": " << p.params.myoma.diameter_m * 1e3 << ", \"figo\": " << p.params.myoma.figo
+          << ", \"intramural_fraction\": " << p.params.myoma.intramural_fraction;
+      } else {
+        j << ", \"length_mm\": " << p.params.polyp.length_m * 1e3 << ", \"width_mm\": ["
+          << p.params.polyp.width1_m * 1e3 << ", " << p.params.polyp.width2_m * 1e3 << "], \"base\": \""
+          << to_string(p.params.polyp.base) << "\"";
+      }
+      j << ", \"seed\": " << p.params.seed << ", \"organ_rim\": " << p.organ_rim.size()
+        << ", \"pathology_rim\": " << p.pathology_rim.size() << ", \"strip_triangles\": " << p.strip.size()
+        << ", \"relaxation_iterations\": " << p.relax_iterations
+        << ", \"relaxation_residual_n\": " << p.relax_residual_n
+        << ", \"collision_corrected\": " << p.collision_corrected
+        << ", \"collision_max_move_mm\": " << p.collision_max_move_m * 1e3 << "}";
+    }
+    const auto& m = scene.model;
+    j << "], \"vertices\": " << scene.mesh.vertex_count() << ", \"triangles\": " << scene.mesh.triangle_count()
+      << ", \"nodes\": " << m.node_count() << ", \"springs\": " << m.spring_count() << ", \"springs_by_kind\": {";
+    for (std::size_t k = 0; k < physics::kSpringKindCount; ++k) {
+      const auto kind = static_cast<physics::SpringKind>(k);
+      j << (k ? ", " : "") << "\"" << physics::to_string(kind) << "\": " << m.count_springs(kind);
+    }
+    j << "}, \"timings_ms\": {\"organ\": " << scene.timings.organ_ms << ", \"design\": " << scene.timings.design_ms
+      << ", \"fusion\": " << scene.timings.fusion_ms << ", \"relaxation\": " << relax_ms
+      << ", \"model\": " << scene.timings.model_ms << ", \"verify\": " << scene.timings.verify_ms
+      << ", \"write\": " << write_ms << "}, \"total_ms\": " << scene.timings.total_ms() + write_ms << ", \"out\": \""
+      << json_escape(o.out) << "\", \"labels\": \"" << json_escape(labels.string()) << "\"}\n";
+    std::cout << j.str();
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void add_scene_command(CLI::App& root, Commands& commands) {
+  auto* app = root.add_subcommand("scene", "Fuse one or more pathologies into a distended uterus (paper section 4)");
+  auto options = std::make_shared<SceneOptions>();
+  for (const char* flag : kPathologyFlags) {
+    app->add_option(flag, options->values[flag],
+                    std::string("Pathology flag as for `hysim generate` (repeatable: each --type starts one)"))
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false);
+  }
+  app->add_option("--location", options->location,
+                  "Region for pathologies: fundus, left-cornu, right-cornu, anterior, posterior, left-wall, "
+                  "right-wall, isthmus, cervical-canal (default: drawn with clinical weights)");
+  app->add_option("--pathologies", options->pathologies,
+                  "Number of pathologies, 1-8 (missing ones drawn from the seed)");
+  app->add_option("--seed", options->seed, "Scene seed, unsigned 64-bit (default 1)");
+  app->add_option("--organ", options->organ,
+                  "Organ mesh file (.ply/.obj/.off/.stl, mm) instead of the parametric uterus");
+  app->add_option("--out", options->out, "Output mesh file (.ply/.obj/.off/.stl, mm); labels beside as .labels.json");
+  app->add_flag("--json", options->json, "Print a JSON summary");
+  app->add_option("--stages", options->stages,
+                  "Folder for before_merge.ply, rim_connections.ply, after_relaxation.ply");
+  commands.push_back({app, [app, options] { return run_scene(app, *options); }});
+}
+
+}  // namespace hysim::engine
