@@ -75,7 +75,7 @@ std::vector<double> equal_arc_angles(double a, double b, std::uint32_t n) {
   for (std::uint32_t i = 0; i <= quarter; ++i) {
     const double target = cumulative.back() * i / quarter;
     const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), target);
-    const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - cumulative.begin()));
+    const auto k = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - cumulative.begin(), 1, samples));
     const double f = (target - cumulative[k - 1]) / std::max(1e-300, cumulative[k] - cumulative[k - 1]);
     first[i] = 0.5 * kPi * (static_cast<double>(k - 1) + std::clamp(f, 0.0, 1.0)) / samples;
   }
