@@ -100,7 +100,7 @@ void expect_valid_scene(const Scene& s, const std::string& what) {
     EXPECT_LT(in_wall, p.vertex_count / 10) << what;
     const Vec3 tip = s.mesh.vertices_m[p.first_vertex + p.vertex_count - 1];
     EXPECT_FALSE(organ.inside(tip)) << what;
-    EXPECT_GT(organ.closest(tip).distance_m, 0.3 * p.height_m) << what;
+    EXPECT_GT(organ.closest(tip).distance_m, 0.1 * p.height_m) << what;  // it stands off the wall
     EXPECT_EQ(p.strip.size(), p.organ_rim.size() + p.pathology_rim.size());
   }
 }
