@@ -13,3 +13,15 @@ hysim_target_options(hysim)
 
 # The include check over the whole tree, now that every module has declared its DEPENDS.
 hysim_check_module_dag()
+
+# The built-in case of `hysim run` without --case is the library's random.toml, compiled in.
+file(READ "${PROJECT_SOURCE_DIR}/scenarios/cases/random.toml" HYSIM_DEFAULT_CASE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/cases/random.toml")
+file(CONFIGURE OUTPUT "${HYSIM_GENERATED_DIR}/hysim/default_case.hpp" CONTENT
+"// Generated from scenarios/cases/random.toml by engine/CMakeLists.txt; do not edit.
+#pragma once
+namespace hysim::engine {
+inline constexpr const char* kDefaultCaseName = \"random.toml\";
+inline constexpr const char* kDefaultCaseText = R\"hysimcase(@HYSIM_DEFAULT_CASE_TEXT@)hysimcase\";
+}  // namespace hysim::engine
+" @ONLY)

@@ -19,6 +19,7 @@ struct ScopeConfig {
   Vec3 anterior{0, 1, 0};           //!< unit, toward the anterior wall (the image's "up" at zero roll)
   double oblique_deg = 30.0;        //!< view angle from the shaft axis: 0, 12 or 30 [deg]
   double max_insertion_m = 0.12;    //!< shaft length past the fulcrum [m]
+  double start_insertion_m = 0.02;  //!< tip depth at the start of a rate-driven session [m]
   double max_tilt_rad = 0.7;        //!< pivot range about the fulcrum [rad]
   double max_extension_m = 0.030;   //!< instrument travel ahead of the lens [m]
   double insertion_speed_m_per_s = 0.020;  //!< at full rate input [m/s]

@@ -1,0 +1,132 @@
+#include "engine/scene_setup.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "pathology/scene.hpp"
+#include "scenarios/pathology_params.hpp"
+
+namespace hysim::engine {
+
+Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, const physics::Model& m,
+                                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pathology_vertices,
+                                       const SimulationOptions& options) {
+  physics::ModelBuilder b;
+  for (std::size_t i = 0; i < m.node_count(); ++i) {
+    const double inv = m.inv_mass_per_kg[i];
+    const auto node = b.add_node(m.rest_position(i), inv > 0 ? 1.0 / inv : 1.0, m.node_material[i]);
+    if (inv == 0.0) b.fix_node(node);
+  }
+  for (std::size_t s = 0; s < m.spring_count(); ++s)
+    b.add_spring({m.spring_a[s], m.spring_b[s], m.spring_rest_m[s], m.spring_k_n_per_m[s], m.spring_c_n_s_per_m[s],
+                  m.spring_kind[s], m.spring_material[s]});
+  // Which pathology (1-based surface group) each vertex belongs to; 0 for the organ.
+  std::vector<std::uint8_t> group(mesh.vertex_count(), 0);
+  for (std::size_t k = 0; k < pathology_vertices.size(); ++k)
+    for (std::uint32_t v = pathology_vertices[k].first;
+         v < pathology_vertices[k].first + pathology_vertices[k].second && v < group.size(); ++v)
+      group[v] = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 255));
+  for (const auto& t : mesh.triangles) {
+    bool inner = true;
+    std::uint8_t g = 0;
+    for (const auto v : t) {
+      inner &= mesh.tissue[v] != physics::Material::myometrium;
+      g = std::max(g, group[v]);
+    }
+    if (!inner) continue;  // the outer wall is anchored: neither loaded nor touched
+    // Only the lining carries the distension pressure: uniform fluid pressure on an immersed, nearly
+    // incompressible pathology deforms it not at all, while on a surface-spring model it would crush it.
+    b.add_triangle({.a = t[0], .b = t[2], .c = t[1], .pressure = g == 0, .collide = true, .surface_group = g});
+  }
+  physics::SolverOptions solver;
+  solver.tick_s = options.tick_s;
+  solver.coupling_stiffness_n_per_m = options.haptic.coupling_stiffness_n_per_m;
+  // A polyp pressed against the wall meets a penalty about as stiff as the lining it touches.
+  solver.pathology_contact_n_per_m = 50.0;
+  return b.build(solver);
+}
+
+SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {
+  pathology::SceneRequest request;
+  request.seed = pathology::derive_seed(session.seed, "scene");
+  pathology::OrganParams organ;
+  for (const auto& [name, value] : session.organ) {
+    const Status set = pathology::set_organ_param(organ, name, value);
+    if (!set) return {std::nullopt, SceneSetupError{"organ." + name + ": " + set.error().message, true}};
+  }
+  request.organ_params = organ;
+  for (const auto& p : session.pathologies) {
+    pathology::PathologyRequest r;
+    r.params = scenarios::to_designer(p);
+    r.params->seed = pathology::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
+    const auto region = pathology::region_from_string(p.region);
+    if (!region) return {std::nullopt, SceneSetupError{"pathology location: " + region.error().message, true}};
+    r.region = *region;
+    request.pathologies.push_back(r);
+  }
+  // An explicit count, so a normal cavity stays normal (no pathology drawn by the seed).
+  request.count = static_cast<std::uint32_t>(session.pathologies.size());
+  request.verify = false;  // the fused mesh is checked by the scene tests; not per session load
+  auto built = pathology::build_scene(request);
+  if (!built.scene) return {std::nullopt, SceneSetupError{built.error->message, built.error->bad_input}};
+  pathology::Scene& scene = *built.scene;
+
+  SessionScene out;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pathology_vertices;
+  for (const auto& p : scene.pathologies) pathology_vertices.emplace_back(p.first_vertex, p.vertex_count);
+  auto model = session_model(scene.mesh, scene.model, pathology_vertices, options);
+  if (!model) return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, false}};
+  out.model = std::move(*model);
+  out.mesh = std::move(scene.mesh);
+  // Coverage counts the cavity lining and the pathologies (not the outer wall or the canal).
+  out.cavity_triangle.resize(out.mesh.triangle_count(), 0);
+  for (std::size_t t = 0; t < out.mesh.triangle_count(); ++t) {
+    bool inner = true, canal = true;
+    for (const auto v : out.mesh.triangles[t]) {
+      inner &= out.mesh.tissue[v] != physics::Material::myometrium;
+      canal &= scene.region[v] == pathology::Region::cervical_canal;
+    }
+    out.cavity_triangle[t] = inner && !canal ? 1 : 0;
+  }
+  out.targets.push_back({"left tubal ostium", scene.organ.left_ostium.position_m});
+  out.targets.push_back({"right tubal ostium", scene.organ.right_ostium.position_m});
+  int index = 0;
+  for (const auto& p : scene.pathologies) {
+    // The pathology's target is its most protruding surface point (its tip).
+    Vec3 tip = p.origin_m;
+    double best = -1e30;
+    for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count && v < out.mesh.vertex_count(); ++v) {
+      const double h = (out.mesh.vertices_m[v] - p.origin_m).dot(p.axis);
+      if (h > best) best = h, tip = out.mesh.vertices_m[v];
+    }
+    const std::string name = std::string(pathology::to_string(p.type)) + " " + std::to_string(++index) + " (" +
+                             pathology::to_string(p.region) + ")";
+    out.targets.push_back({name, tip});
+    char line[256];
+    if (p.type == pathology::PathologyType::myoma)
+      std::snprintf(line, sizeof line, "%s: diameter %.1f mm, FIGO %d, at (%.1f, %.1f, %.1f) mm\n", name.c_str(),
+                    p.params.myoma.diameter_m * 1e3, p.params.myoma.figo, p.origin_m.x() * 1e3, p.origin_m.y() * 1e3,
+                    p.origin_m.z() * 1e3);
+    else
+      std::snprintf(line, sizeof line, "%s: length %.1f mm, widths %.1f x %.1f mm, %s, at (%.1f, %.1f, %.1f) mm\n",
+                    name.c_str(), p.params.polyp.length_m * 1e3, p.params.polyp.width1_m * 1e3,
+                    p.params.polyp.width2_m * 1e3, pathology::to_string(p.params.polyp.base), p.origin_m.x() * 1e3,
+                    p.origin_m.y() * 1e3, p.origin_m.z() * 1e3);
+    out.summary += line;
+  }
+  if (scene.pathologies.empty()) out.summary = "normal cavity (no pathology)\n";
+  // The scope pivots at the external os (organ frame origin) and enters along +z, anterior +y.
+  double deepest = 0.0;
+  for (std::size_t v = 0; v < out.mesh.vertex_count(); ++v)
+    if (out.mesh.tissue[v] != physics::Material::myometrium) deepest = std::max(deepest, out.mesh.vertices_m[v].norm());
+  out.scope.fulcrum_m = Vec3::Zero();
+  out.scope.entry_axis = Vec3::UnitZ();
+  out.scope.anterior = Vec3::UnitY();
+  out.scope.max_insertion_m = deepest;
+  // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
+  const auto canal = session.organ.find("cervical_canal_length");
+  out.scope.start_insertion_m = (canal != session.organ.end() ? canal->second * 1e-3 : 0.03) + 0.004;
+  return {std::move(out), std::nullopt};
+}
+
+}  // namespace hysim::engine

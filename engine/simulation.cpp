@@ -1,0 +1,129 @@
+#include "engine/simulation.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "physics/step.hpp"
+#include "scenarios/checksum.hpp"
+
+namespace hysim::engine {
+
+std::vector<std::string> target_names(const SessionScene& scene) {
+  std::vector<std::string> names;
+  for (const auto& t : scene.targets) names.push_back(t.name);
+  return names;
+}
+
+Simulation::Simulation(SessionScene scene, const SimulationOptions& options)
+    : scene_(std::move(scene)),
+      options_(options),
+      state_(physics::make_state(scene_.model)),
+      distension_(DistensionConfig{}, physics::mmhg_to_pa(options.initial_pressure_mmhg)),
+      metrics_([&] {
+        MetricsConfig m = options.metrics;
+        m.tick_s = options.tick_s;
+        return m;
+      }(), target_names(scene_)) {
+  state_.haptic = options_.haptic;
+  state_.cavity_pressure_pa = distension_.pressure_pa();
+  // The scope starts at the isthmus (past the internal os), looking up the axis.
+  scope_state_.insertion_m = scene_.scope.start_insertion_m;
+  clamp_state(scene_.scope, scope_state_);
+  pose_ = scope_pose(scene_.scope, scope_state_);
+  previous_tip_m_ = pose_.tip_m;
+}
+
+void Simulation::tick(const TickInputs& in) {
+  const double dt = options_.tick_s;
+  // Scope: rates (keyboard, SpaceMouse, tour) or an absolute pose (haptic device).
+  if (in.endoscope.connected) {
+    if (options_.scope_absolute) apply_absolute(scene_.scope, scope_state_, in.endoscope);
+    else apply_rates(scene_.scope, scope_state_, in.endoscope, dt);
+  }
+  if (in.instrument.connected) {
+    if (std::isfinite(in.instrument.gripper)) scope_state_.gripper = std::clamp(in.instrument.gripper, 0.0, 1.0);
+    const double z = in.instrument.position_m[2];
+    if (std::isfinite(z)) scope_state_.extension_m = z;
+    clamp_state(scene_.scope, scope_state_);
+  }
+  const ScopePose commanded = scope_pose(scene_.scope, scope_state_);
+
+  // The tool: sheath tip ball, the shaft behind it, and the instrument ahead of the lens, in the
+  // tool frame (origin at the lens, z along the shaft).
+  physics::ToolInput& tool = state_.tool;
+  tool.active = true;
+  tool.shape_count = 0;
+  tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, -0.04), options_.scope_radius_m};
+  if (scope_state_.extension_m > 1e-4)
+    tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m), options_.instrument_radius_m};
+  const Vec3 z = commanded.shaft_dir, y = (commanded.up - commanded.up.dot(z) * z).normalized(), x = y.cross(z);
+  tool.device_rotation.col(0) = x;
+  tool.device_rotation.col(1) = y;
+  tool.device_rotation.col(2) = z;
+  tool.device_velocity_m_s = (commanded.tip_m - previous_tip_m_) / dt;
+  tool.device_position_m = commanded.tip_m;
+  previous_tip_m_ = commanded.tip_m;
+
+  // Distension from the valves, then the physics tick under that pressure.
+  const double inflow = in.endoscope.connected ? in.endoscope.inflow : 0.0;
+  const double outflow = in.endoscope.connected ? in.endoscope.outflow : 0.0;
+  distension_.tick(inflow, outflow, dt);
+  state_.cavity_pressure_pa = distension_.pressure_pa();
+  physics::step(scene_.model, state_, dt);
+
+  // The camera follows the commanded scope. (Riding on the god-object proxy would keep it out of
+  // the wall, but in fused scenes the proxy still jumps: see docs/session.md, known issues.)
+  pose_ = commanded;
+
+  // Metrics: force on the wall (group 0) counts toward perforation risk.
+  bool wall = false;
+  for (std::size_t i = 0; i < state_.tool_contact_count; ++i)
+    if (scene_.model.triangle_group[state_.tool_contacts[i].triangle] == 0) wall = true;
+  metrics_.observe({.scope_tip_m = pose_.tip_m,
+                    .view_dir = pose_.view_dir,
+                    .contact_force_n = state_.in_contact ? state_.device_force_n.norm() : 0.0,
+                    .wall_contact = wall,
+                    .inflow_m3_per_s = distension_.inflow_m3_per_s(),
+                    .pressure_pa = distension_.pressure_pa()});
+  ++ticks_;
+}
+
+std::uint64_t Simulation::state_hash() const {
+  // Physics first (the bulk), then the small state, folded in order.
+  const auto bytes = [](const auto& v) { return std::as_bytes(std::span(v.data(), v.size())); };
+  std::uint64_t h = scenarios::state_hash(bytes(state_.x));
+  const std::uint64_t hv = scenarios::state_hash(bytes(state_.v));
+  const double small[] = {scope_state_.insertion_m, scope_state_.pitch_rad, scope_state_.yaw_rad,
+                          scope_state_.roll_rad,    scope_state_.extension_m, scope_state_.gripper,
+                          distension_.pressure_pa(), static_cast<double>(ticks_),
+                          state_.device_force_n.x(), state_.device_force_n.y(), state_.device_force_n.z(),
+                          static_cast<double>(h), static_cast<double>(hv)};
+  std::uint64_t words[2] = {h, hv};
+  std::byte buf[sizeof small + sizeof words];
+  std::memcpy(buf, small, sizeof small);
+  std::memcpy(buf + sizeof small, words, sizeof words);
+  return scenarios::state_hash(std::span<const std::byte>(buf, sizeof buf));
+}
+
+void Simulation::fill_snapshot(Snapshot& s) const {
+  const std::size_t n = scene_.mesh.vertex_count();
+  for (std::size_t i = 0; i < n && 3 * i + 2 < s.positions_m.size(); ++i) {
+    s.positions_m[3 * i] = state_.x[4 * i];
+    s.positions_m[3 * i + 1] = state_.x[4 * i + 1];
+    s.positions_m[3 * i + 2] = state_.x[4 * i + 2];
+  }
+  s.tick = ticks_;
+  s.pose = pose_;
+  s.pressure_pa = distension_.pressure_pa();
+  s.force_n = state_.device_force_n.norm();
+  s.time_s = time_s();
+}
+
+Snapshot Simulation::make_snapshot() const {
+  Snapshot s;
+  s.positions_m.assign(3 * scene_.mesh.vertex_count(), 0.0f);
+  fill_snapshot(s);
+  return s;
+}
+
+}  // namespace hysim::engine

@@ -1,0 +1,103 @@
+// The deterministic core of a session: scene, physics, scope, distension and metrics advanced one
+// fixed tick at a time from recorded-able inputs only (never wall-clock time), so a replay of the
+// same inputs reproduces every state hash bit for bit. Sized at load; tick() never allocates.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/distension.hpp"
+#include "engine/metrics.hpp"
+#include "engine/scope.hpp"
+#include "haptics/sample.hpp"
+#include "pathology/mesh.hpp"
+#include "physics/model.hpp"
+#include "physics/state.hpp"
+
+namespace hysim::engine {
+
+//! A point the trainee should find (tubal ostium, pathology).
+struct SceneTarget {
+  std::string name;     //!< e.g. "left-ostium", "polyp-1 (fundus)"
+  Vec3 position_m{0, 0, 0};
+};
+
+//! Everything a session simulates, built once at load (engine/scene_setup.hpp).
+struct SessionScene {
+  pathology::TriangleMesh mesh;              //!< the fused scene [m], outward CCW, tissue labels
+  std::vector<std::uint8_t> cavity_triangle;  //!< 1: triangle of the cavity surface (coverage)
+  physics::Model model;                       //!< nodes [0, mesh.vertex_count()) are the mesh vertices
+  std::vector<SceneTarget> targets;
+  ScopeConfig scope;                          //!< fulcrum at the external os, entry axis, anterior
+  std::string summary;                        //!< one line per pathology, for reports
+};
+
+//! Per-tick inputs, one sample per device role; exactly what a recording stores.
+struct TickInputs {
+  haptics::DeviceSample endoscope;   //!< drives the scope (rates or absolute pose) and the valves
+  haptics::DeviceSample instrument;  //!< gripper and instrument extension (may be disconnected)
+};
+
+struct SimulationOptions {
+  double tick_s = 1.0e-3;                 //!< fixed tick [s], 0.25e-3 .. 2e-3
+  bool scope_absolute = false;            //!< endoscope input is an absolute pose (haptic device)
+  double initial_pressure_mmhg = 80.0;    //!< distension at the start [mmHg]
+  double scope_radius_m = 1.75e-3;        //!< outer sheath radius (3.5 mm office hysteroscope) [m]
+  double instrument_radius_m = 0.8e-3;    //!< working-channel instrument (5 Fr) [m]
+  physics::HapticParams haptic{};         //!< device coupling limits (from the device spec)
+  MetricsConfig metrics{};
+};
+
+//! What the render thread needs of one tick: sized at load, copied without allocation.
+struct Snapshot {
+  std::uint64_t tick = 0;
+  std::vector<float> positions_m;  //!< 3 per mesh vertex [m]
+  ScopePose pose;
+  double pressure_pa = 0.0;
+  double force_n = 0.0;            //!< magnitude of the force on the instrument [N]
+  double time_s = 0.0;
+};
+
+class Simulation {
+ public:
+  Simulation(SessionScene scene, const SimulationOptions& options);
+
+  //! One tick: inputs -> scope state -> tool contact and physics step -> distension -> metrics.
+  void tick(const TickInputs& inputs);
+
+  //! 64-bit hash of the whole simulation state (physics x, v; scope; distension; tick count).
+  std::uint64_t state_hash() const;
+  //! Copies the current state into a preallocated snapshot.
+  void fill_snapshot(Snapshot& snapshot) const;
+  Snapshot make_snapshot() const;
+
+  //! Force for the device [N]: finite, limited by the passivity bound and max force (physics).
+  Vec3 device_force_n() const { return state_.device_force_n; }
+  std::uint64_t ticks() const { return ticks_; }
+  double time_s() const { return static_cast<double>(ticks_) * options_.tick_s; }
+  const SessionScene& scene() const { return scene_; }
+  const physics::State& state() const { return state_; }
+  const ScopeState& scope_state() const { return scope_state_; }
+  const ScopePose& scope_pose_now() const { return pose_; }
+  const Distension& distension() const { return distension_; }
+  const MetricsRecorder& metrics() const { return metrics_; }
+  MetricsRecorder& metrics() { return metrics_; }
+  const SimulationOptions& options() const { return options_; }
+
+ private:
+  SessionScene scene_;
+  SimulationOptions options_;
+  physics::State state_;
+  ScopeState scope_state_;
+  ScopePose pose_;
+  Distension distension_;
+  MetricsRecorder metrics_;
+  Vec3 previous_tip_m_{0, 0, 0};
+  std::uint64_t ticks_ = 0;
+};
+
+//! Names of the scene's targets, for the metrics recorder.
+std::vector<std::string> target_names(const SessionScene& scene);
+
+}  // namespace hysim::engine

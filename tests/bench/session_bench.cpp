@@ -1,0 +1,75 @@
+// Session speed: headless simulation as a multiple of real time (issue 7 target: >= 10x), and the
+// lateness of the real-time tick against its absolute deadlines (target: p99 < 100 us).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "engine/input.hpp"
+#include "engine/scene_setup.hpp"
+#include "engine/tick_clock.hpp"
+#include "scenarios/case.hpp"
+#include "scenarios/resolve.hpp"
+
+namespace {
+
+using namespace hysim;
+
+std::unique_ptr<engine::Simulation> load(const char* case_file, std::uint64_t seed) {
+  const auto load = scenarios::load_case_file(std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/" + case_file);
+  if (!load.ok()) return nullptr;
+  const auto session = scenarios::resolve(*load.spec, seed);
+  if (!session) return nullptr;
+  engine::SimulationOptions options;
+  auto setup = engine::build_session_scene(*session, options);
+  if (!setup.scene) return nullptr;
+  return std::make_unique<engine::Simulation>(std::move(*setup.scene), options);
+}
+
+// Headless ticks of a fused myoma scene driven by the tour: real-time factor = ticks * dt / wall.
+void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
+  auto sim = load(case_file, 7);
+  if (!sim) {
+    state.SkipWithError("scene failed to load");
+    return;
+  }
+  engine::TourInput tour;
+  for (auto _ : state) {
+    const auto in = tour.next(sim->ticks(), sim->time_s());
+    sim->tick(in);
+  }
+  state.counters["realtime_factor"] = benchmark::Counter(static_cast<double>(state.iterations()) * sim->options().tick_s,
+                                                         benchmark::Counter::kIsRate);
+  state.counters["nodes"] = static_cast<double>(sim->scene().model.node_count());
+  state.counters["springs"] = static_cast<double>(sim->scene().model.spring_count());
+}
+BENCHMARK_CAPTURE(BM_HeadlessSession, myoma, "myoma-figo1.toml")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_HeadlessSession, polyp, "polyp-pedunculated-fundal.toml")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Wake-up lateness of a 1 kHz loop sleeping on absolute deadlines (no work): p50 and p99 [us].
+void BM_TickJitter(benchmark::State& state) {
+  engine::try_realtime_priority(80);
+  std::vector<double> late_us;
+  late_us.reserve(4000);
+  for (auto _ : state) {
+    engine::TickClock clock(1'000'000, 5, engine::monotonic_ns() + 1'000'000);
+    late_us.clear();
+    for (int i = 0; i < 2000; ++i) {
+      const auto deadline = clock.next_deadline_ns();
+      engine::sleep_until_ns(deadline);
+      const auto now = engine::monotonic_ns();
+      late_us.push_back(static_cast<double>(now - deadline) * 1e-3);
+      clock.due(now);
+    }
+  }
+  std::sort(late_us.begin(), late_us.end());
+  state.counters["lateness_p50_us"] = late_us[late_us.size() / 2];
+  state.counters["lateness_p99_us"] = late_us[late_us.size() * 99 / 100];
+  state.counters["lateness_max_us"] = late_us.back();
+}
+BENCHMARK(BM_TickJitter)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
