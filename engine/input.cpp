@@ -20,12 +20,12 @@ TickInputs TourInput::next(std::uint64_t, double t) {
   e.time_s = t;
   e.inflow = 1.0;
   e.outflow = 0.3;
-  if (t < 2.0) {
-    e.translation_rate = {0.0, 0.0, 1.0};  // enter through the canal into the cavity
+  if (t < 0.8) {
+    e.translation_rate = {0.0, 0.0, 1.0};  // from the isthmus about 16 mm up into the cavity
   } else {
     // Sweep the tilt around a circle (fundus, both cornua, the walls), rolling the lens slowly,
     // with a gentle in-out motion.
-    const double u = t - 2.0;
+    const double u = t - 0.8;
     e.translation_rate = {0.5 * std::sin(0.8 * u), 0.5 * std::cos(0.8 * u), 0.25 * std::sin(0.5 * u)};
     e.rotation_rate = {0.0, 0.0, 0.3};
   }
