@@ -58,3 +58,5 @@ void BM_Verify(benchmark::State& state) {
 BENCHMARK(BM_Verify)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+BENCHMARK_MAIN();
