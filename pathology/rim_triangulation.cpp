@@ -61,7 +61,9 @@ RimStrip triangulate_rims(std::span<const Vec2> organ, std::span<const Vec2> pat
   const auto m = static_cast<std::uint32_t>(organ.size());
   const auto n = static_cast<std::uint32_t>(pathology.size());
   const std::vector<double> angles = rim_angle_matrix(organ, pathology, normals);
-  const auto [s_organ, s_path] = nearest_rim_pair(organ, pathology);
+  // Plain variables, not a structured binding: clang 14 (the fuzz build) cannot capture those.
+  const auto start = nearest_rim_pair(organ, pathology);
+  const std::uint32_t s_organ = start[0], s_path = start[1];
   // A in path coordinates: node (i, j), i in [0, m], j in [0, n], wrapping to the start pair.
   auto A = [&](std::uint32_t i, std::uint32_t j) { return angles[((s_organ + i) % m) * n + (s_path + j) % n]; };
   const std::size_t cols = n + 1;
