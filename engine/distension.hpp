@@ -6,11 +6,11 @@
 namespace hysim::engine {
 
 struct DistensionConfig {
-  double pump_pressure_pa = 13332.2;            //!< pump set pressure, 100 mmHg [Pa]
-  double inflow_resistance_pa_s_per_m3 = 2.7e9;  //!< fully open: ~300 mL/min into an empty cavity
-  double outflow_resistance_pa_s_per_m3 = 5.4e9; //!< fully open: ~150 mL/min out at 100 mmHg
+  double pump_pressure_pa = 13332.2;                //!< pump set pressure, 100 mmHg [Pa]
+  double inflow_resistance_pa_s_per_m3 = 2.7e9;     //!< fully open: ~300 mL/min into an empty cavity
+  double outflow_resistance_pa_s_per_m3 = 5.4e9;    //!< fully open: ~150 mL/min out at 100 mmHg
   double absorption_resistance_pa_s_per_m3 = 4e11;  //!< intravasation/tubal loss, always open
-  double compliance_m3_per_pa = 3.75e-10;        //!< ~5 mL of cavity per 100 mmHg
+  double compliance_m3_per_pa = 3.75e-10;           //!< ~5 mL of cavity per 100 mmHg
 };
 
 class Distension {

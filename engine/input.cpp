@@ -55,11 +55,20 @@ TickInputs ScriptInput::next(std::uint64_t, double t) {
         current_.gripper = ev.gripper;
         apply_valve_buttons(current_);
         break;
-      case haptics::ScriptEventKind::disconnect: connected_ = false; break;
-      case haptics::ScriptEventKind::reconnect: connected_ = true; break;
-      case haptics::ScriptEventKind::stall: stall_until_s_ = ev.t_s + ev.duration_s; break;
-      case haptics::ScriptEventKind::nan: nan_now = true; break;
-      case haptics::ScriptEventKind::malformed: break;  // a report the decoder would have rejected
+      case haptics::ScriptEventKind::disconnect:
+        connected_ = false;
+        break;
+      case haptics::ScriptEventKind::reconnect:
+        connected_ = true;
+        break;
+      case haptics::ScriptEventKind::stall:
+        stall_until_s_ = ev.t_s + ev.duration_s;
+        break;
+      case haptics::ScriptEventKind::nan:
+        nan_now = true;
+        break;
+      case haptics::ScriptEventKind::malformed:
+        break;  // a report the decoder would have rejected
     }
   }
   TickInputs in;
@@ -110,8 +119,10 @@ void DeviceInput::send_force(const Vec3& f, std::uint64_t, double t) {
   c.time_s = t;
   c.force_n = {f.x(), f.y(), f.z()};
   // The force goes to the actuated device; the safety layer clamps, ramps and watches it.
-  if (endoscope_->info().spec.actuated_dof > 0) endoscope_->command(c);
-  else if (instrument_->info().spec.actuated_dof > 0) instrument_->command(c);
+  if (endoscope_->info().spec.actuated_dof > 0)
+    endoscope_->command(c);
+  else if (instrument_->info().spec.actuated_dof > 0)
+    instrument_->command(c);
 }
 
 std::string DeviceInput::pause_reason() const {

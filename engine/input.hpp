@@ -20,9 +20,7 @@ class InputSource {
   //! Inputs for tick `tick` at session time t [s].
   virtual TickInputs next(std::uint64_t tick, double t_s) = 0;
   //! The simulation's force for the actuated device [N] (devices with no actuator ignore it).
-  virtual void send_force(const Vec3& force_n, std::uint64_t tick, double t_s) {
-    (void)force_n, (void)tick, (void)t_s;
-  }
+  virtual void send_force(const Vec3& force_n, std::uint64_t tick, double t_s) { (void)force_n, (void)tick, (void)t_s; }
   //! True when the endoscope input is an absolute pose rather than rates.
   virtual bool absolute() const { return false; }
   //! Non-empty while the session must pause (a device was lost); the message says why.

@@ -12,20 +12,20 @@
 namespace hysim::engine {
 
 struct MetricsConfig {
-  double tick_s = 0.001;                 //!< tick period [s]
-  double safety_force_n = 1.0;           //!< contact force above which time is counted unsafe [N]
-  double perforation_force_n = 2.5;      //!< wall force counted as a perforation-risk contact [N]
-  std::size_t trace_capacity = 20000;    //!< samples kept for the report's plots (decimated)
+  double tick_s = 0.001;               //!< tick period [s]
+  double safety_force_n = 1.0;         //!< contact force above which time is counted unsafe [N]
+  double perforation_force_n = 2.5;    //!< wall force counted as a perforation-risk contact [N]
+  std::size_t trace_capacity = 20000;  //!< samples kept for the report's plots (decimated)
 };
 
 //! What the loop observed in one tick.
 struct TickObservation {
-  Eigen::Vector3d scope_tip_m{0, 0, 0};   //!< scope tip position [m]
-  Eigen::Vector3d view_dir{0, 0, 1};      //!< unit viewing direction
-  double contact_force_n = 0.0;           //!< magnitude of the tool-tissue force [N]
-  bool wall_contact = false;              //!< the force acts on the organ wall (not a pathology)
-  double inflow_m3_per_s = 0.0;           //!< distension fluid flow into the cavity [m^3/s]
-  double pressure_pa = 0.0;               //!< cavity pressure [Pa]
+  Eigen::Vector3d scope_tip_m{0, 0, 0};  //!< scope tip position [m]
+  Eigen::Vector3d view_dir{0, 0, 1};     //!< unit viewing direction
+  double contact_force_n = 0.0;          //!< magnitude of the tool-tissue force [N]
+  bool wall_contact = false;             //!< the force acts on the organ wall (not a pathology)
+  double inflow_m3_per_s = 0.0;          //!< distension fluid flow into the cavity [m^3/s]
+  double pressure_pa = 0.0;              //!< cavity pressure [Pa]
 };
 
 //! A named thing the trainee should see (a tubal ostium, a pathology).
@@ -47,10 +47,10 @@ struct SessionMetrics {
   double scope_path_length_m = 0.0;
   double camera_steadiness_rad_per_s = 0.0;  //!< RMS angular speed of the view direction [rad/s]
   double max_force_n = 0.0;
-  double mean_contact_force_n = 0.0;         //!< mean over ticks in contact [N]
+  double mean_contact_force_n = 0.0;  //!< mean over ticks in contact [N]
   double time_above_safety_s = 0.0;
-  int perforation_risk_contacts = 0;         //!< wall contacts rising above the threshold
-  double surface_seen_fraction = 0.0;        //!< of the cavity surface area, [0, 1]
+  int perforation_risk_contacts = 0;   //!< wall contacts rising above the threshold
+  double surface_seen_fraction = 0.0;  //!< of the cavity surface area, [0, 1]
   double fluid_used_m3 = 0.0;
   std::vector<Target> targets;
 };

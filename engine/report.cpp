@@ -17,11 +17,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -48,8 +57,8 @@ std::string svg_line_plot(const std::vector<double>& x, const std::vector<double
   auto px = [&](double v) { return l + (v - x0) / (x1 - x0) * (w - l - r); };
   auto py = [&](double v) { return h - b - v / y1 * (h - t - b); };
   std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << ' '
-    << h << "'>";
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << ' ' << h
+    << "'>";
   s << "<rect x='" << l << "' y='" << t << "' width='" << w - l - r << "' height='" << h - t - b
     << "' fill='#fafafa' stroke='#999'/>";
   for (const auto& [v, name] : thresholds)
@@ -114,7 +123,8 @@ std::vector<Eigen::Vector2d> unroll_surface(const std::vector<Eigen::Vector3d>& 
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& p : c) cov += (p - mean) * (p - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  const Eigen::Vector3d axis = eig.eigenvectors().col(2), e1 = eig.eigenvectors().col(1), e2 = eig.eigenvectors().col(0);
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2), e1 = eig.eigenvectors().col(1),
+                        e2 = eig.eigenvectors().col(0);
   double mean_radius = 0.0;
   for (const auto& p : c) {
     const Eigen::Vector3d d = p - mean;
@@ -140,14 +150,17 @@ std::string report_json(const ReportInput& in) {
   w.field("camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI);
   w.field("max_force_n", m.max_force_n).field("mean_contact_force_n", m.mean_contact_force_n);
   w.field("time_above_safety_s", m.time_above_safety_s).field("safety_force_n", in.safety_force_n);
-  w.field("perforation_risk_contacts", m.perforation_risk_contacts).field("perforation_force_n", in.perforation_force_n);
+  w.field("perforation_risk_contacts", m.perforation_risk_contacts)
+      .field("perforation_force_n", in.perforation_force_n);
   w.field("surface_seen_fraction", m.surface_seen_fraction).field("fluid_used_ml", m.fluid_used_m3 * 1e6);
   w.key("targets").begin_array();
   for (const auto& t : m.targets) {
     w.begin_object().field("name", t.name).field("seen", t.seen);
     w.key("first_seen_s");
-    if (t.seen) w.value(t.first_seen_s);
-    else w.null();
+    if (t.seen)
+      w.value(t.first_seen_s);
+    else
+      w.null();
     w.end_object();
   }
   w.end_array().end_object().end_object();
@@ -182,7 +195,8 @@ std::string report_html(const ReportInput& in) {
   row("Camera steadiness (RMS angular speed)", num(m.camera_steadiness_rad_per_s * 180 / M_PI, 1) + " °/s");
   row("Max contact force", num(m.max_force_n, 2) + " N", m.max_force_n > in.perforation_force_n);
   row("Mean contact force", num(m.mean_contact_force_n, 2) + " N");
-  row("Time above " + num(in.safety_force_n, 1) + " N", num(m.time_above_safety_s, 2) + " s", m.time_above_safety_s > 0);
+  row("Time above " + num(in.safety_force_n, 1) + " N", num(m.time_above_safety_s, 2) + " s",
+      m.time_above_safety_s > 0);
   row("Wall contacts above " + num(in.perforation_force_n, 1) + " N (perforation risk)",
       std::to_string(m.perforation_risk_contacts), m.perforation_risk_contacts > 0);
   row("Cavity surface inspected", num(100 * m.surface_seen_fraction, 1) + " %");
@@ -205,7 +219,8 @@ Status write_report(const std::filesystem::path& dir, const ReportInput& in) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail("--report " + dir.string() + ": cannot create directory (" + ec.message() + ")");
-  for (const auto& [name, text] : {std::pair{"report.json", report_json(in) + "\n"}, std::pair{"report.html", report_html(in)}}) {
+  for (const auto& [name, text] :
+       {std::pair{"report.json", report_json(in) + "\n"}, std::pair{"report.html", report_html(in)}}) {
     const auto path = dir / name;
     const auto tmp = dir / (std::string(name) + ".tmp");
     {

@@ -15,11 +15,11 @@
 namespace hysim::engine {
 
 struct ReportInput {
-  std::string case_name;            //!< case file name, or "random"
-  std::string briefing;             //!< the trainee's briefing text
+  std::string case_name;  //!< case file name, or "random"
+  std::string briefing;   //!< the trainee's briefing text
   std::uint64_t seed = 0;
-  std::string hysim_version;        //!< version and git hash
-  std::string pathology_summary;    //!< one line per pathology
+  std::string hysim_version;      //!< version and git hash
+  std::string pathology_summary;  //!< one line per pathology
   SessionMetrics metrics;
   std::vector<TraceSample> trace;
   std::vector<Eigen::Vector3d> surface_centroids_m;  //!< cavity triangles (for the coverage map)

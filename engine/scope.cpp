@@ -67,7 +67,8 @@ void apply_absolute(const ScopeConfig& c, ScopeState& s, const haptics::DeviceSa
   const double lever = std::max(0.02, s.insertion_m);
   s.yaw_rad = std::atan2(d.position_m[0], lever);
   s.pitch_rad = std::atan2(d.position_m[1], lever);
-  const Eigen::Quaterniond q(d.orientation_wxyz[0], d.orientation_wxyz[1], d.orientation_wxyz[2], d.orientation_wxyz[3]);
+  const Eigen::Quaterniond q(d.orientation_wxyz[0], d.orientation_wxyz[1], d.orientation_wxyz[2],
+                             d.orientation_wxyz[3]);
   if (q.norm() > 1e-9) {
     // Roll = rotation of the handle about its own long axis (device z).
     const Eigen::Quaterniond u = q.normalized();

@@ -14,14 +14,14 @@ namespace hysim::engine {
 using Vec3 = Eigen::Vector3d;
 
 struct ScopeConfig {
-  Vec3 fulcrum_m{0, 0, 0};          //!< pivot point: the external os [m]
-  Vec3 entry_axis{0, 0, 1};         //!< unit, along the cervical canal into the cavity
-  Vec3 anterior{0, 1, 0};           //!< unit, toward the anterior wall (the image's "up" at zero roll)
-  double oblique_deg = 30.0;        //!< view angle from the shaft axis: 0, 12 or 30 [deg]
-  double max_insertion_m = 0.12;    //!< shaft length past the fulcrum [m]
-  double start_insertion_m = 0.02;  //!< tip depth at the start of a rate-driven session [m]
-  double max_tilt_rad = 0.7;        //!< pivot range about the fulcrum [rad]
-  double max_extension_m = 0.030;   //!< instrument travel ahead of the lens [m]
+  Vec3 fulcrum_m{0, 0, 0};                 //!< pivot point: the external os [m]
+  Vec3 entry_axis{0, 0, 1};                //!< unit, along the cervical canal into the cavity
+  Vec3 anterior{0, 1, 0};                  //!< unit, toward the anterior wall (the image's "up" at zero roll)
+  double oblique_deg = 30.0;               //!< view angle from the shaft axis: 0, 12 or 30 [deg]
+  double max_insertion_m = 0.12;           //!< shaft length past the fulcrum [m]
+  double start_insertion_m = 0.02;         //!< tip depth at the start of a rate-driven session [m]
+  double max_tilt_rad = 0.7;               //!< pivot range about the fulcrum [rad]
+  double max_extension_m = 0.030;          //!< instrument travel ahead of the lens [m]
   double insertion_speed_m_per_s = 0.020;  //!< at full rate input [m/s]
   double tilt_speed_rad_per_s = 0.6;       //!< at full rate input [rad/s]
   double roll_speed_rad_per_s = 1.5;       //!< at full rate input [rad/s]
@@ -30,19 +30,19 @@ struct ScopeConfig {
 
 //! The integrated scope state (what a recording's replay reproduces).
 struct ScopeState {
-  double insertion_m = 0.0;   //!< depth of the tip past the fulcrum [m]
-  double pitch_rad = 0.0;     //!< tilt toward anterior (+) / posterior (-) [rad]
-  double yaw_rad = 0.0;       //!< tilt toward the patient's left (+) / right (-) [rad]
-  double roll_rad = 0.0;      //!< lens rotation about the shaft [rad]
-  double extension_m = 0.0;   //!< instrument tip ahead of the lens [m]
-  double gripper = 0.0;       //!< 0 open .. 1 closed
+  double insertion_m = 0.0;  //!< depth of the tip past the fulcrum [m]
+  double pitch_rad = 0.0;    //!< tilt toward anterior (+) / posterior (-) [rad]
+  double yaw_rad = 0.0;      //!< tilt toward the patient's left (+) / right (-) [rad]
+  double roll_rad = 0.0;     //!< lens rotation about the shaft [rad]
+  double extension_m = 0.0;  //!< instrument tip ahead of the lens [m]
+  double gripper = 0.0;      //!< 0 open .. 1 closed
 };
 
 struct ScopePose {
-  Vec3 tip_m{0, 0, 0};     //!< the lens, at the shaft's distal end [m]
-  Vec3 shaft_dir{0, 0, 1};  //!< unit shaft axis, pointing distally
-  Vec3 view_dir{0, 0, 1};   //!< unit optical axis (shaft tilted by the oblique angle)
-  Vec3 up{0, 1, 0};         //!< unit image-up direction
+  Vec3 tip_m{0, 0, 0};             //!< the lens, at the shaft's distal end [m]
+  Vec3 shaft_dir{0, 0, 1};         //!< unit shaft axis, pointing distally
+  Vec3 view_dir{0, 0, 1};          //!< unit optical axis (shaft tilted by the oblique angle)
+  Vec3 up{0, 1, 0};                //!< unit image-up direction
   Vec3 instrument_tip_m{0, 0, 0};  //!< working-channel instrument tip [m]
 };
 

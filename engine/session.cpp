@@ -33,7 +33,7 @@ namespace hysim::engine {
 namespace {
 
 constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
-constexpr std::uint64_t kHashInterval = 100;   // ticks between state hashes in a recording
+constexpr std::uint64_t kHashInterval = 100;    // ticks between state hashes in a recording
 constexpr std::uint64_t kVisibilityEvery = 50;  // ticks between visibility passes (20 Hz)
 
 std::string build_version() { return std::string("hysim ") + kVersion + " (git " + kGitHash + ")"; }
@@ -81,13 +81,14 @@ class SightTracker {
   explicit SightTracker(const Simulation& sim)
       : positions_(3 * sim.scene().mesh.vertex_count()),
         targets_seen_at_(sim.scene().targets.size(), -1.0),
-        map_([&] {
-          std::vector<double> p(3 * sim.scene().mesh.vertex_count());
-          for (std::size_t i = 0; i < sim.scene().mesh.vertex_count(); ++i)
-            for (int k = 0; k < 3; ++k) p[3 * i + k] = sim.scene().mesh.vertices_m[i][k];
-          return p;
-        }(),
-             flat_indices(sim.scene().mesh), sim.scene().cavity_triangle) {}
+        map_(
+            [&] {
+              std::vector<double> p(3 * sim.scene().mesh.vertex_count());
+              for (std::size_t i = 0; i < sim.scene().mesh.vertex_count(); ++i)
+                for (int k = 0; k < 3; ++k) p[3 * i + k] = sim.scene().mesh.vertices_m[i][k];
+              return p;
+            }(),
+            flat_indices(sim.scene().mesh), sim.scene().cavity_triangle) {}
 
   static std::vector<std::uint32_t> flat_indices(const pathology::TriangleMesh& mesh) {
     std::vector<std::uint32_t> out;
@@ -98,8 +99,8 @@ class SightTracker {
 
   void observe(const Snapshot& s, const SessionScene& scene) {
     for (std::size_t i = 0; i < positions_.size(); ++i) positions_[i] = s.positions_m[i];
-    const ViewCone cone{.tip_m = s.pose.tip_m, .dir = s.pose.view_dir, .half_fov_rad = 50.0 * M_PI / 180.0,
-                        .max_range_m = 0.045};
+    const ViewCone cone{
+        .tip_m = s.pose.tip_m, .dir = s.pose.view_dir, .half_fov_rad = 50.0 * M_PI / 180.0, .max_range_m = 0.045};
     map_.observe(cone, positions_);
     for (std::size_t t = 0; t < scene.targets.size(); ++t)
       if (targets_seen_at_[t] < 0 && map_.point_visible(cone, scene.targets[t].position_m, positions_))
@@ -146,7 +147,8 @@ render::EndoscopeCamera camera_of(const ScopePose& pose, double oblique_deg) {
   const double a = oblique_deg * M_PI / 180.0;
   const Vec3 up0 = std::cos(a) * pose.up + std::sin(a) * pose.view_dir;
   render::EndoscopeCamera c;
-  c.tip_m = {static_cast<float>(pose.tip_m.x()), static_cast<float>(pose.tip_m.y()), static_cast<float>(pose.tip_m.z())};
+  c.tip_m = {static_cast<float>(pose.tip_m.x()), static_cast<float>(pose.tip_m.y()),
+             static_cast<float>(pose.tip_m.z())};
   c.axis = {static_cast<float>(pose.shaft_dir.x()), static_cast<float>(pose.shaft_dir.y()),
             static_cast<float>(pose.shaft_dir.z())};
   c.up = {static_cast<float>(up0.x()), static_cast<float>(up0.y()), static_cast<float>(up0.z())};
@@ -204,7 +206,8 @@ ReportInput report_input(const Loaded& l, const std::string& case_name, const Si
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     if (!l.sim->scene().cavity_triangle[t]) continue;
     const auto& tri = mesh.triangles[t];
-    in.surface_centroids_m.push_back((mesh.vertices_m[tri[0]] + mesh.vertices_m[tri[1]] + mesh.vertices_m[tri[2]]) / 3.0);
+    in.surface_centroids_m.push_back((mesh.vertices_m[tri[0]] + mesh.vertices_m[tri[1]] + mesh.vertices_m[tri[2]]) /
+                                     3.0);
     in.surface_seen.push_back(sight.map().seen()[t]);
   }
   in.safety_force_n = l.sim->options().metrics.safety_force_n;
@@ -312,8 +315,8 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     return kExitOk;
   }
 
-  auto renderer = render::Renderer::create({.width = 1024, .height = 768, .window = true,
-                                            .title = std::string("hysim — ") + kKeyHelp});
+  auto renderer = render::Renderer::create(
+      {.width = 1024, .height = 768, .window = true, .title = std::string("hysim — ") + kKeyHelp});
   if (!renderer) {
     err << "hysim run: cannot open a window: " << renderer.error().message
         << " (use --headless, or run under xvfb-run)\n";
@@ -413,7 +416,8 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
   if (!o.falcon_firmware.empty()) handler.set_falcon_firmware(o.falcon_firmware);
   auto endoscope = handler.open_role(haptics::Role::endoscope);
   auto instrument = handler.open_role(haptics::Role::instrument);
-  const bool none = endoscope->state() == haptics::DeviceState::absent && instrument->state() == haptics::DeviceState::absent;
+  const bool none =
+      endoscope->state() == haptics::DeviceState::absent && instrument->state() == haptics::DeviceState::absent;
   if (none && kind != "auto") {
     err << "--input " << kind << ": no device found (see `hysim devices` for permissions and udev rules)\n";
     return kExitFailure;
@@ -489,8 +493,8 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   sim_options.tick_s = o.tick_ms * 1e-3;
   sim_options.scope_absolute = input->absolute();
   if (auto* dev = dynamic_cast<DeviceInput*>(input.get())) {
-    const auto& spec = dev->endoscope().info().spec.actuated_dof > 0 ? dev->endoscope().info().spec
-                                                                      : dev->instrument().info().spec;
+    const auto& spec =
+        dev->endoscope().info().spec.actuated_dof > 0 ? dev->endoscope().info().spec : dev->instrument().info().spec;
     if (spec.max_force_n > 0) sim_options.haptic.max_force_n = spec.max_force_n;
     if (spec.device_damping_n_s_per_m > 0) sim_options.haptic.device_damping_n_s_per_m = spec.device_damping_n_s_per_m;
     o.realtime = true;  // real devices live in wall-clock time
@@ -576,8 +580,10 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
       }
       TickInputs in;
       for (std::size_t k = 0; k < t->sample_count && k < scenarios::kMaxRoles; ++k) {
-        if (t->roles[k] == 0) in.endoscope = t->samples[k];
-        else if (t->roles[k] == 1) in.instrument = t->samples[k];
+        if (t->roles[k] == 0)
+          in.endoscope = t->samples[k];
+        else if (t->roles[k] == 1)
+          in.instrument = t->samples[k];
       }
       inputs.push_back(in);
     } else if (const auto* s = std::get_if<scenarios::StateHashRecord>(&record)) {

@@ -19,11 +19,13 @@ Simulation::Simulation(SessionScene scene, const SimulationOptions& options)
       options_(options),
       state_(physics::make_state(scene_.model)),
       distension_(DistensionConfig{}, physics::mmhg_to_pa(options.initial_pressure_mmhg)),
-      metrics_([&] {
-        MetricsConfig m = options.metrics;
-        m.tick_s = options.tick_s;
-        return m;
-      }(), target_names(scene_)) {
+      metrics_(
+          [&] {
+            MetricsConfig m = options.metrics;
+            m.tick_s = options.tick_s;
+            return m;
+          }(),
+          target_names(scene_)) {
   state_.haptic = options_.haptic;
   state_.cavity_pressure_pa = distension_.pressure_pa();
   // The scope starts at the isthmus (past the internal os), looking up the axis.
@@ -37,8 +39,10 @@ void Simulation::tick(const TickInputs& in) {
   const double dt = options_.tick_s;
   // Scope: rates (keyboard, SpaceMouse, tour) or an absolute pose (haptic device).
   if (in.endoscope.connected) {
-    if (options_.scope_absolute) apply_absolute(scene_.scope, scope_state_, in.endoscope);
-    else apply_rates(scene_.scope, scope_state_, in.endoscope, dt);
+    if (options_.scope_absolute)
+      apply_absolute(scene_.scope, scope_state_, in.endoscope);
+    else
+      apply_rates(scene_.scope, scope_state_, in.endoscope, dt);
   }
   if (in.instrument.connected) {
     if (std::isfinite(in.instrument.gripper)) scope_state_.gripper = std::clamp(in.instrument.gripper, 0.0, 1.0);
@@ -55,7 +59,8 @@ void Simulation::tick(const TickInputs& in) {
   tool.shape_count = 0;
   tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, -0.04), options_.scope_radius_m};
   if (scope_state_.extension_m > 1e-4)
-    tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m), options_.instrument_radius_m};
+    tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m),
+                                       options_.instrument_radius_m};
   const Vec3 z = commanded.shaft_dir, y = (commanded.up - commanded.up.dot(z) * z).normalized(), x = y.cross(z);
   tool.device_rotation.col(0) = x;
   tool.device_rotation.col(1) = y;
@@ -93,11 +98,11 @@ std::uint64_t Simulation::state_hash() const {
   const auto bytes = [](const auto& v) { return std::as_bytes(std::span(v.data(), v.size())); };
   std::uint64_t h = scenarios::state_hash(bytes(state_.x));
   const std::uint64_t hv = scenarios::state_hash(bytes(state_.v));
-  const double small[] = {scope_state_.insertion_m, scope_state_.pitch_rad, scope_state_.yaw_rad,
-                          scope_state_.roll_rad,    scope_state_.extension_m, scope_state_.gripper,
-                          distension_.pressure_pa(), static_cast<double>(ticks_),
-                          state_.device_force_n.x(), state_.device_force_n.y(), state_.device_force_n.z(),
-                          static_cast<double>(h), static_cast<double>(hv)};
+  const double small[] = {scope_state_.insertion_m,  scope_state_.pitch_rad,      scope_state_.yaw_rad,
+                          scope_state_.roll_rad,     scope_state_.extension_m,    scope_state_.gripper,
+                          distension_.pressure_pa(), static_cast<double>(ticks_), state_.device_force_n.x(),
+                          state_.device_force_n.y(), state_.device_force_n.z(),   static_cast<double>(h),
+                          static_cast<double>(hv)};
   std::uint64_t words[2] = {h, hv};
   std::byte buf[sizeof small + sizeof words];
   std::memcpy(buf, small, sizeof small);

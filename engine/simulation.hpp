@@ -19,18 +19,18 @@ namespace hysim::engine {
 
 //! A point the trainee should find (tubal ostium, pathology).
 struct SceneTarget {
-  std::string name;     //!< e.g. "left-ostium", "polyp-1 (fundus)"
+  std::string name;  //!< e.g. "left-ostium", "polyp-1 (fundus)"
   Vec3 position_m{0, 0, 0};
 };
 
 //! Everything a session simulates, built once at load (engine/scene_setup.hpp).
 struct SessionScene {
-  pathology::TriangleMesh mesh;              //!< the fused scene [m], outward CCW, tissue labels
+  pathology::TriangleMesh mesh;               //!< the fused scene [m], outward CCW, tissue labels
   std::vector<std::uint8_t> cavity_triangle;  //!< 1: triangle of the cavity surface (coverage)
   physics::Model model;                       //!< nodes [0, mesh.vertex_count()) are the mesh vertices
   std::vector<SceneTarget> targets;
-  ScopeConfig scope;                          //!< fulcrum at the external os, entry axis, anterior
-  std::string summary;                        //!< one line per pathology, for reports
+  ScopeConfig scope;    //!< fulcrum at the external os, entry axis, anterior
+  std::string summary;  //!< one line per pathology, for reports
 };
 
 //! Per-tick inputs, one sample per device role; exactly what a recording stores.
@@ -40,12 +40,12 @@ struct TickInputs {
 };
 
 struct SimulationOptions {
-  double tick_s = 1.0e-3;                 //!< fixed tick [s], 0.25e-3 .. 2e-3
-  bool scope_absolute = false;            //!< endoscope input is an absolute pose (haptic device)
-  double initial_pressure_mmhg = 80.0;    //!< distension at the start [mmHg]
-  double scope_radius_m = 1.75e-3;        //!< outer sheath radius (3.5 mm office hysteroscope) [m]
-  double instrument_radius_m = 0.8e-3;    //!< working-channel instrument (5 Fr) [m]
-  physics::HapticParams haptic{};         //!< device coupling limits (from the device spec)
+  double tick_s = 1.0e-3;               //!< fixed tick [s], 0.25e-3 .. 2e-3
+  bool scope_absolute = false;          //!< endoscope input is an absolute pose (haptic device)
+  double initial_pressure_mmhg = 80.0;  //!< distension at the start [mmHg]
+  double scope_radius_m = 1.75e-3;      //!< outer sheath radius (3.5 mm office hysteroscope) [m]
+  double instrument_radius_m = 0.8e-3;  //!< working-channel instrument (5 Fr) [m]
+  physics::HapticParams haptic{};       //!< device coupling limits (from the device spec)
   MetricsConfig metrics{};
 };
 
@@ -55,7 +55,7 @@ struct Snapshot {
   std::vector<float> positions_m;  //!< 3 per mesh vertex [m]
   ScopePose pose;
   double pressure_pa = 0.0;
-  double force_n = 0.0;            //!< magnitude of the force on the instrument [N]
+  double force_n = 0.0;  //!< magnitude of the force on the instrument [N]
   double time_s = 0.0;
 };
 
