@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "pathology/scene.hpp"
+#include "physics/step.hpp"
 #include "scenarios/pathology_params.hpp"
 
 namespace hysim::engine {
@@ -41,6 +42,13 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
   physics::SolverOptions solver;
   solver.tick_s = options.tick_s;
   solver.coupling_stiffness_n_per_m = options.haptic.coupling_stiffness_n_per_m;
+  // The organ is built distended: its rest shape is in equilibrium at the session's start pressure.
+  solver.rest_pressure_pa = physics::mmhg_to_pa(options.initial_pressure_mmhg);
+  // Without lining-lining contact, opposite walls (cervical canal, cornua) cross below about 30 mmHg:
+  // the load stops at half the start pressure (the view still narrows; see docs/physics.md).
+  solver.min_pressure_pa = 0.5 * solver.rest_pressure_pa;
+  // Soft tissue is strongly viscous: mass-proportional damping near critical for the foundation mode.
+  solver.mass_damping_per_s = 200.0;
   // A polyp pressed against the wall meets a penalty about as stiff as the lining it touches.
   solver.pathology_contact_n_per_m = 50.0;
   return b.build(solver);

@@ -202,9 +202,19 @@ SceneResult build_scene(const SceneRequest& request) {
   physics::ModelBuilder builder;
   const std::vector<double> area = vertex_areas(work.mesh);
   const double sheet_m = 1e-3;  // lumped thickness of a surface node [m]
+  // Wall thickness under each cavity vertex [m]: the distance to its outer-wall partner.
+  const auto wall_depth = [&](std::size_t v) {
+    const std::int32_t partner = work.wall_partner[v];
+    return work.cavity[v] && partner >= 0
+               ? (work.mesh.vertices_m[v] - work.mesh.vertices_m[static_cast<std::size_t>(partner)]).norm()
+               : 0.0;
+  };
   for (std::size_t v = 0; v < work.mesh.vertex_count(); ++v) {
     const Tissue tissue = work.mesh.tissue[v];
-    const double mass = std::max(1e-9, physics::preset(tissue).density_kg_m3 * area[v] * sheet_m);
+    // A cavity vertex carries the wall column beneath it: a third of its mass moves with the surface
+    // (the equivalent mass of a column fixed at the outer wall).
+    const double depth = std::max(sheet_m, wall_depth(v) / 3.0);
+    const double mass = std::max(1e-9, physics::preset(tissue).density_kg_m3 * area[v] * depth);
     builder.add_node(work.mesh.vertices_m[v], mass, tissue);
     if (!work.cavity[v] && (tissue == Tissue::endometrium || tissue == Tissue::myometrium)) {
       builder.fix_node(static_cast<std::uint32_t>(v));  // the outer wall is anchored
@@ -242,16 +252,20 @@ SceneResult build_scene(const SceneRequest& request) {
       builder.add_spring({a, b, len, k, damping(k, a, b, material), physics::SpringKind::organ_edge, material});
     }
   }
-  // Anchors: each cavity vertex to its outer-wall partner, through the myometrium.
+  // Anchors: the myometrium under each cavity vertex as an elastic foundation (Winkler): a
+  // zero-length spring to a fixed node at the vertex's rest position, k = E A / L for the wall column
+  // of area A and depth L. Isotropic, so the lining can neither balloon nor swing sideways (a single
+  // spring to the outer wall is a pendulum with no lateral stiffness).
+  const double e_wall = physics::preset(Tissue::myometrium).youngs_modulus_pa;
   for (std::uint32_t v = 0; v < nv; ++v) {
-    const std::int32_t partner = work.wall_partner[v];
-    if (!work.cavity[v] || partner < 0) continue;
-    const auto b = static_cast<std::uint32_t>(partner);
-    const double len = (work.mesh.vertices_m[v] - work.mesh.vertices_m[b]).norm();
-    if (len <= 0) continue;
-    const double k = physics::lattice_spring_stiffness(Tissue::myometrium, len);
-    builder.add_spring(
-        {v, b, len, k, damping(k, v, b, Tissue::myometrium), physics::SpringKind::anchor, Tissue::myometrium});
+    const double depth = wall_depth(v);
+    if (depth <= 0.0) continue;
+    const double k = e_wall * area[v] / depth;
+    const std::uint32_t ground = builder.add_node(work.mesh.vertices_m[v], 1.0, Tissue::myometrium);
+    builder.fix_node(ground);
+    const double mass = physics::preset(Tissue::myometrium).density_kg_m3 * area[v] * std::max(sheet_m, depth / 3.0);
+    const double c = 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
+    builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
   }
   for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
     const auto& f = scene.pathologies[p];

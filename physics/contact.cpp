@@ -191,7 +191,6 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   // Virtual coupling, limited by passivity and the model's planned K; the force itself is evaluated
   // every substep (accumulate_contact_forces) with the proxy riding on its contact points.
   const double k = coupling_stiffness_limit(s.haptic, tick_s, m.options.coupling_stiffness_n_per_m);
-  s.coupling_stiffness_used_n_per_m = k;
   const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_tick_m) / tick_s) : Vec3::Zero();
   s.proxy_tick_m = p;
   s.proxy_position_m = p;
@@ -213,9 +212,22 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     for (std::size_t j = 0; j < 3; ++j) {
       tc.w[j] *= inv_total;
       origin += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+      s.node_weight[m.triangles[tc.triangle][j]] += tc.w[j];
     }
   }
   s.contact_origin_m = origin;
+  // The coupling on node j is K w_j (w summed over its triangles); rows were planned for K * share,
+  // so a small patch gets a softer K rather than an unstable one.
+  float w_max = 0.0f;
+  for (std::size_t i = 0; i < count; ++i)
+    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) {
+      w_max = std::max(w_max, s.node_weight[v]);
+    }
+  for (std::size_t i = 0; i < count; ++i)
+    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) s.node_weight[v] = 0.0f;
+  const double k_patch =
+      w_max > 0.0f ? m.options.coupling_stiffness_n_per_m * m.options.coupling_node_share / w_max : k;
+  s.coupling_stiffness_used_n_per_m = std::min(k, k_patch);
   coupling_force(m, s);
 }
 

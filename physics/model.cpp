@@ -112,6 +112,9 @@ Status validate_options(const SolverOptions& o) {
     return fail("solver option coupling_stiffness_n_per_m must be finite and >= 0 N/m");
   if (!(o.max_speed_m_s > 0.0) || !std::isfinite(o.max_speed_m_s))
     return fail("solver option max_speed_m_s must be finite and > 0 m/s");
+  if (!(o.coupling_node_share > 0.0 && o.coupling_node_share <= 1.0))
+    return fail("solver option coupling_node_share must be in (0, 1]");
+  if (!std::isfinite(o.rest_pressure_pa)) return fail("solver option rest_pressure_pa must be finite");
   if (!(o.pathology_contact_n_per_m >= 0.0) || !std::isfinite(o.pathology_contact_n_per_m))
     return fail("solver option pathology_contact_n_per_m must be finite and >= 0 N/m");
   if (!(o.pathology_clearance_m >= 0.0) || !std::isfinite(o.pathology_clearance_m))

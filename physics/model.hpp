@@ -70,9 +70,15 @@ struct SolverOptions {
   double mass_damping_per_s = 0.0;          //!< mass-proportional damping alpha [1/s]: f = -alpha m v
   Vec3 gravity_m_s2 = Vec3::Zero();         //!< gravity [m/s^2], applied with the physical mass
   double coupling_stiffness_n_per_m = 0.0;  //!< largest haptic coupling K the contact may apply [N/m]
-  double max_speed_m_s = 20.0;              //!< a node faster than this counts as an explosion [m/s]
-  double pathology_contact_n_per_m = 0.0;   //!< pathology-vs-cavity penalty stiffness [N/m]; 0 = off
-  double pathology_clearance_m = 1.0e-3;    //!< pairs closer than this at rest are fused neighbours, never contacts [m]
+  //! Share of K one collision node is planned for [-], (0, 1]: rows carry K * share, and each tick
+  //! limits K so that no node's summed contact weight asks for more (a patch shares the coupling).
+  double coupling_node_share = 0.25;
+  double rest_pressure_pa = 0.0;  //!< pressure the rest shape is in equilibrium with [Pa]; the load is p - rest
+  //! Lowest pressure applied [Pa]: the model has no lining-lining contact, so below it walls would cross.
+  double min_pressure_pa = -1.0e30;
+  double max_speed_m_s = 20.0;             //!< a node faster than this counts as an explosion [m/s]
+  double pathology_contact_n_per_m = 0.0;  //!< pathology-vs-cavity penalty stiffness [N/m]; 0 = off
+  double pathology_clearance_m = 1.0e-3;   //!< pairs closer than this at rest are fused neighbours, never contacts [m]
 };
 
 //! Springs as the solver streams them: four per block, float, sorted by first node.

@@ -34,9 +34,9 @@ std::vector<NodeRow> gershgorin_rows(const Model& m) {
     rows[b].stiffness_n_per_m += k * (a_free ? 2.0 : 1.0);
     rows[b].damping_n_s_per_m += c * (a_free ? 2.0 : 1.0);
   }
-  // Contact: the haptic coupling (re-evaluated every substep) and the pathology penalty both act as
-  // stiffness on the collision nodes.
-  const double contact = o.coupling_stiffness_n_per_m + o.pathology_contact_n_per_m;
+  // Contact: the haptic coupling (re-evaluated every substep; a node takes at most its planned share
+  // of K, see update_tool_contact) and the pathology penalty both act as stiffness on the collision nodes.
+  const double contact = o.coupling_stiffness_n_per_m * o.coupling_node_share + o.pathology_contact_n_per_m;
   for (const std::uint32_t v : m.collide_nodes) rows[v].stiffness_n_per_m += contact;
   return rows;
 }

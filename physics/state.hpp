@@ -71,12 +71,13 @@ struct StepProfile {
 
 //! Mutable state. Sizes: n = model.node_count(), 4 floats (x, y, z, 0) per node in x, v, f.
 struct State {
-  std::vector<float> x;        //!< positions [m], 4n
-  std::vector<float> v;        //!< velocities [m/s], 4n
-  std::vector<float> f;        //!< forces of the last evaluation [N], 4n
-  std::vector<float> good_x;   //!< positions at the start of the tick (last good state) [m], 4n
-  std::vector<float> good_v;   //!< velocities at the start of the tick [m/s], 4n
-  std::vector<Box> bvh_boxes;  //!< one box per Model::bvh node
+  std::vector<float> x;            //!< positions [m], 4n
+  std::vector<float> v;            //!< velocities [m/s], 4n
+  std::vector<float> f;            //!< forces of the last evaluation [N], 4n
+  std::vector<float> good_x;       //!< positions at the start of the tick (last good state) [m], 4n
+  std::vector<float> good_v;       //!< velocities at the start of the tick [m/s], 4n
+  std::vector<Box> bvh_boxes;      //!< one box per Model::bvh node
+  std::vector<float> node_weight;  //!< contact weight per node, scratch of update_tool_contact (zero between uses), n
   std::array<std::uint32_t, kMaxToolContacts> candidates{};  //!< broad-phase scratch
   std::array<ToolContact, kMaxToolContacts> tool_contacts{};
   std::size_t tool_contact_count = 0;

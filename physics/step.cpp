@@ -27,7 +27,9 @@ double seconds_since(Clock::time_point& t) {
 
 // Pressure p on each triangle: p * area * unit normal = p/2 (b-a)x(c-a), a third to each vertex.
 void accumulate_pressure(const Model& m, State& s) {
-  const float p6 = static_cast<float>(s.cavity_pressure_pa / 6.0);
+  // The rest shape is the cavity distended at rest_pressure_pa: only the difference loads it.
+  const double p = std::max(s.cavity_pressure_pa, m.options.min_pressure_pa);
+  const float p6 = static_cast<float>((p - m.options.rest_pressure_pa) / 6.0);
   if (p6 == 0.0f) return;
   const float* x = s.x.data();
   float* f = s.f.data();
@@ -153,7 +155,8 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   if (!ok) {
     // Undo the tick: nothing of it reaches the device.
     std::memcpy(s.x.data(), s.good_x.data(), s.x.size() * sizeof(float));
-    std::memcpy(s.v.data(), s.good_v.data(), s.v.size() * sizeof(float));
+    // At rest: a tick that failed from this state with these velocities would fail again.
+    std::fill(s.v.begin(), s.v.end(), 0.0f);
     s.forces_valid = false;
     s.device_force_n.setZero();
     s.tissue_force_n.setZero();

@@ -138,3 +138,45 @@ TEST(Probe, MassScalingLeavesTheForceDisplacementCurveUnchanged) {
 
 }  // namespace
 }  // namespace hysim::physics
+
+namespace hysim::physics {
+namespace {
+
+TEST(Coupling, ASmallPatchGetsAtMostItsPlannedShareOfK) {
+  // A 9x9 surface patch: a sphere pressing its centre spreads over many nodes (full K); a sphere
+  // on a corner node of a coarse patch loads essentially one node, so K drops to share / w_max.
+  const int nx = 9, nz = 4;
+  SolverOptions o = default_scene_options();
+  o.coupling_stiffness_n_per_m = 600.0;
+  o.coupling_node_share = 0.25;
+  const Model model = block(Material::myoma, nx, nz, o);
+  const ProbeSpec p = centre_probe(nx, nz);
+  State s = make_state(model);
+  s.haptic.coupling_stiffness_n_per_m = 600.0;
+  s.haptic.device_damping_n_s_per_m = 5.0;  // passivity allows far more than 600 N/m
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  // Large sphere over the centre: many nodes share the force, K is the requested one.
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 3e-3};
+  s.tool.device_position_m = p.surface_point_m + Vec3(0, 0, 3e-3 - 0.5e-3);
+  step(model, s);
+  ASSERT_TRUE(s.in_contact);
+  EXPECT_DOUBLE_EQ(s.coupling_stiffness_used_n_per_m, 600.0);
+  // A tiny sphere right above one node: that node takes nearly all the weight.
+  State t = make_state(model);
+  t.haptic = s.haptic;
+  t.tool = s.tool;
+  t.tool.shapes[0].radius_m = 0.1e-3;
+  const double h = BlockSpec{}.spacing_m;
+  const Vec3 node_top(0.0 + 4 * h, 4 * h, h * (nz - 1));
+  t.tool.device_position_m = node_top + Vec3(0, 0, 0.1e-3 - 0.05e-3);
+  step(model, t);
+  ASSERT_TRUE(t.in_contact);
+  EXPECT_LT(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 / 0.5);  // the node holds > half the weight
+  EXPECT_GE(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 - 1e-9);
+  // The scratch weights are clean for the next tick.
+  for (const float w : t.node_weight) ASSERT_EQ(w, 0.0f);
+}
+
+}  // namespace
+}  // namespace hysim::physics

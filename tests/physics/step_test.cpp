@@ -164,3 +164,47 @@ TEST(Scene, MyomaCavityRunsSixtySecondsAtOneKilohertz) {
 
 }  // namespace
 }  // namespace hysim::physics
+
+namespace hysim::physics {
+namespace {
+
+TEST(Pressure, TheRestShapeIsInEquilibriumAtTheRestPressure) {
+  // The stand-in cavity built distended at 80 mmHg: at 80 mmHg nothing moves; at 40 mmHg the cavity
+  // shrinks; below min_pressure_pa the load stops growing.
+  CavitySpec spec;
+  spec.around = 24;
+  spec.rings = 10;
+  spec.pathology = Pathology::none;
+  CavityScene scene = make_cavity(spec);
+  SolverOptions o = default_scene_options();
+  o.rest_pressure_pa = mmhg_to_pa(80.0);
+  o.min_pressure_pa = mmhg_to_pa(40.0);
+  const auto model = scene.builder.build(o);
+  ASSERT_TRUE(model) << model.error().message;
+  const auto settle = [&](double mmhg) {
+    State s = make_state(*model);
+    s.cavity_pressure_pa = mmhg_to_pa(mmhg);
+    for (int t = 0; t < 3000; ++t) EXPECT_EQ(step(*model, s), StepStatus::ok);
+    return enclosed_volume(*model, s);
+  };
+  const double rest = enclosed_volume(*model, make_state(*model));
+  EXPECT_NEAR(settle(80.0), rest, 1e-6 * std::abs(rest));  // gravity sag only
+  const double at40 = settle(40.0);
+  EXPECT_LT(std::abs(at40), 0.999 * std::abs(rest));
+  EXPECT_NEAR(settle(0.0), at40, 1e-6 * std::abs(rest));  // floored at 40 mmHg
+}
+
+TEST(Recovery, ARestoredTickRestartsFromRest) {
+  // Restoring x and v of a tick that failed would fail again forever under the same input: the
+  // restored state keeps the positions and drops the velocities.
+  const Model model = HangingChain{}.build(SolverOptions{});
+  State s = make_state(model);
+  for (int t = 0; t < 10; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
+  s.v[4 * 3 + 1] = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_EQ(step(model, s), StepStatus::restored);
+  for (const float v : s.v) ASSERT_EQ(v, 0.0f);
+  EXPECT_EQ(step(model, s), StepStatus::ok);
+}
+
+}  // namespace
+}  // namespace hysim::physics
