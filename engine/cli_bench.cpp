@@ -9,14 +9,61 @@
 #include <string>
 
 #include "engine/commands.hpp"
+#include "engine/scene_setup.hpp"
 #include "physics/bench.hpp"
 #include "physics/probe.hpp"
 #include "physics/scene.hpp"
+#include "physics/stability.hpp"
 #include "physics/step.hpp"
+#include "scenarios/case.hpp"
 
 namespace hysim::engine {
 
 namespace {
+
+// The benchmark's scenes as instructor case files (fixed seed, fixed pathology).
+constexpr const char* kMyomaBenchCase = R"(format = 1
+title = "bench: myoma"
+briefing = "Benchmark scene."
+seed = 2
+[task]
+kind = "inspect"
+[[pathology]]
+type = "myoma"
+figo = 1
+location = "posterior"
+diameter_mm = 12
+intramural_fraction = 0.3
+)";
+constexpr const char* kPolypBenchCase = R"(format = 1
+title = "bench: polyp"
+briefing = "Benchmark scene."
+seed = 2
+[task]
+kind = "inspect"
+[[pathology]]
+type = "polyp"
+location = "fundus"
+base = "sessile"
+length_mm = 10
+widths_mm = [7, 6]
+)";
+
+Expected<SessionScene> bench_scene(const char* text, const SimulationOptions& sim, int substeps) {
+  auto load = scenarios::parse_case(text, "bench case");
+  if (!load.ok()) return fail(scenarios::format_all(load.diagnostics));
+  auto session = scenarios::resolve(*load.spec, scenarios::choose_seed(*load.spec, std::nullopt));
+  if (!session) return session.error();
+  auto setup = build_session_scene(*session, sim);
+  if (!setup.scene) return fail(setup.error->message);
+  if (substeps > 1) {
+    // Rebuild the plan at more substeps per tick (less added mass).
+    physics::Model& m = setup.scene->model;
+    m.options.substeps_per_tick = substeps;
+    if (const Status planned = physics::plan_steps(m); !planned) return planned.error();
+  }
+  return std::move(*setup.scene);
+}
 
 struct BenchOptions {
   bool json = false;
@@ -69,38 +116,31 @@ int run_bench(const BenchOptions& opt) {
   }
   lattices += "]";
 
-  // The default scene: the physics stand-in cavity with a myoma, and with a polyp.
-  SolverOptions o = default_scene_options();
-  o.tick_s = opt.tick_ms * 1e-3;
-  o.substeps_per_tick = opt.substeps;
-  const auto build = [&](Pathology p) -> Expected<std::pair<Model, CavityScene>> {
-    CavitySpec spec;
-    spec.pathology = p;
-    CavityScene scene = make_cavity(spec);
-    auto model = scene.builder.build(o);
-    if (!model) return model.error();
-    return std::make_pair(std::move(*model), std::move(scene));
-  };
-  auto myoma = build(Pathology::myoma);
+  // The default scenes: a session's fused organ (default resolution) with a myoma, and with a polyp,
+  // stepped exactly as a session steps them, the tool pressing the pathology's tip.
+  SimulationOptions sim;
+  sim.tick_s = opt.tick_ms * 1e-3;
+  sim.initial_pressure_mmhg = opt.pressure_mmhg;
+  auto myoma = bench_scene(kMyomaBenchCase, sim, opt.substeps);
   if (!myoma) {
-    std::cerr << "hysim bench physics: " << myoma.error().message << "\n";
-    return kBadInput;
+    std::cerr << "hysim bench physics: myoma scene: " << myoma.error().message << "\n";
+    return kFailure;
   }
-  auto polyp = build(Pathology::polyp);
+  auto polyp = bench_scene(kPolypBenchCase, sim, opt.substeps);
   if (!polyp) {
-    std::cerr << "hysim bench physics: " << polyp.error().message << "\n";
-    return kBadInput;
+    std::cerr << "hysim bench physics: polyp scene: " << polyp.error().message << "\n";
+    return kFailure;
   }
   const double pressure = mmhg_to_pa(opt.pressure_mmhg);
   const auto ticks = static_cast<std::size_t>(opt.ticks);
-  const auto time_scene = [&](const std::pair<Model, CavityScene>& s) {
-    ToolPath path{
-        .point_m = s.second.pathology_apex_m, .outward = s.second.pathology_normal, .depth_m = 2.5e-3, .period_s = 1.0};
-    return measure_ticks(s.first, path, pressure, ticks, 200);
+  const auto time_scene = [&](const SessionScene& s) {
+    const SceneTarget& target = s.targets.back();  // the pathology's tip
+    ToolPath path{.point_m = target.position_m, .outward = target.outward, .depth_m = 2.5e-3, .period_s = 1.0};
+    return measure_ticks(s.model, path, pressure, ticks, 200);
   };
   const TickTiming tm = time_scene(*myoma);
   const TickTiming tp = time_scene(*polyp);
-  const Model& m = myoma->first;
+  const Model& m = myoma->model;
 
   // Force-displacement at the device: myoma and polyp tissue blocks, same sphere, same coupling.
   const double disp[] = {0.5e-3, 1.0e-3, 1.5e-3, 2.0e-3};
@@ -123,6 +163,24 @@ int run_bench(const BenchOptions& opt) {
     ratio += sep + num(cm[i].device_force_n / cp[i].device_force_n);
   }
 
+  // The same probe on the fused scenes: the device pressed along the pathology's axis at its tip.
+  const auto fused_probe = [&](const SessionScene& s) {
+    ProbeSpec fp;
+    fp.surface_point_m = s.targets.back().position_m;
+    fp.outward = s.targets.back().outward;
+    fp.pressure_pa = pressure;
+    fp.settle_ticks = opt.quick ? 300 : 1000;
+    return probe_curve(s.model, fp, disp);
+  };
+  const auto fcm = fused_probe(*myoma), fcp = fused_probe(*polyp);
+  std::string ffm = "[", ffp = "[", fratio = "[";
+  for (std::size_t i = 0; i < fcm.size(); ++i) {
+    const std::string sep = i ? ", " : "";
+    ffm += sep + num(fcm[i].device_force_n);
+    ffp += sep + num(fcp[i].device_force_n);
+    fratio += sep + num(fcp[i].device_force_n > 0 ? fcm[i].device_force_n / fcp[i].device_force_n : 0.0);
+  }
+
   std::string regions = "{";
   for (std::size_t k = 0; k < kMaterialCount; ++k) {
     const RegionPlan& r = m.regions[k];
@@ -140,7 +198,8 @@ int run_bench(const BenchOptions& opt) {
     << ", \"baseline_soa_evals_per_s\": " << num(largest.baseline_evals_per_s)
     << ", \"speedup_vs_baseline\": " << num(largest.evals_per_s / largest.baseline_evals_per_s)
     << ", \"lattices\": " << lattices
-    << ", \"scene\": \"physics stand-in make_cavity (closed 4-layer ellipsoidal wall, outer layer fixed)\""
+    << ", \"scene\": \"fused session scene: default organ, seed 2, FIGO 1 myoma 12 mm posterior (polyp scene: sessile "
+       "10 mm fundal polyp)\""
     << ", \"scene_nodes\": " << m.node_count() << ", \"scene_springs\": " << m.spring_count()
     << ", \"scene_triangles\": " << m.triangle_count() << ", \"tick_ms\": " << num(opt.tick_ms)
     << ", \"pressure_mmhg\": " << num(opt.pressure_mmhg) << ", \"scene_tick_median_ms\": " << num(tm.median_ms)
@@ -150,7 +209,11 @@ int run_bench(const BenchOptions& opt) {
     << ", \"unit\": \"ms per tick (mean)\"}, \"regions\": " << regions << ", \"myoma_scene\": " << timing_json(tm)
     << ", \"polyp_scene\": " << timing_json(tp) << ", \"probe\": {\"displacement_mm\": " << dmm
     << "], \"myoma_force_n\": " << fm << "], \"polyp_force_n\": " << fp << "], \"ratio\": " << ratio
-    << "], \"coupling_n_per_m\": 600, \"tool_radius_mm\": 2}, \"load_average_1min\": " << load_average() << "}";
+    << "], \"coupling_n_per_m\": 600, \"tool_radius_mm\": 2, \"scene\": \"13x13x6 lattice of 1 mm, bottom fixed\"}"
+    << ", \"fused_probe\": {\"displacement_mm\": " << dmm << "], \"myoma_force_n\": " << ffm
+    << "], \"polyp_force_n\": " << ffp << "], \"ratio\": " << fratio
+    << "], \"scene\": \"the fused myoma and polyp scenes, pressed along the pathology axis at its tip\"}"
+    << ", \"load_average_1min\": " << load_average() << "}";
   if (opt.json) {
     std::cout << j.str() << "\n";
   } else {

@@ -109,7 +109,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     }
     const std::string name = std::string(pathology::to_string(p.type)) + " " + std::to_string(++index) + " (" +
                              pathology::to_string(p.region) + ")";
-    out.targets.push_back({name, tip});
+    out.targets.push_back({name, tip, p.axis});
     char line[256];
     if (p.type == pathology::PathologyType::myoma)
       std::snprintf(line, sizeof line, "%s: diameter %.1f mm, FIGO %d, at (%.1f, %.1f, %.1f) mm\n", name.c_str(),

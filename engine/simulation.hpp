@@ -21,6 +21,7 @@ namespace hysim::engine {
 struct SceneTarget {
   std::string name;  //!< e.g. "left-ostium", "polyp-1 (fundus)"
   Vec3 position_m{0, 0, 0};
+  Vec3 outward{0, 0, 0};  //!< unit axis of a pathology (into the cavity); zero for landmarks
 };
 
 //! Everything a session simulates, built once at load (engine/scene_setup.hpp).

@@ -122,19 +122,21 @@ TickTiming measure_ticks(const Model& model, const ToolPath& path, double pressu
   StepProfile profile;
   TickTiming r;
   const double dt = model.options.tick_s;
-  for (std::size_t t = 0; t < warmup + ticks; ++t) {
+  // Pass 1 times every tick whole (no clock calls inside); pass 2 (a further ticks / 2) gives the
+  // phase breakdown. Every tick is timed, so work done once every few ticks shows in the p99.
+  const std::size_t profiled_ticks = ticks / 2;
+  for (std::size_t t = 0; t < warmup + ticks + profiled_ticks; ++t) {
     const double time = static_cast<double>(t) * dt;
     const double press = 0.5 * path.depth_m * (1.0 - std::cos(2.0 * std::numbers::pi * time / path.period_s));
     s.tool.device_position_m = path.point_m + (1.5e-3 + 0.5e-3 - press) * n;
     s.tool.device_velocity_m_s = -n * (0.5 * path.depth_m * 2.0 * std::numbers::pi / path.period_s *
                                        std::sin(2.0 * std::numbers::pi * time / path.period_s));
-    // Odd ticks give the tick times (no clock calls inside), even ticks the phase breakdown.
-    const bool timed = t >= warmup;
-    const bool profiled = timed && t % 2 == 0;
+    const bool timed = t >= warmup && t < warmup + ticks;
+    const bool profiled = t >= warmup + ticks;
     const auto t0 = Clock::now();
     step(model, s, dt, profiled ? &profile : nullptr);
     const auto t1 = Clock::now();
-    if (timed && !profiled) {
+    if (timed) {
       times.push_back(seconds(t0, t1) * 1e3);
       r.max_device_force_n = std::max(r.max_device_force_n, s.device_force_n.norm());
     }

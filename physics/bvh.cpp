@@ -56,6 +56,17 @@ void build_bvh(Model& m) {
       b.centroid[t][static_cast<std::size_t>(c)] = sum / 3.0;
     }
   b.build(0, static_cast<std::uint32_t>(m.bvh_triangles.size()));
+  // Which subtrees hold cavity-wall triangles (pathology contact looks for nothing else).
+  m.bvh_has_wall.assign(m.bvh.size(), 0);
+  for (std::size_t i = m.bvh.size(); i-- > 0;) {
+    const BvhNode& node = m.bvh[i];
+    if (node.count > 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
+        m.bvh_has_wall[i] |= m.triangle_group[m.bvh_triangles[k]] == 0 ? 1 : 0;
+    } else {
+      m.bvh_has_wall[i] = m.bvh_has_wall[node.first] | m.bvh_has_wall[node.right];
+    }
+  }
 }
 
 void refit_bvh(const Model& m, const float* x, float margin, std::span<Box> boxes) {
@@ -86,7 +97,8 @@ void refit_bvh(const Model& m, const float* x, float margin, std::span<Box> boxe
   }
 }
 
-std::size_t query_bvh(const Model& m, std::span<const Box> boxes, const Box& q, std::span<std::uint32_t> out) {
+std::size_t query_bvh(const Model& m, std::span<const Box> boxes, const Box& q, std::span<std::uint32_t> out,
+                      bool wall_only) {
   if (m.bvh.empty()) return 0;
   std::uint32_t stack[64];
   std::size_t top = 0, found = 0;
@@ -96,7 +108,7 @@ std::size_t query_bvh(const Model& m, std::span<const Box> boxes, const Box& q, 
     const Box& b = boxes[i];
     bool overlap = true;
     for (int c = 0; c < 3; ++c) overlap = overlap && b.lo[c] <= q.hi[c] && q.lo[c] <= b.hi[c];
-    if (!overlap) continue;
+    if (!overlap || (wall_only && !m.bvh_has_wall[i])) continue;
     const BvhNode& node = m.bvh[i];
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {

@@ -25,6 +25,8 @@ void refit_bvh(const Model& model, const float* x, float margin_m, std::span<Box
 
 //! Writes the collision triangles whose box overlaps `query` to out (up to its size); returns the
 //! number found, which may exceed out.size() (then the rest were dropped). Allocates nothing.
-std::size_t query_bvh(const Model& model, std::span<const Box> boxes, const Box& query, std::span<std::uint32_t> out);
+//! With wall_only, subtrees without a cavity-wall (group 0) triangle are skipped.
+std::size_t query_bvh(const Model& model, std::span<const Box> boxes, const Box& query, std::span<std::uint32_t> out,
+                      bool wall_only = false);
 
 }  // namespace hysim::physics

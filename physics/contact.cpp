@@ -232,32 +232,46 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
-  s.pathology_pair_count = 0;
-  if (m.options.pathology_contact_n_per_m <= 0.0 || m.bvh.empty()) return;
-  const double clearance = m.options.pathology_clearance_m;
-  for (const std::uint32_t v : m.collide_nodes) {
-    if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
-    Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
-    grow(q, node(s, v), kPathologyMaxDepth);
-    const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates);
-    const std::size_t cand = std::min(found, kMaxToolContacts);
-    s.dropped_contacts += found - cand;
-    const Vec3 rest_v = m.rest_position(v);
-    for (std::size_t i = 0; i < cand; ++i) {
-      const std::uint32_t t = s.candidates[i];
-      const auto& tri = m.triangles[t];
-      if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
-      // Fused neighbours (close at rest) are not contacts.
-      const TrianglePoint r =
-          closest_on_triangle(rest_v, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
-      if ((r.point - rest_v).norm() < clearance) continue;
-      if (s.pathology_pair_count == kMaxPathologyPairs) {
-        ++s.dropped_contacts;
-        continue;
+  // One slice of the pathology's collision nodes per tick (every node re-paired each
+  // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
+  const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);
+  PathologyPair* pairs = s.pathology_pairs.data() + slice * kPairsPerSlice;
+  std::size_t count = 0;
+  if (m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty()) {
+    const double clearance = m.options.pathology_clearance_m;
+    for (std::size_t i = slice; i < m.collide_nodes.size(); i += kPathologySlices) {
+      const std::uint32_t v = m.collide_nodes[i];
+      if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
+      // Candidates: triangles within the reach of a slice period's motion, or that the vertex is
+      // already behind (up to kPathologyMaxDepth).
+      Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
+      const Vec3 x = node(s, v);
+      grow(q, x, kPathologyReach);
+      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates, true);
+      const std::size_t cand = std::min(found, kMaxToolContacts);
+      s.dropped_contacts += found - cand;
+      const Vec3 rest_v = m.rest_position(v);
+      for (std::size_t c = 0; c < cand; ++c) {
+        const std::uint32_t t = s.candidates[c];
+        const auto& tri = m.triangles[t];
+        if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
+        const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
+        if ((now.point - x).norm() > kPathologyReach) continue;
+        // Fused neighbours (close at rest) are not contacts.
+        const TrianglePoint r =
+            closest_on_triangle(rest_v, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
+        if ((r.point - rest_v).norm() < clearance) continue;
+        if (count == kPairsPerSlice) {
+          ++s.dropped_contacts;
+          continue;
+        }
+        pairs[count++] = {v, t};
       }
-      s.pathology_pairs[s.pathology_pair_count++] = {v, t};
     }
   }
+  s.slice_pair_count[slice] = count;
+  s.pathology_pair_count = 0;
+  for (const std::size_t c : s.slice_pair_count) s.pathology_pair_count += c;
 }
 
 void accumulate_contact_forces(const Model& m, State& s) {
@@ -275,23 +289,24 @@ void accumulate_contact_forces(const Model& m, State& s) {
   }
   // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth.
   const double kp = m.options.pathology_contact_n_per_m;
-  for (std::size_t i = 0; i < s.pathology_pair_count; ++i) {
-    const PathologyPair& pp = s.pathology_pairs[i];
-    const auto& tri = m.triangles[pp.triangle];
-    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
-    const TrianglePoint cp = closest_on_triangle(x, a, b, c);
-    if (!(cp.wa > 0.0 && cp.wb > 0.0 && cp.wc > 0.0)) continue;
-    const Vec3 n = unit_normal(a, b, c);
-    const double depth = (x - cp.point).dot(n);
-    if (!(depth > 0.0 && depth < kPathologyMaxDepth)) continue;
-    const Vec3 push = kp * depth * n;  // pushes the triangle into the wall, the vertex back out
-    const double w[3] = {cp.wa, cp.wb, cp.wc};
-    for (std::size_t k = 0; k < 3; ++k) {
-      f[4 * std::size_t{pp.node} + k] -= static_cast<float>(push[static_cast<int>(k)]);
-      for (std::size_t j = 0; j < 3; ++j)
-        f[4 * std::size_t{tri[j]} + k] += static_cast<float>(w[j] * push[static_cast<int>(k)]);
+  for (std::size_t k = 0; k < kPathologySlices; ++k)
+    for (std::size_t i = 0; i < s.slice_pair_count[k]; ++i) {
+      const PathologyPair& pp = s.pathology_pairs[k * kPairsPerSlice + i];
+      const auto& tri = m.triangles[pp.triangle];
+      const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
+      const TrianglePoint cp = closest_on_triangle(x, a, b, c);
+      if (!(cp.wa > 0.0 && cp.wb > 0.0 && cp.wc > 0.0)) continue;
+      const Vec3 n = unit_normal(a, b, c);
+      const double depth = (x - cp.point).dot(n);
+      if (!(depth > 0.0 && depth < kPathologyMaxDepth)) continue;
+      const Vec3 push = kp * depth * n;  // pushes the triangle into the wall, the vertex back out
+      const double w[3] = {cp.wa, cp.wb, cp.wc};
+      for (std::size_t k = 0; k < 3; ++k) {
+        f[4 * std::size_t{pp.node} + k] -= static_cast<float>(push[static_cast<int>(k)]);
+        for (std::size_t j = 0; j < 3; ++j)
+          f[4 * std::size_t{tri[j]} + k] += static_cast<float>(w[j] * push[static_cast<int>(k)]);
+      }
     }
-  }
 }
 
 }  // namespace hysim::physics

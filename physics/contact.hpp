@@ -9,6 +9,9 @@ namespace hysim::physics {
 
 //! Largest pathology penetration handled [m]; deeper vertex-triangle pairs are taken as not in contact.
 inline constexpr double kPathologyMaxDepth = 3.0e-3;
+//! Pathology vertex-triangle pairs are kept within this distance [m] (a vertex moving slower than
+//! reach / (slices * tick) = 0.19 m/s at 1 ms cannot cross a triangle unpaired).
+inline constexpr double kPathologyReach = 1.5e-3;
 //! Contact skin [m] of a shape of radius r [m]: triangles within r + skin share the tool's force,
 //! weighted (r + skin - distance) / skin. A skin as wide as the radius spreads the force like a contact
 //! patch and keeps the weights smooth as the tissue moves (a thin skin lets the contact set flip
@@ -25,7 +28,8 @@ double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, doubl
 //! device and, negated, into the tissue.
 void update_tool_contact(const Model& model, State& state, double tick_s);
 
-//! Every few ticks: pathology vertices near cavity triangles (not fused neighbours at rest).
+//! Every tick, one slice of the pathology vertices: their pairs with cavity triangles within
+//! kPathologyReach (not fused neighbours at rest).
 void update_pathology_pairs(const Model& model, State& state);
 
 //! Every substep: adds the tool's tissue force and the pathology penalty forces to state.f.

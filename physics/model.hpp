@@ -137,6 +137,7 @@ struct Model {
   std::vector<std::uint8_t> node_group;           //!< n, 0 or the pathology group of a collision node
   std::vector<BvhNode> bvh;                       //!< BVH over collision triangles, root at 0
   std::vector<std::uint32_t> bvh_triangles;       //!< triangle indices in leaf order
+  std::vector<std::uint8_t> bvh_has_wall;         //!< per BVH node: 1 if its subtree holds a group-0 triangle
   double substep_s = 0.0;                         //!< largest stable substep [s]
   int substeps_per_tick = 1;                      //!< substeps in one nominal tick
   std::array<RegionPlan, kMaterialCount> regions{};

@@ -15,8 +15,10 @@
 namespace hysim::physics {
 
 inline constexpr std::size_t kMaxToolShapes = 8;         //!< sphere tip + shaft + loop capsules
-inline constexpr std::size_t kMaxToolContacts = 256;     //!< tool-triangle candidates kept per tick
-inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept per tick
+inline constexpr std::size_t kMaxToolContacts = 1024;    //!< tool-triangle candidates kept per tick
+inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept (all slices)
+inline constexpr std::size_t kPathologySlices = 8;       //!< pathology nodes are re-paired one slice per tick
+inline constexpr std::size_t kPairsPerSlice = kMaxPathologyPairs / kPathologySlices;
 
 //! A capsule in the tool frame: the segment a-b swept by a ball; a sphere when a == b.
 struct Capsule {
@@ -82,7 +84,8 @@ struct State {
   std::array<ToolContact, kMaxToolContacts> tool_contacts{};
   std::size_t tool_contact_count = 0;
   std::array<PathologyPair, kMaxPathologyPairs> pathology_pairs{};
-  std::size_t pathology_pair_count = 0;
+  std::array<std::size_t, kPathologySlices> slice_pair_count{};  //!< slice k: pairs [k * kPairsPerSlice, + count)
+  std::size_t pathology_pair_count = 0;                          //!< sum over the slices
   bool forces_valid = false;  //!< f holds the forces at x (velocity Verlet reuses them)
 
   // Inputs.

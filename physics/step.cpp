@@ -146,7 +146,7 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   std::memcpy(s.good_v.data(), s.v.data(), s.v.size() * sizeof(float));
   if (prof) prof->integration_s += seconds_since(t);
   update_tool_contact(m, s, dt);
-  if (s.ticks % 8 == 0) update_pathology_pairs(m, s);
+  update_pathology_pairs(m, s);
   if (prof) prof->collisions_s += seconds_since(t);
 
   bool ok = true;
