@@ -1,0 +1,107 @@
+// The session scene as the physics runs it: every library case builds a session that runs without a
+// physics restore, and the fused myoma scene survives a long probing at 1 kHz.
+#include "engine/scene_setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/session.hpp"
+#include "physics/step.hpp"
+#include "scenarios/case.hpp"
+
+namespace hysim::engine {
+namespace {
+
+const std::string kCases = std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/";
+
+class LibraryCase : public testing::TestWithParam<const char*> {};
+
+TEST_P(LibraryCase, BuildsAndRunsWithoutAPhysicsRestore) {
+  RunOptions o;
+  o.case_path = kCases + GetParam() + ".toml";
+  o.seed = 1;
+  o.ticks = 300;
+  o.input = "tour";
+  o.headless = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(run_session(o, out, err), 0) << err.str();
+  EXPECT_NE(out.str().find("physics restores 0"), std::string::npos) << out.str();
+}
+
+// polyp-large-cervical is left out: fusion cannot yet bend a 35-45 mm polyp down the canal
+// (docs/fusion.md, known limitations), so it exits 2 with the reason.
+INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
+                         testing::Values("normal-cavity", "polyp-sessile", "polyp-pedunculated-fundal",
+                                         "polyp-cornual", "polyps-multiple", "myoma-figo0-pedunculated",
+                                         "myoma-figo1", "myoma-figo2", "random"));
+
+TEST(LibraryCase, AnImpossibleCaseSaysWhyWithExitTwo) {
+  RunOptions o;
+  o.case_path = kCases + "polyp-large-cervical.toml";
+  o.seed = 1;
+  o.ticks = 10;
+  o.input = "tour";
+  o.headless = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(run_session(o, out, err), 2);
+  EXPECT_NE(err.str().find("larger than the cavity"), std::string::npos) << err.str();
+}
+
+constexpr const char* kMyomaCase = R"(format = 1
+title = "myoma soak"
+briefing = "test"
+seed = 2
+[task]
+kind = "inspect"
+[[pathology]]
+type = "myoma"
+figo = 1
+location = "posterior"
+diameter_mm = 12
+intramural_fraction = 0.3
+)";
+
+TEST(FusedScene, MyomaRunsAtOneKilohertzUnderProbingWithoutBlowUp) {
+  // HYSIM_SOAK_S sets the simulated duration (default 10 s here; the 60 s run is in docs/physics.md).
+  const char* env = std::getenv("HYSIM_SOAK_S");
+  const double seconds = env ? std::atof(env) : 10.0;
+  auto load = scenarios::parse_case(kMyomaCase, "soak.toml");
+  ASSERT_TRUE(load.ok());
+  auto session = scenarios::resolve(*load.spec, 2);
+  ASSERT_TRUE(session) << session.error().message;
+  SimulationOptions options;
+  auto setup = build_session_scene(*session, options);
+  ASSERT_TRUE(setup.scene) << setup.error->message;
+  const SessionScene& scene = *setup.scene;
+  const SceneTarget& tip = scene.targets.back();
+  ASSERT_GT(tip.outward.norm(), 0.5);
+  physics::State s = physics::make_state(scene.model);
+  s.haptic = options.haptic;
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = options.scope_radius_m};
+  const Vec3 side = tip.outward.cross(Vec3::UnitX()).normalized();
+  double max_force = 0.0;
+  const auto ticks = static_cast<int>(seconds * 1000.0);
+  for (int t = 0; t < ticks; ++t) {
+    const double time = t * 1e-3;
+    // Pressure swings between 50 and 110 mmHg; the tool presses 0-4 mm into the tip and slides 3 mm.
+    s.cavity_pressure_pa = physics::mmhg_to_pa(80.0 + 30.0 * std::sin(0.5 * time));
+    const double press = 2e-3 * (1.0 - std::cos(2.0 * time));
+    s.tool.device_position_m = tip.position_m + (options.scope_radius_m + 0.5e-3 - press) * tip.outward +
+                               3e-3 * std::sin(0.3 * time) * side;
+    ASSERT_EQ(physics::step(scene.model, s), physics::StepStatus::ok) << "tick " << t;
+    max_force = std::max(max_force, s.device_force_n.norm());
+  }
+  EXPECT_EQ(s.blowups, 0u);
+  for (const float x : s.x) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_GT(max_force, 0.1);  // the myoma was felt
+  EXPECT_LE(max_force, s.haptic.max_force_n + 1e-9);
+}
+
+}  // namespace
+}  // namespace hysim::engine
