@@ -494,8 +494,10 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   fused.relax_iterations = relaxed.iterations;
   fused.relax_residual_n = relaxed.residual_n;
 
-  // Collisions, Table 1.
+  // Collisions, Table 1. The corrections relax to 1e-3 of the rim spacing (~1 um), like the rim
+  // springs: far below what is seen or felt; 10 nm cost hundreds of sweeps per round.
   const double clearance = std::max(1e-4, 0.5 * rim_spacing);
+  const double collision_tolerance = 1e-3 * rim_spacing;
   if (path.type == PathologyType::myoma) {
     // Myoma: every pathology point fixed; the cavity surface is corrected by organ edge springs.
     const TriangleMesh closed = closed_pathology(
@@ -570,7 +572,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
           organ_net.springs.push_back({ia->second, ib->second, (ra - rb).norm(), 1.0});
         }
       }
-      relax(organ_net, 300, 1e-8);
+      relax(organ_net, 300, collision_tolerance);
       for (std::size_t k = 0; k < region_nodes.size(); ++k)
         w.mesh.vertices_m[region_nodes[k]] = organ_net.position_m[k];
     }
@@ -604,7 +606,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
         }
       }
       if (!any) break;
-      relax(net, 300, 1e-8);
+      relax(net, 300, collision_tolerance);
     }
     fused.collision_corrected = corrected;
     fused.collision_max_move_m = largest;

@@ -35,9 +35,9 @@ TEST_P(LibraryCase, BuildsAndRunsWithoutAPhysicsRestore) {
 // polyp-large-cervical is left out: fusion cannot yet bend a 35-45 mm polyp down the canal
 // (docs/fusion.md, known limitations), so it exits 2 with the reason.
 INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
-                         testing::Values("normal-cavity", "polyp-sessile", "polyp-pedunculated-fundal",
-                                         "polyp-cornual", "polyps-multiple", "myoma-figo0-pedunculated",
-                                         "myoma-figo1", "myoma-figo2", "random"));
+                         testing::Values("normal-cavity", "polyp-sessile", "polyp-pedunculated-fundal", "polyp-cornual",
+                                         "polyps-multiple", "myoma-figo0-pedunculated", "myoma-figo1", "myoma-figo2",
+                                         "random"));
 
 TEST(LibraryCase, AnImpossibleCaseSaysWhyWithExitTwo) {
   RunOptions o;
@@ -92,8 +92,8 @@ TEST(FusedScene, MyomaRunsAtOneKilohertzUnderProbingWithoutBlowUp) {
     // Pressure swings between 50 and 110 mmHg; the tool presses 0-4 mm into the tip and slides 3 mm.
     s.cavity_pressure_pa = physics::mmhg_to_pa(80.0 + 30.0 * std::sin(0.5 * time));
     const double press = 2e-3 * (1.0 - std::cos(2.0 * time));
-    s.tool.device_position_m = tip.position_m + (options.scope_radius_m + 0.5e-3 - press) * tip.outward +
-                               3e-3 * std::sin(0.3 * time) * side;
+    s.tool.device_position_m =
+        tip.position_m + (options.scope_radius_m + 0.5e-3 - press) * tip.outward + 3e-3 * std::sin(0.3 * time) * side;
     ASSERT_EQ(physics::step(scene.model, s), physics::StepStatus::ok) << "tick " << t;
     max_force = std::max(max_force, s.device_force_n.norm());
   }

@@ -100,7 +100,12 @@ void expect_valid_scene(const Scene& s, const std::string& what) {
     EXPECT_LT(in_wall, p.vertex_count / 10) << what;
     const Vec3 tip = s.mesh.vertices_m[p.first_vertex + p.vertex_count - 1];
     EXPECT_FALSE(organ.inside(tip)) << what;
-    EXPECT_GT(organ.closest(tip).distance_m, 0.1 * p.height_m) << what;  // it stands off the wall
+    // It protrudes: its highest point stands off its base plane by a tenth of its height at least
+    // (a soft polyp may bend and rest on the opposite wall, so distance to the organ is no test).
+    double protrusion = -1.0;
+    for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
+      protrusion = std::max(protrusion, (s.mesh.vertices_m[v] - p.origin_m).dot(p.axis));
+    EXPECT_GT(protrusion, 0.1 * p.height_m) << what;
     EXPECT_EQ(p.strip.size(), p.organ_rim.size() + p.pathology_rim.size());
   }
 }
@@ -165,6 +170,30 @@ TEST(Fusion, ImpossibleCasesAreInputErrors) {
   EXPECT_TRUE(res.error->bad_input);
   EXPECT_NE(res.error->message.find("larger than the cavity"), std::string::npos) << res.error->message;
 }
+
+}  // namespace
+}  // namespace hysim::pathology
+
+namespace hysim::pathology {
+namespace {
+
+// Default resolution, the seed drawing everything (organ, pathology type, count, size, place):
+// 160 seeds in blocks of 10, so ctest runs the blocks in parallel.
+class SeedSweep : public testing::TestWithParam<int> {};
+
+TEST_P(SeedSweep, DefaultScenesAreClosedOrientedFreeAndProtrude) {
+  for (int k = 0; k < 10; ++k) {
+    const auto seed = static_cast<std::uint64_t>(1000 + 10 * GetParam() + k);
+    SceneRequest r;
+    r.seed = seed;
+    SceneResult res = build_scene(r);
+    ASSERT_TRUE(res.scene) << "seed " << seed << ": " << res.error->message;
+    EXPECT_FALSE(res.scene->pathologies.empty()) << "seed " << seed;
+    expect_valid_scene(*res.scene, "seed " + std::to_string(seed));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Blocks, SeedSweep, testing::Range(0, 16));
 
 }  // namespace
 }  // namespace hysim::pathology
