@@ -32,7 +32,7 @@ kind = "inspect"
 type = "myoma"
 figo = 1
 location = "posterior"
-diameter_mm = 12
+diameter_mm = 8
 intramural_fraction = 0.3
 )";
 constexpr const char* kPolypBenchCase = R"(format = 1
@@ -198,7 +198,7 @@ int run_bench(const BenchOptions& opt) {
     << ", \"baseline_soa_evals_per_s\": " << num(largest.baseline_evals_per_s)
     << ", \"speedup_vs_baseline\": " << num(largest.evals_per_s / largest.baseline_evals_per_s)
     << ", \"lattices\": " << lattices
-    << ", \"scene\": \"fused session scene: default organ, seed 2, FIGO 1 myoma 12 mm posterior (polyp scene: sessile "
+    << ", \"scene\": \"fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior (polyp scene: sessile "
        "10 mm fundal polyp)\""
     << ", \"scene_nodes\": " << m.node_count() << ", \"scene_springs\": " << m.spring_count()
     << ", \"scene_triangles\": " << m.triangle_count() << ", \"tick_ms\": " << num(opt.tick_ms)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "pathology/random.hpp"
 #include "pathology/scene.hpp"
 #include "physics/step.hpp"
 #include "scenarios/pathology_params.hpp"
@@ -16,7 +17,10 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
   for (std::size_t i = 0; i < m.node_count(); ++i) {
     const double inv = m.inv_mass_per_kg[i];
     const auto node = b.add_node(m.rest_position(i), inv > 0 ? 1.0 / inv : 1.0, m.node_material[i]);
-    if (inv == 0.0) b.fix_node(node);
+    // A myoma is a near-rigid fibrotic ball held by the wall (docs/physics.md, "Near-rigid myoma"):
+    // its nodes are fixed, so the tool feels the full coupling stiffness on it. Stepped freely, its
+    // fine, stiff mesh needed 40 000x mass scaling and crept into the wall for seconds.
+    if (inv == 0.0 || m.node_material[i] == physics::Material::myoma) b.fix_node(node);
   }
   for (std::size_t s = 0; s < m.spring_count(); ++s)
     b.add_spring({m.spring_a[s], m.spring_b[s], m.spring_rest_m[s], m.spring_k_n_per_m[s], m.spring_c_n_s_per_m[s],
@@ -52,6 +56,28 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
   // A polyp pressed against the wall meets a penalty about as stiff as the lining it touches.
   solver.pathology_contact_n_per_m = 50.0;
   return b.build(solver);
+}
+
+DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options) {
+  DrawnScene d;
+  for (int attempt = 0; attempt < kDrawAttempts; ++attempt) {
+    const std::uint64_t draw_seed =
+        attempt == 0 ? seed : pathology::derive_seed(seed, "redraw/" + std::to_string(attempt));
+    auto session = scenarios::resolve(spec, draw_seed);
+    if (!session) {
+      if (d.first_error.empty()) d.first_error = session.error().message;
+      continue;
+    }
+    d.session = std::move(*session);
+    d.setup = build_session_scene(d.session, options);
+    d.redraws = attempt;
+    if (d.setup.scene) return d;
+    if (d.first_error.empty()) d.first_error = d.setup.error->message;
+    if (!d.setup.error->bad_input) break;  // an internal failure, not an impossible draw
+  }
+  if (d.first_error.empty()) d.first_error = "no session could be drawn";
+  if (!d.setup.error) d.setup.error = SceneSetupError{d.first_error, true};
+  return d;
 }
 
 SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {

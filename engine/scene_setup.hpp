@@ -25,6 +25,23 @@ struct SceneSetup {
 //! Builds the scene; the physics model is stepped at the options' tick with their coupling.
 SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options);
 
+//! Draws of a case tried before giving up on it (each a fresh, seeded draw of its ranges).
+inline constexpr int kDrawAttempts = 16;
+
+struct DrawnScene {
+  scenarios::Session session;  //!< the draw that was built (or the last one tried)
+  SceneSetup setup;            //!< scene, or the error of the last attempt
+  int redraws = 0;             //!< draws after the first
+  std::string first_error;     //!< why the first draw could not be built (empty if it could)
+};
+
+//! Resolves the case with `seed` and builds its scene. The case's ranges are drawn independently of
+//! the organ drawn with them, so a draw can be impossible (a myoma taller than the cavity there);
+//! such a draw is redrawn from derive_seed(seed, "redraw/k"). The same seed always gives the same
+//! attempts, so replays rebuild the same patient. A case with fixed pathology values still gets a
+//! new organ and surface perturbation per draw; an impossible case fails with the first reason.
+DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options);
+
 //! The session's physics model: the scene's nodes and springs, plus every cavity-facing triangle
 //! (cavity lining and pathology surfaces) colliding with the tool, the lining alone loaded by the
 //! distension pressure, in physics' orientation (normal from the fluid into the tissue: the mesh's reversed);

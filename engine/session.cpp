@@ -22,7 +22,6 @@
 #include "haptics/device_handler.hpp"
 #include "hysim/default_case.hpp"
 #include "hysim/version.hpp"
-#include "pathology/random.hpp"
 #include "render/renderer.hpp"
 #include "scenarios/case.hpp"
 #include "scenarios/recording.hpp"
@@ -38,9 +37,6 @@ constexpr std::uint64_t kHashInterval = 100;    // ticks between state hashes in
 constexpr std::uint64_t kVisibilityEvery = 50;  // ticks between visibility passes (20 Hz)
 
 std::string build_version() { return std::string("hysim ") + kVersion + " (git " + kGitHash + ")"; }
-
-// Draws of a case tried before a session gives up on it (each a fresh, seeded draw of its ranges).
-constexpr int kDrawAttempts = 16;
 
 // Everything a loaded session needs besides its input.
 struct Loaded {
@@ -61,37 +57,16 @@ int load_session(const std::string& file, const std::string& text, std::optional
   const std::uint64_t chosen = scenarios::choose_seed(loaded.spec, seed);
   out << "hysim: case " << file << ", seed " << chosen << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  // The case's ranges are drawn independently of the organ drawn with them, so a draw can be
-  // impossible (a myoma taller than the cavity there). Such a draw is redrawn from the seed: the same
-  // seed always gives the same attempts, so replays rebuild the same patient. Even a case with fixed
-  // pathology values gets a new organ and a new surface perturbation per draw; an impossible case
-  // fails with the first draw's reason.
-  SceneSetup setup;
-  std::string first_error;
-  for (int attempt = 0; attempt < kDrawAttempts; ++attempt) {
-    const std::uint64_t draw_seed =
-        attempt == 0 ? chosen : pathology::derive_seed(chosen, "redraw/" + std::to_string(attempt));
-    auto session = scenarios::resolve(loaded.spec, draw_seed);
-    if (!session) {
-      if (first_error.empty()) first_error = session.error().message;
-      continue;
-    }
-    loaded.session = std::move(*session);
-    setup = build_session_scene(loaded.session, sim_options);
-    if (setup.scene) {
-      if (attempt > 0)
-        out << "hysim: the first draw cannot be built (" << first_error << "); redrawn " << attempt << " time"
-            << (attempt > 1 ? "s" : "") << "\n";
-      break;
-    }
-    if (first_error.empty()) first_error = setup.error->message;
-    if (!setup.error->bad_input) break;  // an internal failure, not an impossible draw
+  auto drawn = draw_session_scene(loaded.spec, chosen, sim_options);
+  if (!drawn.setup.scene) {
+    err << file << " (seed " << chosen << "): " << drawn.first_error << "\n";
+    return drawn.setup.error && !drawn.setup.error->bad_input ? kExitFailure : kExitBadInput;
   }
-  if (!setup.scene) {
-    err << file << " (seed " << chosen << "): " << (first_error.empty() ? "no session could be drawn" : first_error)
-        << "\n";
-    return setup.error && !setup.error->bad_input ? kExitFailure : kExitBadInput;
-  }
+  if (drawn.redraws > 0)
+    out << "hysim: the first draw cannot be built (" << drawn.first_error << "); redrawn " << drawn.redraws << " time"
+        << (drawn.redraws > 1 ? "s" : "") << "\n";
+  loaded.session = std::move(drawn.session);
+  SceneSetup& setup = drawn.setup;
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out << setup.scene->summary << "hysim: scene of " << setup.scene->mesh.vertex_count() << " vertices, "
       << setup.scene->model.spring_count() << " springs built in " << static_cast<int>(load_ms) << " ms\n";

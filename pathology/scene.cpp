@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <unordered_set>
 
 #include "pathology/mesh_check.hpp"
@@ -266,6 +267,28 @@ SceneResult build_scene(const SceneRequest& request) {
     const double mass = physics::preset(Tissue::myometrium).density_kg_m3 * area[v] * std::max(sheet_m, depth / 3.0);
     const double c = 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
     builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
+  }
+  // The base of each pathology sits over the hole fusion cut in the lining: the wall beneath it is a
+  // foundation too, its stiffness E A_hole / L shared by the pathology's rim points (without it the
+  // pathology floats on the rim's few, small foundation springs and is pushed away by a touch).
+  for (const auto& f : scene.pathologies) {
+    if (f.pathology_rim.empty()) continue;
+    double depth = 0.0;
+    std::size_t counted = 0;
+    for (const std::uint32_t v : f.organ_rim)
+      if (wall_depth(v) > 0.0) depth += wall_depth(v), ++counted;
+    if (counted == 0) continue;
+    depth /= static_cast<double>(counted);
+    const double hole_area = std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1];
+    const double share = hole_area / static_cast<double>(f.pathology_rim.size());
+    const double k = e_wall * share / depth;
+    const double mass = physics::preset(Tissue::myometrium).density_kg_m3 * share * std::max(sheet_m, depth / 3.0);
+    const double c = 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
+    for (const std::uint32_t v : f.pathology_rim) {
+      const std::uint32_t ground = builder.add_node(work.mesh.vertices_m[v], 1.0, Tissue::myometrium);
+      builder.fix_node(ground);
+      builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
+    }
   }
   for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
     const auto& f = scene.pathologies[p];

@@ -75,19 +75,40 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   const Vec3 xd = tool.device_position_m;
   const Vec3 prev = s.proxy_valid ? s.proxy_position_m : xd;
 
-  // Broad phase: every shape at the device and at the previous proxy, grown by radius + skin.
-  Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
+  // Broad phase: each shape cut into pieces about one reach long (a 4 cm shaft's own box would hold
+  // the whole cavity), each piece's box covering it at the device and at the previous proxy, grown
+  // by radius + skin; a triangle found by several pieces is kept once (stamps).
+  if (++s.stamp == 0) {
+    std::fill(s.triangle_stamp.begin(), s.triangle_stamp.end(), 0u);
+    s.stamp = 1;
+  }
+  std::size_t cand = 0;
   for (std::size_t k = 0; k < shapes; ++k) {
     const Capsule& c = tool.shapes[k];
     const double r = c.radius_m + tool_skin(c.radius_m);
-    for (const Vec3* origin : {&xd, &prev}) {
-      grow(q, *origin + tool.device_rotation * c.a_m, r);
-      grow(q, *origin + tool.device_rotation * c.b_m, r);
+    const Vec3 a = tool.device_rotation * c.a_m, ab = tool.device_rotation * (c.b_m - c.a_m);
+    const int pieces = std::clamp(static_cast<int>(std::ceil(ab.norm() / (2.0 * r))), 1, 64);
+    for (int i = 0; i < pieces; ++i) {
+      Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
+      for (const Vec3* origin : {&xd, &prev}) {
+        grow(q, *origin + a + ab * (static_cast<double>(i) / pieces), r);
+        grow(q, *origin + a + ab * (static_cast<double>(i + 1) / pieces), r);
+      }
+      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.query_scratch);
+      const std::size_t kept = std::min(found, kMaxToolContacts);
+      s.dropped_contacts += found - kept;
+      for (std::size_t j = 0; j < kept; ++j) {
+        const std::uint32_t t = s.query_scratch[j];
+        if (s.triangle_stamp[t] == s.stamp) continue;
+        s.triangle_stamp[t] = s.stamp;
+        if (cand == kMaxToolContacts) {
+          ++s.dropped_contacts;
+          continue;
+        }
+        s.candidates[cand++] = t;
+      }
     }
   }
-  const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates);
-  const std::size_t cand = std::min(found, kMaxToolContacts);
-  s.dropped_contacts += found - cand;
 
   // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
   // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
@@ -247,12 +268,12 @@ void update_pathology_pairs(const Model& m, State& s) {
       Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
       const Vec3 x = node(s, v);
       grow(q, x, kPathologyReach);
-      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.candidates, true);
+      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.query_scratch, true);
       const std::size_t cand = std::min(found, kMaxToolContacts);
       s.dropped_contacts += found - cand;
       const Vec3 rest_v = m.rest_position(v);
       for (std::size_t c = 0; c < cand; ++c) {
-        const std::uint32_t t = s.candidates[c];
+        const std::uint32_t t = s.query_scratch[c];
         const auto& tri = m.triangles[t];
         if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
         const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));

@@ -2,6 +2,8 @@
 // pathology-vs-cavity penalty contact. Called by step(); public so that tests and fusion can use them.
 #pragma once
 
+#include <algorithm>
+
 #include "physics/model.hpp"
 #include "physics/state.hpp"
 

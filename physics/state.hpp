@@ -15,7 +15,7 @@
 namespace hysim::physics {
 
 inline constexpr std::size_t kMaxToolShapes = 8;         //!< sphere tip + shaft + loop capsules
-inline constexpr std::size_t kMaxToolContacts = 1024;    //!< tool-triangle candidates kept per tick
+inline constexpr std::size_t kMaxToolContacts = 2048;    //!< tool-triangle candidates kept per tick
 inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept (all slices)
 inline constexpr std::size_t kPathologySlices = 8;       //!< pathology nodes are re-paired one slice per tick
 inline constexpr std::size_t kPairsPerSlice = kMaxPathologyPairs / kPathologySlices;
@@ -80,7 +80,10 @@ struct State {
   std::vector<float> good_v;       //!< velocities at the start of the tick [m/s], 4n
   std::vector<Box> bvh_boxes;      //!< one box per Model::bvh node
   std::vector<float> node_weight;  //!< contact weight per node, scratch of update_tool_contact (zero between uses), n
-  std::array<std::uint32_t, kMaxToolContacts> candidates{};  //!< broad-phase scratch
+  std::array<std::uint32_t, kMaxToolContacts> candidates{};     //!< tool candidates of this tick
+  std::array<std::uint32_t, kMaxToolContacts> query_scratch{};  //!< one BVH query's result
+  std::vector<std::uint32_t> triangle_stamp;                    //!< t, last stamp that took the triangle
+  std::uint32_t stamp = 0;
   std::array<ToolContact, kMaxToolContacts> tool_contacts{};
   std::size_t tool_contact_count = 0;
   std::array<PathologyPair, kMaxPathologyPairs> pathology_pairs{};

@@ -19,12 +19,10 @@ using namespace hysim;
 std::unique_ptr<engine::Simulation> load(const char* case_file, std::uint64_t seed) {
   const auto load = scenarios::load_case_file(std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/" + case_file);
   if (!load.ok()) return nullptr;
-  const auto session = scenarios::resolve(*load.spec, seed);
-  if (!session) return nullptr;
   engine::SimulationOptions options;
-  auto setup = engine::build_session_scene(*session, options);
-  if (!setup.scene) return nullptr;
-  return std::make_unique<engine::Simulation>(std::move(*setup.scene), options);
+  auto drawn = engine::draw_session_scene(*load.spec, seed, options);
+  if (!drawn.setup.scene) return nullptr;
+  return std::make_unique<engine::Simulation>(std::move(*drawn.setup.scene), options);
 }
 
 // Headless ticks of a fused myoma scene driven by the tour: real-time factor = ticks * dt / wall.
@@ -39,13 +37,15 @@ void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
     const auto in = tour.next(sim->ticks(), sim->time_s());
     sim->tick(in);
   }
-  state.counters["realtime_factor"] = benchmark::Counter(static_cast<double>(state.iterations()) * sim->options().tick_s,
-                                                         benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * sim->options().tick_s, benchmark::Counter::kIsRate);
   state.counters["nodes"] = static_cast<double>(sim->scene().model.node_count());
   state.counters["springs"] = static_cast<double>(sim->scene().model.spring_count());
 }
 BENCHMARK_CAPTURE(BM_HeadlessSession, myoma, "myoma-figo1.toml")->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_HeadlessSession, polyp, "polyp-pedunculated-fundal.toml")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_HeadlessSession, polyp, "polyp-pedunculated-fundal.toml")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 // Wake-up lateness of a 1 kHz loop sleeping on absolute deadlines (no work): p50 and p99 [us].
 void BM_TickJitter(benchmark::State& state) {

@@ -61,7 +61,7 @@ kind = "inspect"
 type = "myoma"
 figo = 1
 location = "posterior"
-diameter_mm = 12
+diameter_mm = 8
 intramural_fraction = 0.3
 )";
 
