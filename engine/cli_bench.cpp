@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "engine/bench_cases.hpp"
 #include "engine/commands.hpp"
 #include "engine/scene_setup.hpp"
 #include "physics/bench.hpp"
@@ -20,34 +21,6 @@
 namespace hysim::engine {
 
 namespace {
-
-// The benchmark's scenes as instructor case files (fixed seed, fixed pathology).
-constexpr const char* kMyomaBenchCase = R"(format = 1
-title = "bench: myoma"
-briefing = "Benchmark scene."
-seed = 2
-[task]
-kind = "inspect"
-[[pathology]]
-type = "myoma"
-figo = 1
-location = "posterior"
-diameter_mm = 8
-intramural_fraction = 0.3
-)";
-constexpr const char* kPolypBenchCase = R"(format = 1
-title = "bench: polyp"
-briefing = "Benchmark scene."
-seed = 2
-[task]
-kind = "inspect"
-[[pathology]]
-type = "polyp"
-location = "fundus"
-base = "sessile"
-length_mm = 10
-widths_mm = [7, 6]
-)";
 
 Expected<SessionScene> bench_scene(const char* text, const SimulationOptions& sim, int substeps) {
   auto load = scenarios::parse_case(text, "bench case");
@@ -165,12 +138,12 @@ int run_bench(const BenchOptions& opt) {
 
   // The same probe on the fused scenes: the device pressed along the pathology's axis at its tip.
   const auto fused_probe = [&](const SessionScene& s) {
-    ProbeSpec fp;
-    fp.surface_point_m = s.targets.back().position_m;
-    fp.outward = s.targets.back().outward;
-    fp.pressure_pa = pressure;
-    fp.settle_ticks = opt.quick ? 300 : 1000;
-    return probe_curve(s.model, fp, disp);
+    ProbeSpec spec;
+    spec.surface_point_m = s.targets.back().position_m;
+    spec.outward = s.targets.back().outward;
+    spec.pressure_pa = pressure;
+    spec.settle_ticks = opt.quick ? 300 : 1000;
+    return probe_curve(s.model, spec, disp);
   };
   const auto fcm = fused_probe(*myoma), fcp = fused_probe(*polyp);
   std::string ffm = "[", ffp = "[", fratio = "[";

@@ -62,9 +62,9 @@ void build_bvh(Model& m) {
     const BvhNode& node = m.bvh[i];
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
-        m.bvh_has_wall[i] |= m.triangle_group[m.bvh_triangles[k]] == 0 ? 1 : 0;
+        if (m.triangle_group[m.bvh_triangles[k]] == 0) m.bvh_has_wall[i] = 1;
     } else {
-      m.bvh_has_wall[i] = m.bvh_has_wall[node.first] | m.bvh_has_wall[node.right];
+      m.bvh_has_wall[i] = (m.bvh_has_wall[node.first] || m.bvh_has_wall[node.right]) ? 1 : 0;
     }
   }
 }

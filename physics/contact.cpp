@@ -113,23 +113,9 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
   // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
   std::array<Vec3, kMaxToolContacts> centre;
+  std::array<Vec3, kMaxToolContacts> normal;  // the tissue does not move while the proxy is placed
   std::array<double, kMaxToolContacts> reach;
   std::array<std::uint32_t, kMaxToolContacts> fluid_mask;
-  for (std::size_t i = 0; i < cand; ++i) {
-    const auto& tri = m.triangles[s.candidates[i]];
-    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
-    centre[i] = (a + b + c) / 3.0;
-    reach[i] = std::sqrt(
-        std::max({(a - centre[i]).squaredNorm(), (b - centre[i]).squaredNorm(), (c - centre[i]).squaredNorm()}));
-    const Vec3 n = unit_normal(a, b, c);
-    fluid_mask[i] = 0;
-    for (std::size_t k = 0; k < shapes; ++k) {
-      const Capsule& cap = tool.shapes[k];
-      const SegmentTriangle ref = closest_segment_triangle(prev + tool.device_rotation * cap.a_m,
-                                                           prev + tool.device_rotation * cap.b_m, a, b, c);
-      if ((ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0) fluid_mask[i] |= 1u << k;
-    }
-  }
   // True when shape k at proxy position `at` is certainly farther than radius + margin from candidate i.
   const auto far = [&](std::size_t i, std::size_t k, const Vec3& at, double margin) {
     const Capsule& cap = tool.shapes[k];
@@ -138,6 +124,27 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     const double t = len2 > 0.0 ? std::clamp((centre[i] - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return (centre[i] - (a + t * ab)).norm() - reach[i] > cap.radius_m + margin;
   };
+  for (std::size_t i = 0; i < cand; ++i) {
+    const auto& tri = m.triangles[s.candidates[i]];
+    const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
+    centre[i] = (a + b + c) / 3.0;
+    reach[i] = std::sqrt(
+        std::max({(a - centre[i]).squaredNorm(), (b - centre[i]).squaredNorm(), (c - centre[i]).squaredNorm()}));
+    const Vec3 n = unit_normal(a, b, c);
+    normal[i] = n;
+    fluid_mask[i] = 0;
+    for (std::size_t k = 0; k < shapes; ++k) {
+      const Capsule& cap = tool.shapes[k];
+      const Vec3 qa = prev + tool.device_rotation * cap.a_m, qb = prev + tool.device_rotation * cap.b_m;
+      // Near the previous proxy: the side of the closest features; far from it, the side of the
+      // shape's middle (the closest-feature test costs a segment-triangle distance).
+      const bool fluid = far(i, k, prev, tool_skin(cap.radius_m)) ? (0.5 * (qa + qb) - a).dot(n) <= 0.0 : [&] {
+        const SegmentTriangle ref = closest_segment_triangle(qa, qb, a, b, c);
+        return (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
+      }();
+      if (fluid) fluid_mask[i] |= 1u << k;
+    }
+  }
 
   // God-object: start at the device and push the tool out of every triangle it sinks into, on its
   // own side. Gauss-Seidel sweeps.
@@ -147,7 +154,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     for (std::size_t i = 0; i < cand; ++i) {
       const auto& tri = m.triangles[s.candidates[i]];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
-      const Vec3 n = unit_normal(a, b, c);
+      const Vec3& n = normal[i];
       for (std::size_t k = 0; k < shapes; ++k) {
         if (!(fluid_mask[i] & (1u << k))) continue;
         const Capsule& cap = tool.shapes[k];
@@ -310,9 +317,9 @@ void accumulate_contact_forces(const Model& m, State& s) {
   }
   // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth.
   const double kp = m.options.pathology_contact_n_per_m;
-  for (std::size_t k = 0; k < kPathologySlices; ++k)
-    for (std::size_t i = 0; i < s.slice_pair_count[k]; ++i) {
-      const PathologyPair& pp = s.pathology_pairs[k * kPairsPerSlice + i];
+  for (std::size_t slice = 0; slice < kPathologySlices; ++slice)
+    for (std::size_t i = 0; i < s.slice_pair_count[slice]; ++i) {
+      const PathologyPair& pp = s.pathology_pairs[slice * kPairsPerSlice + i];
       const auto& tri = m.triangles[pp.triangle];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
       const TrianglePoint cp = closest_on_triangle(x, a, b, c);

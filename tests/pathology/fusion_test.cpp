@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -177,13 +178,16 @@ TEST(Fusion, ImpossibleCasesAreInputErrors) {
 namespace hysim::pathology {
 namespace {
 
-// Default resolution, the seed drawing everything (organ, pathology type, count, size, place):
-// 160 seeds in blocks of 10, so ctest runs the blocks in parallel.
+// Default resolution, the seed drawing everything (organ, pathology type, count, size, place), in
+// 8 blocks that ctest runs in parallel: 8 seeds per block under the CI's sanitizers (64 seeds),
+// HYSIM_SWEEP_PER_BLOCK=40 for 320 (docs/fusion.md has that run).
 class SeedSweep : public testing::TestWithParam<int> {};
 
 TEST_P(SeedSweep, DefaultScenesAreClosedOrientedFreeAndProtrude) {
-  for (int k = 0; k < 10; ++k) {
-    const auto seed = static_cast<std::uint64_t>(1000 + 10 * GetParam() + k);
+  const char* env = std::getenv("HYSIM_SWEEP_PER_BLOCK");
+  const int per_block = env ? std::max(1, std::atoi(env)) : 8;
+  for (int k = 0; k < per_block; ++k) {
+    const auto seed = static_cast<std::uint64_t>(1000 + 1000 * GetParam() + k);
     SceneRequest r;
     r.seed = seed;
     SceneResult res = build_scene(r);
@@ -193,7 +197,7 @@ TEST_P(SeedSweep, DefaultScenesAreClosedOrientedFreeAndProtrude) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Blocks, SeedSweep, testing::Range(0, 16));
+INSTANTIATE_TEST_SUITE_P(Blocks, SeedSweep, testing::Range(0, 8));
 
 }  // namespace
 }  // namespace hysim::pathology
