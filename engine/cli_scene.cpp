@@ -116,6 +116,22 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   request.keep_stages = !o.stages.empty();
   const auto t0 = std::chrono::steady_clock::now();
   SceneResult result = build_scene(request);
+  // A case the seed drew (no pathology flags) that cannot be built is redrawn, as sessions do
+  // (engine::draw_session_scene): same seed, same attempts. The first failure is still reported.
+  int redraws = 0;
+  const std::uint64_t seed = request.seed;
+  if (request.pathologies.empty() && !result.scene) {
+    const std::string first = result.error->message;
+    for (int k = 1; k < 16 && !result.scene; ++k) {
+      request.seed = derive_seed(seed, "redraw/" + std::to_string(k));
+      result = build_scene(request);
+      redraws = k;
+    }
+    request.seed = seed;
+    if (result.scene)
+      std::cerr << "hysim scene: the first draw of seed " << seed << " cannot be built (" << first << "); redrawn "
+                << redraws << " time" << (redraws > 1 ? "s" : "") << "\n";
+  }
   if (!result.scene) {
     if (result.error->bad_input) return bad_input(result.error->message);
     std::cerr << "hysim scene: " << result.error->message << "\n";
@@ -172,7 +188,8 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   if (o.json) {
     std::ostringstream j;
     j.precision(10);
-    j << "{\"seed\": " << request.seed << ", \"organ\": {\"source\": \"" << json_escape(scene.organ.source) << "\"";
+    j << "{\"seed\": " << request.seed << ", \"redraws\": " << redraws << ", \"organ\": {\"source\": \""
+      << json_escape(scene.organ.source) << "\"";
     if (!scene.organ.from_file)
       for (const auto& row : organ_param_table())
         j << ", \"" << row.name << "\": " << organ_param_value(scene.organ.params, row);
