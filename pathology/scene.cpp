@@ -295,8 +295,69 @@ SceneResult build_scene(const SceneRequest& request) {
     auto node = [&](std::uint32_t id) {
       return id & kSkeletonNode ? scene.skeleton_first[p] + (id & ~kSkeletonNode) : id;
     };
+    // The skeleton chain stands for the whole body's cross-section: as a rod it is k = E A / l with
+    // A the area of its ring (the designer's lattice rule k = E l made the chain of a 10 mm polyp
+    // about 0.4 N/m along its axis instead of E A / L ~ 45 N/m). The ring radius is the mean rest
+    // length of the ring's surface-skeleton springs.
+    const std::size_t skeleton_count = f.skeleton_m.size();
+    std::vector<double> radius_sum(skeleton_count, 0.0);
+    std::vector<int> radius_count(skeleton_count, 0);
     for (const auto& s : f.springs) {
-      builder.add_spring({node(s.a), node(s.b), s.rest_m, s.k_n_per_m, s.c_n_s_per_m, s.kind, s.material});
+      if (s.kind != physics::SpringKind::surface_skeleton) continue;
+      const std::uint32_t sk = (s.a & kSkeletonNode) ? s.a : s.b;
+      if (!(sk & kSkeletonNode) || (sk & ~kSkeletonNode) >= skeleton_count) continue;
+      radius_sum[sk & ~kSkeletonNode] += s.rest_m;
+      ++radius_count[sk & ~kSkeletonNode];
+    }
+    const auto ring_area = [&](std::uint32_t id) {
+      const std::uint32_t j = id & ~kSkeletonNode;
+      if (!(id & kSkeletonNode) || j >= skeleton_count || radius_count[j] == 0) return 0.0;
+      const double r = radius_sum[j] / radius_count[j];
+      return std::numbers::pi * r * r;
+    };
+    for (const auto& s : f.springs) {
+      double k = s.k_n_per_m, c = s.c_n_s_per_m;
+      if (s.kind == physics::SpringKind::skeleton && s.rest_m > 0.0) {
+        const double area = 0.5 * (ring_area(s.a) + ring_area(s.b));
+        const double rod = physics::preset(s.material).youngs_modulus_pa * area / s.rest_m;
+        if (rod > k) {
+          c *= std::sqrt(rod / k);  // the same damping ratio
+          k = rod;
+        }
+      }
+      builder.add_spring({node(s.a), node(s.b), s.rest_m, k, c, s.kind, s.material});
+      // Each surface point also braces against the neighbouring skeleton points: a spring only to its
+      // own ring's point is perpendicular to the axis and gives no axial stiffness (a dent at the tip
+      // would cost nothing).
+      if (s.kind == physics::SpringKind::surface_skeleton) {
+        const std::uint32_t sk = (s.a & kSkeletonNode) ? s.a : s.b, v = (s.a & kSkeletonNode) ? s.b : s.a;
+        if (!(sk & kSkeletonNode) || (v & kSkeletonNode)) continue;
+        const std::uint32_t j = sk & ~kSkeletonNode;
+        for (const std::uint32_t nj : {j - 1, j + 1}) {
+          if (j == 0 && nj == j - 1) continue;
+          if (nj >= skeleton_count) continue;
+          const double rest = (work.mesh.vertices_m[v] - f.skeleton_m[nj]).norm();
+          if (rest <= 0.0) continue;
+          builder.add_spring({v, scene.skeleton_first[p] + nj, rest, s.k_n_per_m, s.c_n_s_per_m,
+                              physics::SpringKind::surface_skeleton, s.material});
+        }
+      }
+    }
+    // The skeleton's root is the stalk's (or base's) attachment in the wall: it rests on the wall's
+    // foundation like the rim, with the stiffness of the wall under the hole.
+    if (skeleton_count > 0 && !f.organ_rim.empty()) {
+      double depth = 0.0;
+      std::size_t counted = 0;
+      for (const std::uint32_t v : f.organ_rim)
+        if (wall_depth(v) > 0.0) depth += wall_depth(v), ++counted;
+      if (counted > 0) {
+        depth /= static_cast<double>(counted);
+        const double k = e_wall * std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1] / depth;
+        const std::uint32_t root = scene.skeleton_first[p];
+        const std::uint32_t ground = builder.add_node(f.skeleton_m.front(), 1.0, Tissue::myometrium);
+        builder.fix_node(ground);
+        builder.add_spring({root, ground, 0.0, k, 0.0, physics::SpringKind::anchor, Tissue::myometrium});
+      }
     }
   }
   auto model = builder.build();
