@@ -318,8 +318,8 @@ SceneResult build_scene(const SceneRequest& request) {
     for (const auto& s : f.springs) {
       double k = s.k_n_per_m, c = s.c_n_s_per_m;
       if (s.kind == physics::SpringKind::skeleton && s.rest_m > 0.0) {
-        const double area = 0.5 * (ring_area(s.a) + ring_area(s.b));
-        const double rod = physics::preset(s.material).youngs_modulus_pa * area / s.rest_m;
+        const double section = 0.5 * (ring_area(s.a) + ring_area(s.b));
+        const double rod = physics::preset(s.material).youngs_modulus_pa * section / s.rest_m;
         if (rod > k) {
           c *= std::sqrt(rod / k);  // the same damping ratio
           k = rod;
@@ -353,10 +353,10 @@ SceneResult build_scene(const SceneRequest& request) {
       if (counted > 0) {
         depth /= static_cast<double>(counted);
         const double k = e_wall * std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1] / depth;
-        const std::uint32_t root = scene.skeleton_first[p];
+        const std::uint32_t skeleton_root = scene.skeleton_first[p];
         const std::uint32_t ground = builder.add_node(f.skeleton_m.front(), 1.0, Tissue::myometrium);
         builder.fix_node(ground);
-        builder.add_spring({root, ground, 0.0, k, 0.0, physics::SpringKind::anchor, Tissue::myometrium});
+        builder.add_spring({skeleton_root, ground, 0.0, k, 0.0, physics::SpringKind::anchor, Tissue::myometrium});
       }
     }
   }
