@@ -76,10 +76,10 @@ void Simulation::tick(const TickInputs& in) {
   state_.cavity_pressure_pa = distension_.pressure_pa();
   physics::step(scene_.model, state_, dt);
 
-  // The camera rides on the god-object proxy: where the tissue stops the scope, the view stops too
-  // (the commanded pose may be inside the wall, which shows black backfaces).
+  // The camera follows the commanded scope. Riding on the god-object proxy would keep it out of the
+  // wall, but the proxy still jumps between ticks in the canal and on fine pathology meshes (a tour
+  // session's camera path came out 3.3 m in 10 s): docs/session.md, known issues.
   pose_ = commanded;
-  if (state_.proxy_valid && state_.proxy_position_m.allFinite()) pose_.tip_m = state_.proxy_position_m;
 
   // Metrics: force on the wall (group 0) counts toward perforation risk.
   bool wall = false;
