@@ -258,37 +258,45 @@ SceneResult build_scene(const SceneRequest& request) {
   // of area A and depth L. Isotropic, so the lining can neither balloon nor swing sideways (a single
   // spring to the outer wall is a pendulum with no lateral stiffness).
   const double e_wall = physics::preset(Tissue::myometrium).youngs_modulus_pa;
+  // A zero-length spring from node v to a new fixed node at `at`.
+  const auto add_foundation = [&](std::uint32_t v, const Vec3& at, double k, double c) {
+    const std::uint32_t ground = builder.add_node(at, 1.0, Tissue::myometrium);
+    builder.fix_node(ground);
+    builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
+  };
+  // Dashpot of a foundation spring k over a wall column of area A and depth L (its third moves).
+  const auto foundation_damping = [&](double k, double column_area, double depth) {
+    const double mass =
+        physics::preset(Tissue::myometrium).density_kg_m3 * column_area * std::max(sheet_m, depth / 3.0);
+    return 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
+  };
   for (std::uint32_t v = 0; v < nv; ++v) {
     const double depth = wall_depth(v);
     if (depth <= 0.0) continue;
     const double k = e_wall * area[v] / depth;
-    const std::uint32_t ground = builder.add_node(work.mesh.vertices_m[v], 1.0, Tissue::myometrium);
-    builder.fix_node(ground);
-    const double mass = physics::preset(Tissue::myometrium).density_kg_m3 * area[v] * std::max(sheet_m, depth / 3.0);
-    const double c = 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
-    builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
+    add_foundation(v, work.mesh.vertices_m[v], k, foundation_damping(k, area[v], depth));
   }
+  // Mean wall depth under each pathology's organ rim [m] (0: none known), and its hole's area [m^2].
+  std::vector<double> hole_depth(scene.pathologies.size(), 0.0);
+  for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
+    std::size_t counted = 0;
+    for (const std::uint32_t v : scene.pathologies[p].organ_rim)
+      if (wall_depth(v) > 0.0) hole_depth[p] += wall_depth(v), ++counted;
+    if (counted > 0) hole_depth[p] /= static_cast<double>(counted);
+  }
+  const auto hole_area = [](const FusedPathology& f) {
+    return std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1];
+  };
   // The base of each pathology sits over the hole fusion cut in the lining: the wall beneath it is a
   // foundation too, its stiffness E A_hole / L shared by the pathology's rim points (without it the
   // pathology floats on the rim's few, small foundation springs and is pushed away by a touch).
-  for (const auto& f : scene.pathologies) {
-    if (f.pathology_rim.empty()) continue;
-    double depth = 0.0;
-    std::size_t counted = 0;
-    for (const std::uint32_t v : f.organ_rim)
-      if (wall_depth(v) > 0.0) depth += wall_depth(v), ++counted;
-    if (counted == 0) continue;
-    depth /= static_cast<double>(counted);
-    const double hole_area = std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1];
-    const double share = hole_area / static_cast<double>(f.pathology_rim.size());
-    const double k = e_wall * share / depth;
-    const double mass = physics::preset(Tissue::myometrium).density_kg_m3 * share * std::max(sheet_m, depth / 3.0);
-    const double c = 2.0 * physics::preset(Tissue::myometrium).damping_ratio * std::sqrt(k * mass);
-    for (const std::uint32_t v : f.pathology_rim) {
-      const std::uint32_t ground = builder.add_node(work.mesh.vertices_m[v], 1.0, Tissue::myometrium);
-      builder.fix_node(ground);
-      builder.add_spring({v, ground, 0.0, k, c, physics::SpringKind::anchor, Tissue::myometrium});
-    }
+  for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
+    const auto& f = scene.pathologies[p];
+    if (f.pathology_rim.empty() || hole_depth[p] <= 0.0) continue;
+    const double share = hole_area(f) / static_cast<double>(f.pathology_rim.size());
+    const double k = e_wall * share / hole_depth[p];
+    const double c = foundation_damping(k, share, hole_depth[p]);
+    for (const std::uint32_t v : f.pathology_rim) add_foundation(v, work.mesh.vertices_m[v], k, c);
   }
   for (std::size_t p = 0; p < scene.pathologies.size(); ++p) {
     const auto& f = scene.pathologies[p];
@@ -345,20 +353,8 @@ SceneResult build_scene(const SceneRequest& request) {
     }
     // The skeleton's root is the stalk's (or base's) attachment in the wall: it rests on the wall's
     // foundation like the rim, with the stiffness of the wall under the hole.
-    if (skeleton_count > 0 && !f.organ_rim.empty()) {
-      double depth = 0.0;
-      std::size_t counted = 0;
-      for (const std::uint32_t v : f.organ_rim)
-        if (wall_depth(v) > 0.0) depth += wall_depth(v), ++counted;
-      if (counted > 0) {
-        depth /= static_cast<double>(counted);
-        const double k = e_wall * std::numbers::pi * f.hole_semi_axes_m[0] * f.hole_semi_axes_m[1] / depth;
-        const std::uint32_t skeleton_root = scene.skeleton_first[p];
-        const std::uint32_t ground = builder.add_node(f.skeleton_m.front(), 1.0, Tissue::myometrium);
-        builder.fix_node(ground);
-        builder.add_spring({skeleton_root, ground, 0.0, k, 0.0, physics::SpringKind::anchor, Tissue::myometrium});
-      }
-    }
+    if (skeleton_count > 0 && hole_depth[p] > 0.0)
+      add_foundation(scene.skeleton_first[p], f.skeleton_m.front(), e_wall * hole_area(f) / hole_depth[p], 0.0);
   }
   auto model = builder.build();
   if (!model) return bad("scene physics model: " + model.error().message, false);
