@@ -28,11 +28,17 @@ render::Ostium to_ostium(const pathology::Landmark& l) {
 
 }  // namespace
 
+std::vector<std::uint32_t> triangle_indices(const pathology::TriangleMesh& mesh) {
+  std::vector<std::uint32_t> out;
+  out.reserve(3 * mesh.triangle_count());
+  for (const auto& t : mesh.triangles) out.insert(out.end(), t.begin(), t.end());
+  return out;
+}
+
 RenderScene to_render_scene(const pathology::TriangleMesh& mesh) {
   RenderScene s;
   update_positions(s, mesh);
-  s.indices.reserve(3 * mesh.triangle_count());
-  for (const auto& t : mesh.triangles) s.indices.insert(s.indices.end(), t.begin(), t.end());
+  s.indices = triangle_indices(mesh);
   s.tissue.assign(mesh.vertex_count(), render::Tissue::endometrium);
   if (mesh.tissue.size() == mesh.vertex_count())
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) s.tissue[v] = to_render(mesh.tissue[v]);

@@ -24,6 +24,8 @@ inline constexpr float kOstiumRadiusM = 0.0015f;
 
 //! Copies a mesh; normals are left to the renderer (recomputed per upload).
 RenderScene to_render_scene(const pathology::TriangleMesh& mesh);
+//! The mesh's triangles as a flat index list, 3 per triangle (GL order; also the visibility map's).
+std::vector<std::uint32_t> triangle_indices(const pathology::TriangleMesh& mesh);
 
 //! Copies the organ's mesh and adds both ostia.
 RenderScene to_render_scene(const pathology::Organ& organ);

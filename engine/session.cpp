@@ -87,14 +87,7 @@ class SightTracker {
                 for (int k = 0; k < 3; ++k) p[3 * i + k] = sim.scene().mesh.vertices_m[i][k];
               return p;
             }(),
-            flat_indices(sim.scene().mesh), sim.scene().cavity_triangle) {}
-
-  static std::vector<std::uint32_t> flat_indices(const pathology::TriangleMesh& mesh) {
-    std::vector<std::uint32_t> out;
-    out.reserve(3 * mesh.triangle_count());
-    for (const auto& t : mesh.triangles) out.insert(out.end(), t.begin(), t.end());
-    return out;
-  }
+            triangle_indices(sim.scene().mesh), sim.scene().cavity_triangle) {}
 
   void observe(const Snapshot& s, const SessionScene& scene) {
     for (std::size_t i = 0; i < positions_.size(); ++i) positions_[i] = s.positions_m[i];
