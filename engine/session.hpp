@@ -11,17 +11,17 @@
 namespace hysim::engine {
 
 struct RunOptions {
-  std::string case_path;                 //!< empty: the built-in random case
-  std::optional<std::uint64_t> seed;     //!< empty: the case's fixed seed, else a fresh one
-  bool headless = false;                 //!< no window
-  bool realtime = false;                 //!< headless at wall-clock pace
-  std::optional<std::uint64_t> ticks;    //!< ticks to run; default: headless 10 s, window until closed
-  std::string input = "auto";            //!< auto | tour | keyboard | mock:SCRIPT | hid | falcon
-  std::string record;                    //!< recording file, or empty
-  std::string report;                    //!< report directory, or empty
-  std::string screenshot;                //!< PNG of the final view, or empty
-  double tick_ms = 1.0;                  //!< tick period [ms], 0.25 .. 2
-  std::string falcon_firmware;           //!< Novint Falcon firmware file (for --input falcon)
+  std::string case_path;               //!< empty: the built-in random case
+  std::optional<std::uint64_t> seed;   //!< empty: the case's fixed seed, else a fresh one
+  bool headless = false;               //!< no window
+  bool realtime = false;               //!< headless at wall-clock pace
+  std::optional<std::uint64_t> ticks;  //!< ticks to run; default: headless 10 s, window until closed
+  std::string input = "auto";          //!< auto | tour | keyboard | mock:SCRIPT | hid | falcon
+  std::string record;                  //!< recording file, or empty
+  std::string report;                  //!< report directory, or empty
+  std::string screenshot;              //!< PNG of the final view, or empty
+  double tick_ms = 1.0;                //!< tick period [ms], 0.25 .. 2
+  std::string falcon_firmware;         //!< Novint Falcon firmware file (for --input falcon)
 };
 
 struct ReplayOptions {

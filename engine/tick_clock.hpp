@@ -7,11 +7,11 @@
 namespace hysim::engine {
 
 struct TickStats {
-  std::uint64_t ticks = 0;            //!< ticks run so far
-  std::uint64_t wakeups = 0;          //!< times the loop woke up
-  std::uint64_t late_wakeups = 0;     //!< wake-ups after the next tick's deadline had passed
-  std::uint64_t dropped_ticks = 0;    //!< ticks skipped because catch-up was capped
-  std::int64_t max_lateness_ns = 0;   //!< worst wake-up lateness [ns]
+  std::uint64_t ticks = 0;           //!< ticks run so far
+  std::uint64_t wakeups = 0;         //!< times the loop woke up
+  std::uint64_t late_wakeups = 0;    //!< wake-ups after the next tick's deadline had passed
+  std::uint64_t dropped_ticks = 0;   //!< ticks skipped because catch-up was capped
+  std::int64_t max_lateness_ns = 0;  //!< worst wake-up lateness [ns]
 };
 
 //! Decides, at each wake-up, how many ticks to run. Pure accounting: the caller supplies the time,

@@ -72,8 +72,10 @@ VisibilityMap::VisibilityMap(std::span<const double> positions_m, std::span<cons
       for (int z = c0[2]; z <= c1[2]; ++z)
         for (int y = c0[1]; y <= c1[1]; ++y)
           for (int x = c0[0]; x <= c1[0]; ++x) {
-            if (pass == 0) ++count[index(x, y, z) + 1];
-            else cell_tris_[cell_start_[index(x, y, z)] + count[index(x, y, z)]++] = static_cast<std::uint32_t>(t);
+            if (pass == 0)
+              ++count[index(x, y, z) + 1];
+            else
+              cell_tris_[cell_start_[index(x, y, z)] + count[index(x, y, z)]++] = static_cast<std::uint32_t>(t);
           }
     }
     if (pass == 0) {
@@ -103,7 +105,8 @@ bool VisibilityMap::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d&
     for (std::uint32_t i = cell_start_[cell]; i < cell_start_[cell + 1]; ++i) {
       const std::uint32_t t = cell_tris_[i];
       if (t == ignore) continue;
-      if (segment_hits_triangle(from, d, vertex(p, tri_[3 * t]), vertex(p, tri_[3 * t + 1]), vertex(p, tri_[3 * t + 2])))
+      if (segment_hits_triangle(from, d, vertex(p, tri_[3 * t]), vertex(p, tri_[3 * t + 1]),
+                                vertex(p, tri_[3 * t + 2])))
         return true;
     }
   }

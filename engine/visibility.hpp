@@ -13,10 +13,10 @@
 namespace hysim::engine {
 
 struct ViewCone {
-  Eigen::Vector3d tip_m{0, 0, 0};   //!< scope tip [m]
-  Eigen::Vector3d dir{0, 0, 1};     //!< unit view direction
-  double half_fov_rad = 0.87;       //!< half field of view [rad] (~100 deg full)
-  double max_range_m = 0.05;        //!< beyond this the headlight is too dim to inspect [m]
+  Eigen::Vector3d tip_m{0, 0, 0};  //!< scope tip [m]
+  Eigen::Vector3d dir{0, 0, 1};    //!< unit view direction
+  double half_fov_rad = 0.87;      //!< half field of view [rad] (~100 deg full)
+  double max_range_m = 0.05;       //!< beyond this the headlight is too dim to inspect [m]
 };
 
 class VisibilityMap {
@@ -38,7 +38,9 @@ class VisibilityMap {
  private:
   bool occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, std::uint32_t ignore,
                 std::span<const double> positions_m) const;
-  Eigen::Vector3d vertex(std::span<const double> p, std::uint32_t i) const { return {p[3 * i], p[3 * i + 1], p[3 * i + 2]}; }
+  Eigen::Vector3d vertex(std::span<const double> p, std::uint32_t i) const {
+    return {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+  }
 
   std::vector<std::uint32_t> tri_;
   std::vector<std::uint8_t> counted_;

@@ -34,7 +34,7 @@ TEST(Metrics, ForcesThresholdsAndPerforationRisk) {
   for (int i = 0; i < 200; ++i) rec.observe({.contact_force_n = 1.5, .wall_contact = true});
   for (int i = 0; i < 50; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});  // one risk event
   for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 0.5, .wall_contact = true});
-  for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});  // a second
+  for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});   // a second
   for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = false});  // on a polyp
   const auto& m = rec.metrics();
   EXPECT_DOUBLE_EQ(m.max_force_n, 3.0);

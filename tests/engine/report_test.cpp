@@ -43,7 +43,7 @@ TEST(Report, HtmlIsSelfContainedAndEscaped) {
   EXPECT_EQ(html.find("http://cdn"), std::string::npos);
   EXPECT_NE(html.find("&lt;carefully&gt; &amp; find"), std::string::npos);
   EXPECT_EQ(html.find("<carefully>"), std::string::npos);
-  EXPECT_GE(std::count(html.begin(), html.end(), '<') , 100);
+  EXPECT_GE(std::count(html.begin(), html.end(), '<'), 100);
 }
 
 TEST(Report, WritesBothFilesAndNamesBadPath) {

@@ -7,7 +7,9 @@
 namespace hysim::engine {
 namespace {
 
-double angle(const Vec3& a, const Vec3& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)); }
+double angle(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+}
 
 TEST(Scope, ObliqueAngleIsExactForEveryRoll) {
   for (const double oblique : {0.0, 12.0, 30.0}) {

@@ -100,9 +100,7 @@ TEST(Session, SameSeedSameHashesOtherSeedOtherHashes) {
 
 TEST(Session, ChangedInputFailsAtTheFirstHashAfterIt) {
   const auto file = temp("orig.hysimrec"), changed = temp("changed.hysimrec");
-  ASSERT_EQ(run(opts(kCases + "normal-cavity.toml", 3, 400, "tour", file.string()))
-                .rc,
-            0);
+  ASSERT_EQ(run(opts(kCases + "normal-cavity.toml", 3, 400, "tour", file.string())).rc, 0);
   rewrite_with_changed_input(file, changed, 150);
   const auto p = replay(changed, true);
   EXPECT_EQ(p.rc, 1);
@@ -111,9 +109,7 @@ TEST(Session, ChangedInputFailsAtTheFirstHashAfterIt) {
 
 TEST(Session, TruncatedRecordingReplaysUpToItsEnd) {
   const auto file = temp("full.hysimrec"), cut = temp("cut.hysimrec");
-  ASSERT_EQ(run(opts(kCases + "normal-cavity.toml", 4, 400, "tour", file.string()))
-                .rc,
-            0);
+  ASSERT_EQ(run(opts(kCases + "normal-cavity.toml", 4, 400, "tour", file.string())).rc, 0);
   const auto size = fs::file_size(file);
   fs::copy_file(file, cut, fs::copy_options::overwrite_existing);
   fs::resize_file(cut, size * 6 / 10);

@@ -16,8 +16,10 @@ void add_plate(std::vector<double>& p, std::vector<std::uint32_t>& t, double z, 
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const std::uint32_t a = base + j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      if (down) t.insert(t.end(), {a, c, b, b, c, d});
-      else t.insert(t.end(), {a, b, c, b, d, c});
+      if (down)
+        t.insert(t.end(), {a, c, b, b, c, d});
+      else
+        t.insert(t.end(), {a, b, c, b, d, c});
     }
 }
 
