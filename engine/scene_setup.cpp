@@ -55,7 +55,7 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
   solver.mass_damping_per_s = 200.0;
   // A polyp pressed against the wall meets a penalty about as stiff as the lining it touches.
   solver.pathology_contact_n_per_m = 50.0;
-  return b.build(solver);
+  return std::move(b).build(solver);
 }
 
 DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options) {

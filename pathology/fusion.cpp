@@ -147,14 +147,25 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
                         const std::string& what) {
   const auto& m = w.mesh;
   const std::size_t nv = m.vertex_count();
-  std::vector<std::vector<std::uint32_t>> adjacency(nv);
-  std::vector<std::vector<std::uint32_t>> vertex_tris(nv);
-  for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      adjacency[m.triangles[t][k]].push_back(m.triangles[t][(k + 1) % 3]);
-      vertex_tris[m.triangles[t][k]].push_back(t);
-    }
+  // Vertex -> triangles as CSR (corner slots 3t + k): no per-vertex allocations on a large mesh.
+  const std::size_t nt = m.triangle_count();
+  std::vector<std::uint32_t> first(nv + 1, 0), corners(3 * nt);
+  for (const Triangle& t : m.triangles)
+    for (auto v : t) ++first[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  {
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (std::uint32_t t = 0; t < nt; ++t)
+      for (std::uint32_t k = 0; k < 3; ++k) corners[fill[m.triangles[t][k]]++] = 3 * t + k;
   }
+  // The triangle holding the directed edge a -> b, or -1.
+  auto with_edge = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+    for (std::uint32_t c = first[a]; c < first[a + 1]; ++c) {
+      const Triangle& tri = m.triangles[corners[c] / 3];
+      if (tri[(corners[c] % 3 + 1) % 3] == b) return corners[c] / 3;
+    }
+    return -1;
+  };
   auto local = [&](std::uint32_t v) { return Vec3(R.transpose() * (m.vertices_m[v] - place.origin_m)); };
   auto inside = [&](std::uint32_t v) {
     const Vec3 l = local(v);
@@ -167,7 +178,8 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
   while (!queue.empty()) {
     const std::uint32_t v = queue.front();
     queue.pop_front();
-    for (auto u : adjacency[v]) {
+    for (std::uint32_t c = first[v]; c < first[v + 1]; ++c) {
+      const std::uint32_t u = m.triangles[corners[c] / 3][(corners[c] % 3 + 1) % 3];
       if (!hole.removed_v[u] && inside(u)) {
         hole.removed_v[u] = 1;
         queue.push_back(u);
@@ -183,20 +195,27 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
     hole.removed.assign(m.triangle_count(), 0);
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
       for (auto v : m.triangles[t]) hole.removed[t] |= hole.removed_v[v];
-    // Boundary half-edges of the kept triangles along removed ones.
+    // Boundary half-edges of the kept triangles along removed ones: the twins of the removed
+    // triangles' edges (every removed triangle touches a removed vertex).
     std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> next;
-    std::unordered_map<std::uint64_t, std::uint32_t> half;
-    for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
-      for (std::size_t k = 0; k < 3; ++k) half[directed(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = t;
     std::size_t boundary_edges = 0;
-    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
-      if (hole.removed[t]) continue;
-      for (std::size_t k = 0; k < 3; ++k) {
-        const std::uint32_t a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
-        auto twin = half.find(directed(b, a));
-        if (twin != half.end() && hole.removed[twin->second]) {
-          next[a].push_back(b);
-          ++boundary_edges;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      if (!hole.removed_v[v]) continue;
+      for (std::uint32_t c = first[v]; c < first[v + 1]; ++c) {
+        const std::uint32_t t = corners[c] / 3;
+        const Triangle& tri = m.triangles[t];
+        // Each removed triangle once: from its first removed corner.
+        const std::uint32_t k0 = corners[c] % 3;
+        bool earlier = false;
+        for (std::uint32_t k = 0; k < k0; ++k) earlier = earlier || hole.removed_v[tri[k]];
+        if (earlier) continue;
+        for (std::uint32_t k = 0; k < 3; ++k) {
+          const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
+          const std::int64_t twin = with_edge(b, a);
+          if (twin >= 0 && !hole.removed[static_cast<std::size_t>(twin)]) {
+            next[b].push_back(a);
+            ++boundary_edges;
+          }
         }
       }
     }
@@ -227,13 +246,17 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
       for (auto v : island_r > loop_r ? loop : islands) hole.removed_v[v] = 1;
       continue;
     }
-    // Orientation: counter-clockwise about the normal.
+    // Orientation: the kept surface's boundary runs clockwise about its normal around a hole, so
+    // reversed it is counter-clockwise about the normal, as the strip needs. If the loop does not
+    // also wind counter-clockwise in the tangent plane, the surface folds over within the hole (a
+    // pole, a sharp bend) and the planar rim triangulation would be meaningless there.
+    std::reverse(loop.begin(), loop.end());
     double area = 0;
     for (std::size_t k = 0; k < loop.size(); ++k) {
       const Vec3 a = local(loop[k]), b = local(loop[(k + 1) % loop.size()]);
       area += a.x() * b.y() - a.y() * b.x();
     }
-    if (area < 0) std::reverse(loop.begin(), loop.end());
+    if (area <= 0) break;
     hole.rim = std::move(loop);
     return hole;
   }
@@ -292,10 +315,26 @@ std::uint32_t WorkMesh::add_vertex(const Vec3& x, Tissue tissue, Region reg, boo
 }
 
 double free_depth(const WorkMesh& work, const Placement& place) {
-  const MeshQuery query(work.mesh);
-  const auto hit =
-      query.ray(place.origin_m + 1e-6 * place.normal, place.normal, 0.0, std::numeric_limits<double>::infinity());
-  return hit ? hit->t : std::numeric_limits<double>::infinity();
+  // One ray: a plain loop over the triangles (Moeller-Trumbore) beats building a tree for it.
+  const Vec3 origin = place.origin_m + 1e-6 * place.normal;
+  const Vec3& dir = place.normal;
+  const auto& x = work.mesh.vertices_m;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Triangle& t : work.mesh.triangles) {
+    const Vec3 e1 = x[t[1]] - x[t[0]], e2 = x[t[2]] - x[t[0]];
+    const Vec3 pv = dir.cross(e2);
+    const double det = e1.dot(pv);
+    if (std::abs(det) < 1e-300) continue;
+    const Vec3 tv = origin - x[t[0]];
+    const double u = tv.dot(pv) / det;
+    if (u < 0 || u > 1) continue;
+    const Vec3 qv = tv.cross(e1);
+    const double v = dir.dot(qv) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double s = e2.dot(qv) / det;
+    if (s > 0.0 && s < nearest) nearest = s;
+  }
+  return nearest;
 }
 
 Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, const Placement& place,
@@ -310,7 +349,16 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const double rim_spacing = 2.0 * std::numbers::pi * std::sqrt(0.5 * (a * a + b * b)) / n_rim;
   // Hole: the base ellipse grown by a gap of about two rim spacings (at least 15 %).
   const double gap = std::max(2.0 * rim_spacing, 0.15 * std::max(a, b));
-  const double ha = a + gap, hb = b + gap;
+  // A myoma cut below its equator overhangs its base: the hole takes in the overhang of its lower
+  // half, so the fixed organ rim and the strip lie under it rather than through it (a stiff myoma
+  // is not bent down onto the rim; docs/fusion.md).
+  double overhang = 1.0;
+  if (path.type == PathologyType::myoma && a > 0 && b > 0) {
+    for (const Vec3& x : path.surface.vertices_m)
+      if (x.z() < 0.5 * path.height_m)
+        overhang = std::max(overhang, std::sqrt((x.x() / a) * (x.x() / a) + (x.y() / b) * (x.y() / b)));
+  }
+  const double ha = overhang * a + gap, hb = overhang * b + gap;
 
   // The height must fit the free cavity depth in front of the origin.
   const double depth = free_depth(w, place);
@@ -318,7 +366,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     return fail(what + " is larger than the cavity here: height " + mm(path.height_m) + " exceeds 90 % of the free " +
                 "depth " + mm(depth) + " in front of the wall");
   }
-  const MeshQuery before(w.mesh);  // the scene before this fusion, for the polyp's collisions
+  // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
+  const std::vector<Triangle> before_triangles =
+      path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
   auto clock = std::chrono::steady_clock::now();
   auto lap = [&clock]() {
     const auto now = std::chrono::steady_clock::now();
@@ -354,6 +404,11 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   double sigma = 0;
   for (auto v : rim) sigma += (R.transpose() * (w.mesh.vertices_m[v] - place.origin_m)).z();
   sigma /= static_cast<double>(rim.size());
+  // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
+  if (sigma + path.height_m > 0.9 * depth) {
+    return fail(what + " is larger than the cavity here: its top at " + mm(sigma + path.height_m) +
+                " from the wall exceeds 90 % of the free depth " + mm(depth));
+  }
   const Vec3 origin = place.origin_m + sigma * R.col(2);
   auto to_local = [&](const Vec3& x) { return Vec3(R.transpose() * (x - origin)); };
   auto to_organ = [&](const Vec3& x) { return Vec3(origin + R * x); };
@@ -447,40 +502,49 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const std::size_t pathology_springs = net.springs.size();
   const double k_surface = mean_stiffness(model, physics::SpringKind::surface);
   const std::vector<Vec3> start_positions = net.position_m;
-  // Zero-length springs, softened until no strip triangle flips or loses more than half its quality.
-  auto strip_pos = [&](std::uint32_t k) {
-    return k < m_rim ? net.position_m[rim_node0 + k] : net.position_m[path.rim[k - m_rim]];
+  // Zero-length springs, softened until no strip or pathology triangle flips or loses more than
+  // half its quality: the pull must not crumple the pathology's lower rings onto themselves.
+  std::vector<Triangle> watched;  // strip triangles, then the pathology's, as network node ids
+  for (const auto& t : strip.triangles) {
+    auto node = [&](std::uint32_t k) { return k < m_rim ? rim_node0 + k : path.rim[k - m_rim]; };
+    watched.push_back({node(t[0]), node(t[1]), node(t[2])});
+  }
+  for (const Triangle& t : path.surface.triangles) watched.push_back(t);
+  auto watched_normal = [&](const Triangle& t) {
+    const auto& x = net.position_m;
+    return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
+  };
+  auto watched_quality = [&](const Triangle& t) {
+    return quality(net.position_m[t[0]], net.position_m[t[1]], net.position_m[t[2]]);
   };
   std::vector<double> quality_before;
   std::vector<Vec3> normal_before;
-  for (const auto& t : strip.triangles) {
-    quality_before.push_back(quality(strip_pos(t[0]), strip_pos(t[1]), strip_pos(t[2])));
-    normal_before.push_back((strip_pos(t[1]) - strip_pos(t[0])).cross(strip_pos(t[2]) - strip_pos(t[0])));
+  for (const Triangle& t : watched) {
+    quality_before.push_back(watched_quality(t));
+    normal_before.push_back(watched_normal(t));
   }
   const double tolerance = 1e-3 * rim_spacing;
   double factor = 0.25;
   RelaxResult relaxed;
   bool relaxed_ok = false;
   double pull = 0.0;
+  auto folded = [&]() {
+    for (std::size_t k = 0; k < watched.size(); ++k) {
+      const Vec3 nrm = watched_normal(watched[k]);
+      if (nrm.dot(normal_before[k]) <= 0 || watched_quality(watched[k]) < std::min(0.02, 0.5 * quality_before[k]))
+        return true;
+    }
+    return false;
+  };
   for (int attempt = 0; attempt < 4 && !relaxed_ok; ++attempt, factor *= 0.5) {
     pull = factor;
     net.position_m = start_positions;
     net.springs.resize(pathology_springs);
     for (const auto& c : strip.connections)
       net.springs.push_back({rim_node0 + c[0], path.rim[c[1]], 0.0, factor * k_surface});
-    relaxed = relax(net, 200, tolerance);
-    relaxed_ok = true;
-    for (std::size_t k = 0; k < strip.triangles.size(); ++k) {
-      const auto& t = strip.triangles[k];
-      const Vec3 nrm = (strip_pos(t[1]) - strip_pos(t[0])).cross(strip_pos(t[2]) - strip_pos(t[0]));
-      const double q_after = quality(strip_pos(t[0]), strip_pos(t[1]), strip_pos(t[2]));
-      if (nrm.dot(normal_before[k]) <= 0 || q_after < std::min(0.02, 0.5 * quality_before[k])) {
-        if (std::getenv("HYSIM_DEBUG_FUSION"))
-          std::fprintf(stderr, "attempt %d tri %zu q %g -> %g dot %g\n", attempt, k, quality_before[k], q_after,
-                       nrm.normalized().dot(normal_before[k].normalized()));
-        relaxed_ok = false;
-      }
-    }
+    // A fold shows within the first sweeps: checked every 10, so a failing pull costs little.
+    relaxed = relax(net, 200, tolerance, folded, 10);
+    relaxed_ok = !relaxed.abandoned;
   }
   if (!relaxed_ok) {  // no pull at all: the strip as the DP made it
     pull = 0.0;
@@ -528,6 +592,8 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
       bool any = false;
       for (std::size_t k = 0; k < region_nodes.size(); ++k) {
         const Vec3 x = w.mesh.vertices_m[region_nodes[k]];
+        // Outside the bounding sphere by more than the clearance: neither inside nor too close.
+        if ((x - centre).norm() > bound + clearance) continue;
         const auto c = myoma.closest(x);
         if (myoma.inside(x) || c.distance_m < clearance) {
           if (std::getenv("HYSIM_DEBUG_FUSION") && round == 0)
@@ -587,16 +653,36 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     }
   } else {
     // Polyp: the organ stays; only the polyp's springs relax around the points pushed back.
+    // The organ as it was, restricted to the triangles near the polyp: a point whose closest
+    // surface is nearer than `reach` finds it among them, so its pseudonormal sign is exact; a
+    // point farther than half a wall from every surface is in the free cavity (the height check
+    // above keeps the polyp from crossing a whole wall).
+    const double reach = 0.5 * w.wall_thickness_m;
+    Vec3 centre = Vec3::Zero();
+    for (std::size_t v = 0; v < ns; ++v) centre += net.position_m[v];
+    centre /= static_cast<double>(ns);
+    double bound = 0;
+    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (net.position_m[v] - centre).norm());
+    TriangleMesh nearby;
+    nearby.vertices_m = w.mesh.vertices_m;
+    const double keep = bound + 2.0 * reach;  // the polyp may move by up to `reach` in the rounds
+    for (const Triangle& t : before_triangles) {
+      bool close = false;
+      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < keep;
+      if (close) nearby.triangles.push_back(t);
+    }
+    const std::optional<MeshQuery> before =
+        nearby.triangles.empty() ? std::nullopt : std::optional<MeshQuery>(std::in_place, nearby);
     const std::uint32_t points = path.params.points;
     std::vector<std::uint8_t> contact(ns, 0);
     std::size_t corrected = 0;
     double largest = 0;
     for (int round = 0; round < 8; ++round) {
       bool any = false;
-      for (std::uint32_t v = 2 * points; v < ns; ++v) {
-        const auto c = before.closest(net.position_m[v]);
-        if (before.inside(net.position_m[v]) || c.distance_m < clearance) {
-          const Vec3 target = c.point + clearance * before.face_normal(c.triangle);
+      for (std::uint32_t v = 2 * points; v < ns && before; ++v) {
+        const auto c = before->closest(net.position_m[v]);
+        if (c.distance_m < reach && c.signed_distance_m < clearance) {
+          const Vec3 target = c.point + clearance * before->face_normal(c.triangle);
           largest = std::max(largest, (target - start_positions[v]).norm());
           net.position_m[v] = target;
           if (!contact[v]) ++corrected;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 namespace hysim::pathology {
 namespace {
@@ -43,8 +42,12 @@ MeshQuery::MeshQuery(const TriangleMesh& mesh) : vertices_(mesh.vertices_m), tri
   face_normal_.resize(nt);
   vertex_pseudo_.assign(vertices_.size(), Vec3::Zero());
   edge_pseudo_.resize(nt);
-  std::unordered_map<std::uint64_t, Vec3> edge_sum;
-  edge_sum.reserve(3 * nt);
+  // Edge pseudonormals: the sum of the face normals on each undirected edge, grouped by sorting.
+  struct EdgeUse {
+    std::uint64_t key;
+    std::uint32_t slot;  // 3 * triangle + k
+  };
+  std::vector<EdgeUse> uses(3 * nt);
   auto key = [](std::uint32_t a, std::uint32_t b) {
     return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
   };
@@ -59,22 +62,39 @@ MeshQuery::MeshQuery(const TriangleMesh& mesh) : vertices_(mesh.vertices_m), tri
       const double denom = e1.norm() * e2.norm();
       const double angle = denom > 0 ? std::acos(std::clamp(e1.dot(e2) / denom, -1.0, 1.0)) : 0.0;
       vertex_pseudo_[tri[k]] += angle * face_normal_[t];
-      edge_sum[key(tri[k], tri[(k + 1) % 3])] += face_normal_[t];
+      uses[3 * t + k] = {key(tri[k], tri[(k + 1) % 3]), static_cast<std::uint32_t>(3 * t + k)};
     }
   }
-  for (std::size_t t = 0; t < nt; ++t)
-    for (std::size_t k = 0; k < 3; ++k) edge_pseudo_[t][k] = edge_sum[key(tris_[t][k], tris_[t][(k + 1) % 3])];
+  std::sort(uses.begin(), uses.end(),
+            [](const EdgeUse& x, const EdgeUse& y) { return x.key != y.key ? x.key < y.key : x.slot < y.slot; });
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    Vec3 sum = Vec3::Zero();
+    for (; j < uses.size() && uses[j].key == uses[i].key; ++j) sum += face_normal_[uses[j].slot / 3];
+    for (std::size_t u = i; u < j; ++u) edge_pseudo_[uses[u].slot / 3][uses[u].slot % 3] = sum;
+    i = j;
+  }
   items_.resize(nt);
   std::iota(items_.begin(), items_.end(), 0u);
+  // Per-triangle boxes and (3x) centroids, computed once for the whole tree build.
+  tri_box_.resize(nt);
+  centre_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = tris_[t];
+    tri_box_[t] = Eigen::AlignedBox3d(vertices_[tri[0]]);
+    tri_box_[t].extend(vertices_[tri[1]]).extend(vertices_[tri[2]]);
+    centre_[t] = vertices_[tri[0]] + vertices_[tri[1]] + vertices_[tri[2]];
+  }
   nodes_.reserve(2 * nt + 1);
   nodes_.push_back({});
   if (nt > 0) build(0, 0, static_cast<std::uint32_t>(nt));
+  tri_box_ = {};
+  centre_ = {};
 }
 
 void MeshQuery::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end) {
   Eigen::AlignedBox3d box;
-  for (std::uint32_t k = begin; k < end; ++k)
-    for (auto v : tris_[items_[k]]) box.extend(vertices_[v]);
+  for (std::uint32_t k = begin; k < end; ++k) box.extend(tri_box_[items_[k]]);
   nodes_[node].box = box;
   if (end - begin <= 4) {
     nodes_[node].left = begin;
@@ -83,13 +103,13 @@ void MeshQuery::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end
   }
   Eigen::Index axis = 0;
   box.diagonal().maxCoeff(&axis);
-  auto centre = [&](std::uint32_t t) {
-    return vertices_[tris_[t][0]][axis] + vertices_[tris_[t][1]][axis] + vertices_[tris_[t][2]][axis];
-  };
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(
-      items_.begin() + begin, items_.begin() + mid, items_.begin() + end,
-      [&](std::uint32_t x, std::uint32_t y) { return centre(x) != centre(y) ? centre(x) < centre(y) : x < y; });
+  // Median split on the axis; ties by index, so the tree does not depend on the library's sort.
+  std::nth_element(items_.begin() + begin, items_.begin() + mid, items_.begin() + end,
+                   [&](std::uint32_t x, std::uint32_t y) {
+                     const double cx = centre_[x][axis], cy = centre_[y][axis];
+                     return cx != cy ? cx < cy : x < y;
+                   });
   const auto left = static_cast<std::uint32_t>(nodes_.size());
   nodes_.push_back({});
   nodes_.push_back({});

@@ -21,7 +21,8 @@ double max_free_force(const SpringNetwork& net) {
   return worst;
 }
 
-RelaxResult relax(SpringNetwork& net, int max_iterations, double tolerance_m) {
+RelaxResult relax(SpringNetwork& net, int max_iterations, double tolerance_m, const std::function<bool()>& abandon,
+                  int check_every) {
   const std::size_t n = net.position_m.size();
   // Adjacency (CSR): for each node its springs' other ends, rest lengths and stiffnesses.
   std::vector<std::uint32_t> start(n + 1, 0);
@@ -64,7 +65,12 @@ RelaxResult relax(SpringNetwork& net, int max_iterations, double tolerance_m) {
     result.iterations = it + 1;
     result.last_step_m = largest;
     if (largest < tolerance_m) break;
+    if (abandon && check_every > 0 && result.iterations % check_every == 0 && abandon()) {
+      result.abandoned = true;
+      break;
+    }
   }
+  if (abandon && !result.abandoned && abandon()) result.abandoned = true;
   result.residual_n = max_free_force(net);
   return result;
 }

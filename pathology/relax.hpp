@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pathology/mesh.hpp"
@@ -27,10 +28,14 @@ struct RelaxResult {
   int iterations = 0;        //!< sweeps done
   double residual_n = 0.0;   //!< largest net spring force on a free node at the end [N]
   double last_step_m = 0.0;  //!< largest node move of the last sweep [m]
+  bool abandoned = false;    //!< `abandon` said stop before convergence
 };
 
-//! Sweeps until no node moves more than tolerance_m in a sweep, or max_iterations.
-RelaxResult relax(SpringNetwork& network, int max_iterations, double tolerance_m);
+//! Sweeps until no node moves more than tolerance_m in a sweep, or max_iterations. `abandon`, when
+//! given, is asked every `check_every` sweeps and at the end whether the state is already
+//! unacceptable (a fold, say): then the sweeps stop early with `abandoned` set.
+RelaxResult relax(SpringNetwork& network, int max_iterations, double tolerance_m,
+                  const std::function<bool()>& abandon = {}, int check_every = 10);
 
 //! Largest net force on a free node [N].
 double max_free_force(const SpringNetwork& network);

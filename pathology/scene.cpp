@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <unordered_set>
 
 #include "pathology/mesh_check.hpp"
 #include "physics/material.hpp"
@@ -237,16 +236,31 @@ SceneResult build_scene(const SceneRequest& request) {
     return 2.0 * physics::preset(material).damping_ratio * std::sqrt(k * m);
   };
   // Organ edges (not the pathology's own, not the strip: those are the designer's and fusion springs).
-  std::unordered_set<std::uint64_t> seen;
   const auto nv = static_cast<std::uint32_t>(work.mesh.vertex_count());
   std::vector<std::uint8_t> is_pathology(nv, 0);
   for (const auto& f : scene.pathologies)
     for (std::uint32_t v = f.first_vertex; v < f.first_vertex + f.vertex_count; ++v) is_pathology[v] = 1;
-  for (const Triangle& t : work.mesh.triangles) {
-    for (std::size_t e = 0; e < 3; ++e) {
-      const std::uint32_t a = std::min(t[e], t[(e + 1) % 3]), b = std::max(t[e], t[(e + 1) % 3]);
+  // Each undirected edge once, in the order of its first use (sorted, not hashed: faster, same order).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;  // (edge key, 3 * triangle + e)
+  uses.reserve(3 * work.mesh.triangle_count());
+  for (std::uint32_t t = 0; t < work.mesh.triangle_count(); ++t) {
+    const Triangle& tri = work.mesh.triangles[t];
+    for (std::uint32_t e = 0; e < 3; ++e) {
+      const std::uint32_t a = std::min(tri[e], tri[(e + 1) % 3]), b = std::max(tri[e], tri[(e + 1) % 3]);
       if (is_pathology[a] || is_pathology[b]) continue;
-      if (!seen.insert((static_cast<std::uint64_t>(a) << 32) | b).second) continue;
+      uses.emplace_back((static_cast<std::uint64_t>(a) << 32) | b, 3 * t + e);
+    }
+  }
+  std::sort(uses.begin(), uses.end());
+  std::vector<std::uint32_t> first_use;
+  for (std::size_t i = 0; i < uses.size(); ++i)
+    if (i == 0 || uses[i].first != uses[i - 1].first) first_use.push_back(uses[i].second);
+  std::sort(first_use.begin(), first_use.end());
+  {
+    for (const std::uint32_t use : first_use) {
+      const Triangle& t = work.mesh.triangles[use / 3];
+      const std::uint32_t e = use % 3;
+      const std::uint32_t a = std::min(t[e], t[(e + 1) % 3]), b = std::max(t[e], t[(e + 1) % 3]);
       const double len = (work.mesh.vertices_m[a] - work.mesh.vertices_m[b]).norm();
       const Tissue material = work.cavity[a] && work.cavity[b] ? Tissue::endometrium : Tissue::myometrium;
       const double k = physics::lattice_spring_stiffness(material, len);
@@ -356,7 +370,7 @@ SceneResult build_scene(const SceneRequest& request) {
     if (skeleton_count > 0 && hole_depth[p] > 0.0)
       add_foundation(scene.skeleton_first[p], f.skeleton_m.front(), e_wall * hole_area(f) / hole_depth[p], 0.0);
   }
-  auto model = builder.build();
+  auto model = std::move(builder).build(physics::SolverOptions{});
   if (!model) return bad("scene physics model: " + model.error().message, false);
   scene.model = std::move(*model);
   scene.timings.model_ms = since_ms(tm);

@@ -171,11 +171,32 @@ void index_triangles(Model& m) {
   }
 }
 
+
+// The hot data and the step plan, derived from a validated cold description.
+Expected<Model> finish(Model m, const SolverOptions& options) {
+  m.options = options;
+  pack_springs(m);
+  index_triangles(m);
+  build_bvh(m);
+  if (auto ok = plan_steps(m); !ok) return ok.error();
+  return m;
+}
+
 }  // namespace
 
-Expected<Model> ModelBuilder::build() const { return build(SolverOptions{}); }
+Expected<Model> ModelBuilder::build() const& { return build(SolverOptions{}); }
 
-Expected<Model> ModelBuilder::build(const SolverOptions& options) const {
+Expected<Model> ModelBuilder::build(const SolverOptions& options) const& {
+  if (auto ok = validate(options); !ok) return ok.error();
+  return finish(model_, options);
+}
+
+Expected<Model> ModelBuilder::build(const SolverOptions& options) && {
+  if (auto ok = validate(options); !ok) return ok.error();
+  return finish(std::move(model_), options);
+}
+
+Status ModelBuilder::validate(const SolverOptions& options) const {
   const std::size_t n = model_.node_count();
   for (std::size_t i = 0; i < n; ++i) {
     if (!(model_.inv_mass_per_kg[i] >= 0.0) || !std::isfinite(model_.inv_mass_per_kg[i]))
@@ -185,33 +206,26 @@ Expected<Model> ModelBuilder::build(const SolverOptions& options) const {
         return fail("node " + std::to_string(i) + ": position is not finite");
   }
   for (std::size_t s = 0; s < model_.spring_count(); ++s) {
-    const auto name = "spring " + std::to_string(s) + " (" + to_string(model_.spring_kind[s]) + ")";
+    // The name only on failure: building it for every valid spring cost milliseconds per scene.
+    const auto name = [&] { return "spring " + std::to_string(s) + " (" + to_string(model_.spring_kind[s]) + ")"; };
     if (model_.spring_a[s] >= n || model_.spring_b[s] >= n)
-      return fail(name + ": node index out of range [0, " + std::to_string(n) + ")");
-    if (model_.spring_a[s] == model_.spring_b[s]) return fail(name + ": connects node to itself");
+      return fail(name() + ": node index out of range [0, " + std::to_string(n) + ")");
+    if (model_.spring_a[s] == model_.spring_b[s]) return fail(name() + ": connects node to itself");
     if (!(model_.spring_rest_m[s] >= 0.0) || !std::isfinite(model_.spring_rest_m[s]))
-      return fail(name + ": rest length must be finite and >= 0 m");
+      return fail(name() + ": rest length must be finite and >= 0 m");
     if (!(model_.spring_k_n_per_m[s] > 0.0) || !std::isfinite(model_.spring_k_n_per_m[s]))
-      return fail(name + ": stiffness must be finite and > 0 N/m");
+      return fail(name() + ": stiffness must be finite and > 0 N/m");
     if (!(model_.spring_c_n_s_per_m[s] >= 0.0) || !std::isfinite(model_.spring_c_n_s_per_m[s]))
-      return fail(name + ": damping must be finite and >= 0 N·s/m");
+      return fail(name() + ": damping must be finite and >= 0 N·s/m");
   }
   for (std::size_t t = 0; t < model_.triangle_count(); ++t) {
     const auto& tri = model_.triangles[t];
-    const auto name = "triangle " + std::to_string(t);
+    const auto name = [&] { return "triangle " + std::to_string(t); };
     for (const std::uint32_t v : tri)
-      if (v >= n) return fail(name + ": node index out of range [0, " + std::to_string(n) + ")");
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) return fail(name + ": repeats a node");
+      if (v >= n) return fail(name() + ": node index out of range [0, " + std::to_string(n) + ")");
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) return fail(name() + ": repeats a node");
   }
-  if (auto ok = validate_options(options); !ok) return ok.error();
-
-  Model m = model_;
-  m.options = options;
-  pack_springs(m);
-  index_triangles(m);
-  build_bvh(m);
-  if (auto ok = plan_steps(m); !ok) return ok.error();
-  return m;
+  return validate_options(options);
 }
 
 }  // namespace hysim::physics

@@ -173,10 +173,13 @@ class ModelBuilder {
   std::size_t triangle_count() const { return model_.triangle_count(); }
 
   //! Checks indices, finiteness and signs; the error names the first bad node, spring, triangle or option.
-  Expected<Model> build() const;
-  Expected<Model> build(const SolverOptions& options) const;
+  Expected<Model> build() const&;
+  Expected<Model> build(const SolverOptions& options) const&;
+  //! The same, moving the builder's arrays into the model instead of copying them.
+  Expected<Model> build(const SolverOptions& options) &&;
 
  private:
+  Status validate(const SolverOptions& options) const;
   Model model_;
 };
 

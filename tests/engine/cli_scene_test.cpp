@@ -29,17 +29,18 @@ TEST(CliScene, AnUnbuildableFirstDrawIsRedrawnDeterministically) {
   const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
   fs::create_directories(dir);
   const std::string a = (dir / "a.ply").string(), b = (dir / "b.ply").string();
-  // Seed 7016 first draws an isthmic myoma whose hole cannot be cut (found by the 320-seed sweep).
+  // Seed 7 at the left cornu first draws a polyp taller than the free depth in front of the wall
+  // (found by a sweep; default seeds 1-300 now all build on the first draw).
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "7016", "--out", a.c_str(), "--json"}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "7", "--location", "left-cornu", "--out", a.c_str(), "--json"}), kOk);
   const std::string json = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(json.find("\"redraws\": 1"), std::string::npos) << json.substr(0, 200);
-  EXPECT_NE(err.find("could not cut a simple hole"), std::string::npos) << err;
+  EXPECT_NE(err.find("is larger than the cavity here"), std::string::npos) << err;
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "7016", "--out", b.c_str()}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "7", "--location", "left-cornu", "--out", b.c_str()}), kOk);
   testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   EXPECT_EQ(slurp(a), slurp(b));

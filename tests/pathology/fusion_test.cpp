@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "pathology/mesh_check.hpp"
@@ -92,13 +93,17 @@ void expect_valid_scene(const Scene& s, const std::string& what) {
   EXPECT_TRUE(r.degenerate_triangles.empty()) << what;
   EXPECT_EQ(r.euler_characteristic(), 2) << what;
   EXPECT_FALSE(self_intersections(s.mesh, 1).any()) << what;
-  // Every pathology lies in the cavity: outside the original organ's wall, its tip well inside.
+  // Every pathology lies in the cavity, not through the outer wall: no point deeper in the original
+  // organ's wall than half its thickness (a FIGO 1-2 myoma's base legitimately sits in the wall),
+  // and its tip in the cavity.
   const MeshQuery organ(s.organ.mesh);
+  const double wall = s.organ.from_file ? 0.006 : s.organ.params.wall_thickness_m;
   for (const auto& p : s.pathologies) {
-    std::size_t in_wall = 0;
+    double deepest = 0;
     for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
-      in_wall += organ.inside(s.mesh.vertices_m[v]) && organ.closest(s.mesh.vertices_m[v]).distance_m > 0.3e-3;
-    EXPECT_LT(in_wall, p.vertex_count / 10) << what;
+      if (organ.inside(s.mesh.vertices_m[v]))
+        deepest = std::max(deepest, organ.closest(s.mesh.vertices_m[v]).distance_m);
+    EXPECT_LT(deepest, 0.5 * wall) << what;
     const Vec3 tip = s.mesh.vertices_m[p.first_vertex + p.vertex_count - 1];
     EXPECT_FALSE(organ.inside(tip)) << what;
     // It protrudes: its highest point stands off its base plane by a tenth of its height at least
@@ -147,6 +152,28 @@ TEST(Fusion, PolypLeavesOrganPointsAndMyomaKeepsItsShape) {
       // The cavity does not intersect the myoma after collision handling (checked above), and
       // the collision step moved no myoma point: designed shape = fused shape up to rigid relaxation.
       EXPECT_GE(f.collision_max_move_m, 0.0);
+      // The rim pull folded no part of it: neighbouring triangles that the design has at less than
+      // 60 degrees to each other are still less than 90 degrees apart (a crumpled ring flips them).
+      const auto designed = generate(f.params);
+      ASSERT_TRUE(designed);
+      const TriangleMesh& d = designed->surface;
+      auto normal = [](const std::vector<Vec3>& x, const Triangle& t, std::uint32_t offset) {
+        return Vec3((x[t[1] + offset] - x[t[0] + offset]).cross(x[t[2] + offset] - x[t[0] + offset]).normalized());
+      };
+      std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> edge_tris;
+      for (std::size_t t = 0; t < d.triangle_count(); ++t)
+        for (std::size_t k = 0; k < 3; ++k)
+          edge_tris[std::minmax(d.triangles[t][k], d.triangles[t][(k + 1) % 3])].push_back(t);
+      std::size_t checked = 0;
+      for (const auto& [edge, tris] : edge_tris) {
+        if (tris.size() != 2) continue;
+        const Triangle &t0 = d.triangles[tris[0]], &t1 = d.triangles[tris[1]];
+        if (normal(d.vertices_m, t0, 0).dot(normal(d.vertices_m, t1, 0)) < 0.5) continue;
+        ++checked;
+        EXPECT_GT(normal(s.mesh.vertices_m, t0, f.first_vertex).dot(normal(s.mesh.vertices_m, t1, f.first_vertex)), 0.0)
+            << "edge " << edge.first << "-" << edge.second;
+      }
+      EXPECT_GT(checked, d.triangle_count());
     }
   }
 }
