@@ -10,8 +10,85 @@
 
 namespace hysim::engine {
 
+CoarseCollision coarse_collision_surface(const pathology::TriangleMesh& mesh, const PathologySurface& surface) {
+  CoarseCollision out;
+  const std::uint32_t p = surface.ring_points;
+  if (p < 8 || p % 2 != 0 || surface.count < 1 || (surface.count - 1) % p != 0) return out;
+  const std::uint32_t rings = (surface.count - 1) / p;
+  if (rings < 4 || surface.first + surface.count > mesh.vertex_count()) return out;
+  std::vector<std::uint32_t> kept;  // coarse rings
+  for (std::uint32_t r = 0; r < rings; r += 2) kept.push_back(r);
+  if (kept.back() != rings - 1) kept.push_back(rings - 1);
+  const auto at = [&](std::uint32_t ring, std::uint32_t i) { return surface.first + ring * p + (i % p); };
+  const std::uint32_t tip = surface.first + surface.count - 1;
+  const auto own = [&](std::uint32_t v) { return v >= surface.first && v < surface.first + surface.count; };
+  const auto normal = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    return Vec3((mesh.vertices_m[b] - mesh.vertices_m[a]).cross(mesh.vertices_m[c] - mesh.vertices_m[a]));
+  };
+  // Area-weighted normals of the fine surface alone, per vertex.
+  std::vector<Vec3> fine(surface.count, Vec3::Zero());
+  for (const auto& t : mesh.triangles) {
+    if (!own(t[0]) || !own(t[1]) || !own(t[2])) continue;
+    const Vec3 n = normal(t[0], t[1], t[2]);
+    for (const auto v : t) fine[v - surface.first] += n;
+  }
+  // Patches: a quad of two triangles between coarse rings (a triangle at the tip), with the fine
+  // vertices it covers.
+  struct Patch {
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    std::vector<std::uint32_t> covered;
+  };
+  std::vector<Patch> patches;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    for (std::uint32_t i = 0; i < p; i += 2) {
+      Patch patch;
+      const std::uint32_t r0 = kept[k], r1 = k + 1 < kept.size() ? kept[k + 1] : rings;
+      if (k + 1 < kept.size()) {
+        patch.triangles.push_back({at(r0, i), at(r0, i + 2), at(r1, i + 2)});
+        patch.triangles.push_back({at(r0, i), at(r1, i + 2), at(r1, i)});
+      } else {
+        patch.triangles.push_back({at(r0, i), at(r0, i + 2), tip});
+        patch.covered.push_back(tip);
+      }
+      for (std::uint32_t r = r0; r <= std::min(r1, rings - 1); ++r)
+        for (std::uint32_t j = i; j <= i + 2; ++j) patch.covered.push_back(at(r, j));
+      patches.push_back(std::move(patch));
+    }
+  // Orientation of the fine surface against the coarse one over the whole surface.
+  double agree = 0.0;
+  for (const auto& patch : patches)
+    for (const auto& t : patch.triangles) {
+      Vec3 n = Vec3::Zero();
+      for (const auto v : t) n += fine[v - surface.first];
+      agree += normal(t[0], t[1], t[2]).dot(n);
+    }
+  if (agree < 0.0)
+    for (auto& patch : patches)
+      for (auto& t : patch.triangles) std::swap(t[1], t[2]);
+  // A patch whose coarse face turns more than 60 degrees from the fine surface it covers (a sharp
+  // neck, a flared base) keeps its fine triangles instead.
+  out.fine_vertex.assign(surface.count, 0);
+  for (const auto& patch : patches) {
+    Vec3 n = Vec3::Zero();
+    for (const auto v : patch.covered) n += fine[v - surface.first];
+    // The base band (rings 0-2) stays fine: the rim's flare or a myoma's overhang bends it most,
+    // and the strip that joins it to the lining is fine too.
+    bool follows = n.norm() > 0.0 && &patch - patches.data() >= static_cast<std::ptrdiff_t>(p / 2);
+    for (const auto& t : patch.triangles) {
+      const Vec3 c = normal(t[0], t[1], t[2]);
+      follows = follows && c.norm() > 0.0 && c.dot(n) > 0.5 * c.norm() * n.norm();
+    }
+    if (follows) {
+      for (const auto& t : patch.triangles) out.triangles.push_back(t);
+    } else {
+      for (const auto v : patch.covered) out.fine_vertex[v - surface.first] = 1;
+    }
+  }
+  return out;
+}
+
 Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, const physics::Model& m,
-                                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pathology_vertices,
+                                       const std::vector<PathologySurface>& pathologies,
                                        const SimulationOptions& options) {
   physics::ModelBuilder b;
   for (std::size_t i = 0; i < m.node_count(); ++i) {
@@ -27,10 +104,15 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
                   m.spring_kind[s], m.spring_material[s]});
   // Which pathology (1-based surface group) each vertex belongs to; 0 for the organ.
   std::vector<std::uint8_t> group(mesh.vertex_count(), 0);
-  for (std::size_t k = 0; k < pathology_vertices.size(); ++k)
-    for (std::uint32_t v = pathology_vertices[k].first;
-         v < pathology_vertices[k].first + pathology_vertices[k].second && v < group.size(); ++v)
+  std::vector<std::uint8_t> coarse(pathologies.size() + 1, 0);  // per group: collides coarsely
+  std::vector<CoarseCollision> coarse_surfaces;
+  for (std::size_t k = 0; k < pathologies.size(); ++k) {
+    for (std::uint32_t v = pathologies[k].first; v < pathologies[k].first + pathologies[k].count && v < group.size();
+         ++v)
       group[v] = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 255));
+    coarse_surfaces.push_back(coarse_collision_surface(mesh, pathologies[k]));
+    if (k + 1 < coarse.size() && k + 1 < 256) coarse[k + 1] = coarse_surfaces.back().fine_vertex.empty() ? 0 : 1;
+  }
   for (const auto& t : mesh.triangles) {
     bool inner = true;
     std::uint8_t g = 0;
@@ -41,8 +123,25 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
     if (!inner) continue;  // the outer wall is anchored: neither loaded nor touched
     // Only the lining carries the distension pressure: uniform fluid pressure on an immersed, nearly
     // incompressible pathology deforms it not at all, while on a surface-spring model it would crush it.
-    b.add_triangle({.a = t[0], .b = t[2], .c = t[1], .pressure = g == 0, .collide = true, .surface_group = g});
+    // A pathology's own triangles collide through its coarse surface when it has one (the strip,
+    // which joins it to the lining, keeps colliding at full resolution).
+    bool own = true, fine_kept = true;
+    for (const auto v : t) {
+      own = own && group[v] == g;
+      fine_kept = fine_kept && g > 0 && coarse[g] &&
+                  coarse_surfaces[g - 1].fine_vertex[v - pathologies[g - 1].first] != 0;
+    }
+    const bool collide = g == 0 || !(own && coarse[g]) || fine_kept;
+    b.add_triangle({.a = t[0], .b = t[2], .c = t[1], .pressure = g == 0, .collide = collide, .surface_group = g});
   }
+  for (std::size_t k = 0; k < coarse_surfaces.size(); ++k)
+    for (const auto& t : coarse_surfaces[k].triangles)
+      b.add_triangle({.a = t[0],
+                      .b = t[2],
+                      .c = t[1],
+                      .pressure = false,
+                      .collide = true,
+                      .surface_group = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 255))});
   physics::SolverOptions solver;
   solver.tick_s = options.tick_s;
   solver.coupling_stiffness_n_per_m = options.haptic.coupling_stiffness_n_per_m;
@@ -106,9 +205,9 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   pathology::Scene& scene = *built.scene;
 
   SessionScene out;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pathology_vertices;
-  for (const auto& p : scene.pathologies) pathology_vertices.emplace_back(p.first_vertex, p.vertex_count);
-  auto model = session_model(scene.mesh, scene.model, pathology_vertices, options);
+  std::vector<PathologySurface> surfaces;
+  for (const auto& p : scene.pathologies) surfaces.push_back({p.first_vertex, p.vertex_count, p.params.points});
+  auto model = session_model(scene.mesh, scene.model, surfaces, options);
   if (!model) return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, false}};
   out.model = std::move(*model);
   out.mesh = std::move(scene.mesh);

@@ -3,6 +3,8 @@
 // scope's fulcrum at the external os.
 #pragma once
 
+#include <array>
+
 #include <optional>
 #include <string>
 
@@ -42,12 +44,35 @@ struct DrawnScene {
 //! new organ and surface perturbation per draw; an impossible case fails with the first reason.
 DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options);
 
+//! A pathology's surface in the scene mesh: vertices [first, first + count), laid out as the
+//! designer lays them (ring * ring_points + i, ring 0 on the socket, the tip last).
+struct PathologySurface {
+  std::uint32_t first = 0;
+  std::uint32_t count = 0;
+  std::uint32_t ring_points = 0;  //!< points per ring; 0: unknown layout (collides at full resolution)
+};
+
+//! A coarse collision surface over a designer-layout pathology: every second ring (and the last)
+//! and every second point, closed to the tip, oriented like the fine surface. A patch whose coarse
+//! face turns more than 60 degrees from the fine surface it covers (a sharp neck, a flared base) is
+//! left out, and its fine triangles keep colliding (`fine_vertex`). The pathology meshes are 3-5x
+//! finer than the lining; the coarse surface stays within about 0.2 mm of the fine one (tested),
+//! far below what the 1.5 mm scope tip resolves, and the tool meets a quarter of the triangles.
+struct CoarseCollision {
+  std::vector<std::array<std::uint32_t, 3>> triangles;  //!< coarse triangles, mesh vertex ids
+  //! per surface vertex (count entries): 1 where fine triangles keep colliding; empty: no coarse
+  //! surface at all (odd ring size, fewer than 4 rings), the pathology collides at full resolution
+  std::vector<std::uint8_t> fine_vertex;
+};
+CoarseCollision coarse_collision_surface(const pathology::TriangleMesh& mesh, const PathologySurface& surface);
+
 //! The session's physics model: the scene's nodes and springs, plus every cavity-facing triangle
-//! (cavity lining and pathology surfaces) colliding with the tool, the lining alone loaded by the
-//! distension pressure, in physics' orientation (normal from the fluid into the tissue: the mesh's reversed);
-//! surface group 0 for the lining, 1 + k for the k-th pathology (pathology-vs-cavity contact).
+//! colliding with the tool (the lining, and each pathology through its coarse collision surface),
+//! the lining alone loaded by the distension pressure, in physics' orientation (normal from the
+//! fluid into the tissue: the mesh's reversed); surface group 0 for the lining, 1 + k for the k-th
+//! pathology (pathology-vs-cavity contact).
 Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, const physics::Model& scene_model,
-                                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pathology_vertices,
+                                       const std::vector<PathologySurface>& pathologies,
                                        const SimulationOptions& options);
 
 }  // namespace hysim::engine

@@ -62,8 +62,28 @@ double coupling_stiffness_limit(const HapticParams& h, double tick_s, double pla
   return std::isfinite(k) ? k : 0.0;
 }
 
+void maintain_bvh(const Model& m, State& s) {
+  if (m.bvh.empty()) return;
+  // Refit only once some collision node has left the margin it was refit with.
+  bool stale = !s.bvh_fresh;
+  const float limit2 = kBvhMargin * kBvhMargin;
+  const float* x = s.x.data();
+  const float* r = s.bvh_ref_x.data();
+  for (std::size_t i = 0; i < m.collide_nodes.size() && !stale; ++i) {
+    const std::size_t j = 4 * std::size_t{m.collide_nodes[i]};
+    const float dx = x[j] - r[j], dy = x[j + 1] - r[j + 1], dz = x[j + 2] - r[j + 2];
+    stale = !(dx * dx + dy * dy + dz * dz <= limit2);  // NaN counts as moved
+  }
+  if (!stale) return;
+  refit_bvh(m, x, kBvhMargin, s.bvh_boxes);
+  for (const std::uint32_t v : m.collide_nodes)
+    for (std::size_t c = 0; c < 3; ++c) s.bvh_ref_x[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+  s.bvh_fresh = true;
+  ++s.bvh_refits;
+}
+
 void update_tool_contact(const Model& m, State& s, double tick_s) {
-  if (!m.bvh.empty()) refit_bvh(m, s.x.data(), 0.0f, s.bvh_boxes);
+  maintain_bvh(m, s);
   const ToolInput& tool = s.tool;
   if (!tool.active || tool.shape_count == 0 || m.bvh.empty() || !tool.device_position_m.allFinite() ||
       !tool.device_rotation.allFinite()) {
@@ -72,6 +92,13 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     return;
   }
   const std::size_t shapes = std::min(tool.shape_count, kMaxToolShapes);
+  // Each shape in world orientation, once per tick: ends at p + shape_a[k] and p + shape_b[k].
+  std::array<Vec3, kMaxToolShapes> shape_a, shape_b, shape_ab;
+  for (std::size_t k = 0; k < shapes; ++k) {
+    shape_a[k] = tool.device_rotation * tool.shapes[k].a_m;
+    shape_b[k] = tool.device_rotation * tool.shapes[k].b_m;
+    shape_ab[k] = shape_b[k] - shape_a[k];
+  }
   const Vec3 xd = tool.device_position_m;
   const Vec3 prev = s.proxy_valid ? s.proxy_position_m : xd;
 
@@ -86,7 +113,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   for (std::size_t k = 0; k < shapes; ++k) {
     const Capsule& c = tool.shapes[k];
     const double r = c.radius_m + tool_skin(c.radius_m);
-    const Vec3 a = tool.device_rotation * c.a_m, ab = tool.device_rotation * (c.b_m - c.a_m);
+    const Vec3 &a = shape_a[k], &ab = shape_ab[k];
     const int pieces = std::clamp(static_cast<int>(std::ceil(ab.norm() / (2.0 * r))), 1, 64);
     for (int i = 0; i < pieces; ++i) {
       Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
@@ -110,6 +137,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     }
   }
 
+  s.tool_candidate_count = cand;
   // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
   // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
   std::array<Vec3, kMaxToolContacts> centre;
@@ -119,7 +147,8 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   // True when shape k at proxy position `at` is certainly farther than radius + margin from candidate i.
   const auto far = [&](std::size_t i, std::size_t k, const Vec3& at, double margin) {
     const Capsule& cap = tool.shapes[k];
-    const Vec3 a = at + tool.device_rotation * cap.a_m, ab = tool.device_rotation * (cap.b_m - cap.a_m);
+    const Vec3 a = at + shape_a[k];
+    const Vec3& ab = shape_ab[k];
     const double len2 = ab.squaredNorm();
     const double t = len2 > 0.0 ? std::clamp((centre[i] - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return (centre[i] - (a + t * ab)).norm() - reach[i] > cap.radius_m + margin;
@@ -135,7 +164,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     fluid_mask[i] = 0;
     for (std::size_t k = 0; k < shapes; ++k) {
       const Capsule& cap = tool.shapes[k];
-      const Vec3 qa = prev + tool.device_rotation * cap.a_m, qb = prev + tool.device_rotation * cap.b_m;
+      const Vec3 qa = prev + shape_a[k], qb = prev + shape_b[k];
       // Near the previous proxy: the side of the closest features; far from it, the side of the
       // shape's middle (the closest-feature test costs a segment-triangle distance).
       const bool fluid = far(i, k, prev, tool_skin(cap.radius_m)) ? (0.5 * (qa + qb) - a).dot(n) <= 0.0 : [&] {
@@ -149,8 +178,10 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   // God-object: start at the device and push the tool out of every triangle it sinks into, on its
   // own side. Gauss-Seidel sweeps.
   Vec3 p = xd;
+  s.proxy_sweeps = 0;
   for (int sweep = 0; sweep < 8; ++sweep) {
     bool moved = false;
+    ++s.proxy_sweeps;
     for (std::size_t i = 0; i < cand; ++i) {
       const auto& tri = m.triangles[s.candidates[i]];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
@@ -158,7 +189,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
       for (std::size_t k = 0; k < shapes; ++k) {
         if (!(fluid_mask[i] & (1u << k))) continue;
         const Capsule& cap = tool.shapes[k];
-        const Vec3 pa = p + tool.device_rotation * cap.a_m, pb = p + tool.device_rotation * cap.b_m;
+        const Vec3 pa = p + shape_a[k], pb = p + shape_b[k];
         // Far away and wholly on the fluid side of the plane: nothing to do.
         if (far(i, k, p, 0.0) && (pa - a).dot(n) <= 0.0 && (pb - a).dot(n) <= 0.0) continue;
         const SegmentTriangle st = closest_segment_triangle(pa, pb, a, b, c);
@@ -171,7 +202,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
         } else if (side > 0.0) {
           // Behind the plane: if the path from the previous proxy passed through this face, the tool
           // went through the surface; back out along the face normal (god-object).
-          const Vec3 qa = prev + tool.device_rotation * cap.a_m, qb = prev + tool.device_rotation * cap.b_m;
+          const Vec3 qa = prev + shape_a[k], qb = prev + shape_b[k];
           const bool crossed = closest_segment_triangle(qa, pa, a, b, c).distance_m <= 1e-12 ||
                                closest_segment_triangle(qb, pb, a, b, c).distance_m <= 1e-12 ||
                                (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m;
@@ -198,8 +229,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     for (std::size_t k = 0; k < shapes; ++k) {
       const Capsule& cap = tool.shapes[k];
       if (far(i, k, p, tool_skin(cap.radius_m))) continue;
-      const SegmentTriangle st =
-          closest_segment_triangle(p + tool.device_rotation * cap.a_m, p + tool.device_rotation * cap.b_m, a, b, c);
+      const SegmentTriangle st = closest_segment_triangle(p + shape_a[k], p + shape_b[k], a, b, c);
       const double skin = tool_skin(cap.radius_m);
       const double w = std::clamp((cap.radius_m + skin - st.distance_m) / skin, 0.0, 1.0);
       if (w > best) {
@@ -260,6 +290,7 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
+  maintain_bvh(m, s);  // a no-op after update_tool_contact in the same tick
   // One slice of the pathology's collision nodes per tick (every node re-paired each
   // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
   const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);

@@ -24,7 +24,11 @@ inline double tool_skin(double radius_m) { return radius_m > 0.2e-3 ? radius_m :
 //! the passivity bound of Colgate & Schenkel (b > K T / 2 + B) for device damping b, virtual damping B.
 double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, double planned_n_per_m);
 
-//! Once per tick: refits the BVH boxes, moves the proxy onto the surface (god-object) and picks the
+//! Refits the BVH boxes (grown by kBvhMargin) when a collision node has moved farther than the
+//! margin since the last refit, or when the boxes were never fit; otherwise leaves them.
+void maintain_bvh(const Model& model, State& state);
+
+//! Once per tick: maintains the BVH boxes (maintain_bvh), moves the proxy onto the surface (god-object) and picks the
 //! contact triangles. Every substep the proxy then rides on its contact points and the coupling
 //! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, goes to the
 //! device and, negated, into the tissue.

@@ -123,10 +123,15 @@ Status validate_options(const SolverOptions& o) {
 }
 
 // Springs sorted by first node (then second) and packed four to a block; padding lanes have k = c = 0.
+// A spring between two fixed nodes moves nothing and is left out (the outer wall's edges, a rigid
+// myoma's springs in a session: about a third of a fused scene's springs).
 void pack_springs(Model& m) {
-  const std::size_t s = m.spring_count();
-  std::vector<std::uint32_t> order(s);
-  std::iota(order.begin(), order.end(), 0u);
+  std::vector<std::uint32_t> order;
+  order.reserve(m.spring_count());
+  for (std::uint32_t k = 0; k < m.spring_count(); ++k)
+    if (m.inv_mass_per_kg[m.spring_a[k]] > 0.0 || m.inv_mass_per_kg[m.spring_b[k]] > 0.0) order.push_back(k);
+  const std::size_t s = order.size();
+  m.stepped_springs = s;
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
     const auto kx = std::minmax(m.spring_a[x], m.spring_b[x]);
     const auto ky = std::minmax(m.spring_a[y], m.spring_b[y]);
@@ -176,6 +181,17 @@ void index_triangles(Model& m) {
 Expected<Model> finish(Model m, const SolverOptions& options) {
   m.options = options;
   pack_springs(m);
+  m.free_runs.clear();
+  for (std::uint32_t i = 0; i < m.node_count();) {
+    if (!(m.inv_mass_per_kg[i] > 0.0)) {
+      ++i;
+      continue;
+    }
+    std::uint32_t end = i;
+    while (end < m.node_count() && m.inv_mass_per_kg[end] > 0.0) ++end;
+    m.free_runs.push_back({i, end});
+    i = end;
+  }
   index_triangles(m);
   build_bvh(m);
   if (auto ok = plan_steps(m); !ok) return ok.error();

@@ -128,7 +128,10 @@ struct Model {
 
   // Derived by build(): the hot data and the step plan.
   SolverOptions options;
-  std::vector<SpringBlock> spring_blocks;         //!< ceil(s/4)
+  std::vector<SpringBlock> spring_blocks;         //!< ceil(stepped_springs/4)
+  std::size_t stepped_springs = 0;                //!< springs in the blocks: all but those between two fixed nodes
+  //! [begin, end) runs of free nodes: integration skips the fixed ones (outer wall, ground nodes).
+  std::vector<std::array<std::uint32_t, 2>> free_runs;
   std::vector<float> step_inv_mass;               //!< [1/kg] n, effective (mass-scaled) inverse mass
   std::vector<float> gravity_scale;               //!< [-] n, physical/effective mass (0 when fixed)
   std::vector<double> critical_step_s;            //!< [s] n, per-node Gershgorin bound, physical mass

@@ -23,6 +23,7 @@ State make_state(const Model& model) {
   s.good_x = s.x;
   s.good_v = s.v;
   s.bvh_boxes.assign(model.bvh.size(), Box{});
+  s.bvh_ref_x = s.x;
   s.node_weight.assign(n, 0.0f);
   s.triangle_stamp.assign(model.triangle_count(), 0u);
   return s;

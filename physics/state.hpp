@@ -19,6 +19,10 @@ inline constexpr std::size_t kMaxToolContacts = 2048;    //!< tool-triangle cand
 inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept (all slices)
 inline constexpr std::size_t kPathologySlices = 8;       //!< pathology nodes are re-paired one slice per tick
 inline constexpr std::size_t kPairsPerSlice = kMaxPathologyPairs / kPathologySlices;
+//! [m] BVH boxes are refit grown by this margin, and only again once a collision node has moved
+//! farther from where they were refit: tissue creeps far less than this per tick, so most ticks
+//! skip the refit; queries get a few more candidates, never fewer.
+inline constexpr float kBvhMargin = 0.25e-3f;
 
 //! A capsule in the tool frame: the segment a-b swept by a ball; a sphere when a == b.
 struct Capsule {
@@ -78,7 +82,9 @@ struct State {
   std::vector<float> f;            //!< forces of the last evaluation [N], 4n
   std::vector<float> good_x;       //!< positions at the start of the tick (last good state) [m], 4n
   std::vector<float> good_v;       //!< velocities at the start of the tick [m/s], 4n
-  std::vector<Box> bvh_boxes;      //!< one box per Model::bvh node
+  std::vector<Box> bvh_boxes;      //!< one box per Model::bvh node, grown by kBvhMargin at bvh_ref_x
+  std::vector<float> bvh_ref_x;    //!< positions of the collision nodes when the boxes were refit [m], 4n
+  bool bvh_fresh = false;          //!< the boxes hold every collision node within kBvhMargin of bvh_ref_x
   std::vector<float> node_weight;  //!< contact weight per node, scratch of update_tool_contact (zero between uses), n
   std::array<std::uint32_t, kMaxToolContacts> candidates{};     //!< tool candidates of this tick
   std::array<std::uint32_t, kMaxToolContacts> query_scratch{};  //!< one BVH query's result
@@ -110,6 +116,9 @@ struct State {
   std::uint64_t ticks = 0;             //!< step() calls that advanced
   std::uint64_t blowups = 0;           //!< explosions detected and undone
   std::uint64_t dropped_contacts = 0;  //!< candidates beyond the fixed capacities
+  std::size_t tool_candidate_count = 0;  //!< triangles the tool's broad phase kept this tick
+  int proxy_sweeps = 0;                  //!< god-object sweeps this tick
+  std::uint64_t bvh_refits = 0;          //!< BVH refits so far (most ticks need none)
 
   std::size_t node_count() const { return x.size() / 4; }
   Vec3 position(std::size_t i) const { return {x[4 * i], x[4 * i + 1], x[4 * i + 2]}; }

@@ -33,6 +33,24 @@ void accumulate_pressure(const Model& m, State& s) {
   if (p6 == 0.0f) return;
   const float* x = s.x.data();
   float* f = s.f.data();
+#if defined(__SSE2__)
+  // (x, y, z, 0) rows: the cross product by shuffles, the three adds as whole rows.
+  const __m128 scale = _mm_set1_ps(p6);
+  for (const std::uint32_t t : m.pressure_triangles) {
+    const auto& tri = m.triangles[t];
+    const __m128 a = _mm_loadu_ps(x + 4 * std::size_t{tri[0]});
+    const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(x + 4 * std::size_t{tri[1]}), a);
+    const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(x + 4 * std::size_t{tri[2]}), a);
+    const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1));
+    const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1));
+    const __m128 c = _mm_sub_ps(_mm_mul_ps(e1, e2_yzx), _mm_mul_ps(e1_yzx, e2));  // (e1 x e2) as zxy
+    const __m128 n = _mm_mul_ps(scale, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 0, 2, 1)));
+    for (const std::uint32_t v : tri) {
+      float* fv = f + 4 * std::size_t{v};
+      _mm_storeu_ps(fv, _mm_add_ps(_mm_loadu_ps(fv), n));
+    }
+  }
+#else
   for (const std::uint32_t t : m.pressure_triangles) {
     const auto& tri = m.triangles[t];
     const float* a = x + 4 * std::size_t{tri[0]};
@@ -44,48 +62,57 @@ void accumulate_pressure(const Model& m, State& s) {
     for (const std::uint32_t v : tri)
       for (std::size_t k = 0; k < 3; ++k) f[4 * std::size_t{v} + k] += p6 * n[k];
   }
+#endif
 }
 
-// v += h a, a = f/m_eff + g m_phys/m_eff - alpha v (a half kick when `half`); returns false on a bad node.
+// v += h a, a = f/m_eff + g m_phys/m_eff - alpha v, over the free nodes only (fixed ones keep v = 0);
+// returns false on a bad node.
 bool kick(const Model& m, State& s, float h) {
   const float alpha = static_cast<float>(m.options.mass_damping_per_s);
   const float g[4] = {static_cast<float>(m.options.gravity_m_s2.x()), static_cast<float>(m.options.gravity_m_s2.y()),
                       static_cast<float>(m.options.gravity_m_s2.z()), 0.0f};
   const float vmax2 = static_cast<float>(m.options.max_speed_m_s * m.options.max_speed_m_s);
-  const std::size_t n = m.node_count();
   float* v = s.v.data();
   const float* f = s.f.data();
   bool ok = true;
+  for (const auto& [begin, end] : m.free_runs) {
 #if defined(__SSE2__)
-  const __m128 gv = _mm_loadu_ps(g), hv = _mm_set1_ps(h), av = _mm_set1_ps(alpha);
-  for (std::size_t i = 0; i < n; ++i) {
-    const __m128 w = _mm_set1_ps(m.step_inv_mass[i]), gs = _mm_set1_ps(m.gravity_scale[i]);
-    __m128 vi = _mm_loadu_ps(v + 4 * i);
-    const __m128 acc =
-        _mm_sub_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(f + 4 * i), w), _mm_mul_ps(gv, gs)), _mm_mul_ps(av, vi));
-    vi = _mm_add_ps(vi, _mm_mul_ps(hv, acc));
-    _mm_storeu_ps(v + 4 * i, vi);
-  }
-#else
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < 3; ++k) {
-      const std::size_t j = 4 * i + k;
-      v[j] += h * (f[j] * m.step_inv_mass[i] + g[k] * m.gravity_scale[i] - alpha * v[j]);
+    const __m128 gv = _mm_loadu_ps(g), hv = _mm_set1_ps(h), av = _mm_set1_ps(alpha);
+    for (std::size_t i = begin; i < end; ++i) {
+      const __m128 w = _mm_set1_ps(m.step_inv_mass[i]), gs = _mm_set1_ps(m.gravity_scale[i]);
+      __m128 vi = _mm_loadu_ps(v + 4 * i);
+      const __m128 acc =
+          _mm_sub_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(f + 4 * i), w), _mm_mul_ps(gv, gs)), _mm_mul_ps(av, vi));
+      vi = _mm_add_ps(vi, _mm_mul_ps(hv, acc));
+      _mm_storeu_ps(v + 4 * i, vi);
     }
+#else
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t j = 4 * i + k;
+        v[j] += h * (f[j] * m.step_inv_mass[i] + g[k] * m.gravity_scale[i] - alpha * v[j]);
+      }
 #endif
-  for (std::size_t i = 0; i < n; ++i) {
-    const float vv = v[4 * i] * v[4 * i] + v[4 * i + 1] * v[4 * i + 1] + v[4 * i + 2] * v[4 * i + 2];
-    ok &= vv <= vmax2;  // false for NaN too
+    for (std::size_t i = begin; i < end; ++i) {
+      const float vv = v[4 * i] * v[4 * i] + v[4 * i + 1] * v[4 * i + 1] + v[4 * i + 2] * v[4 * i + 2];
+      ok &= vv <= vmax2;  // false for NaN too
+    }
   }
   return ok;
 }
 
-// x += h v (fixed nodes have v = 0 and stay put).
-void drift(State& s, float h) {
+// x += h v over the free nodes (fixed nodes have v = 0 and stay put).
+void drift(const Model& m, State& s, float h) {
   float* x = s.x.data();
   const float* v = s.v.data();
-  const std::size_t n4 = s.x.size();
-  for (std::size_t j = 0; j < n4; ++j) x[j] += h * v[j];
+  for (const auto& [begin, end] : m.free_runs)
+    for (std::size_t j = 4 * std::size_t{begin}; j < 4 * std::size_t{end}; ++j) x[j] += h * v[j];
+}
+
+// The free nodes' 4-float rows of one state array into another.
+void copy_free(const Model& m, const float* from, float* to) {
+  for (const auto& [begin, end] : m.free_runs)
+    std::memcpy(to + 4 * std::size_t{begin}, from + 4 * std::size_t{begin}, 4 * std::size_t{end - begin} * sizeof(float));
 }
 
 bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_point& t) {
@@ -102,7 +129,7 @@ bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_p
   if (m.options.integrator == Integrator::velocity_verlet) {
     if (!s.forces_valid) forces();
     ok &= kick(m, s, 0.5f * h);
-    drift(s, h);
+    drift(m, s, h);
     if (prof) prof->integration_s += seconds_since(t);
     forces();
     ok &= kick(m, s, 0.5f * h);
@@ -110,7 +137,7 @@ bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_p
   } else {
     forces();
     ok &= kick(m, s, h);
-    drift(s, h);
+    drift(m, s, h);
     s.forces_valid = false;
   }
   if (prof) {
@@ -141,9 +168,9 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   Clock::time_point t = prof ? Clock::now() : Clock::time_point{};
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dt / m.substep_s - 1e-9)));
   const float h = static_cast<float>(dt / static_cast<double>(n));
-  // Last good state: the start of this tick.
-  std::memcpy(s.good_x.data(), s.x.data(), s.x.size() * sizeof(float));
-  std::memcpy(s.good_v.data(), s.v.data(), s.v.size() * sizeof(float));
+  // Last good state: the start of this tick (only free nodes change within a tick).
+  copy_free(m, s.x.data(), s.good_x.data());
+  copy_free(m, s.v.data(), s.good_v.data());
   if (prof) prof->integration_s += seconds_since(t);
   update_tool_contact(m, s, dt);
   update_pathology_pairs(m, s);
@@ -154,7 +181,7 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   if (prof) ++prof->ticks;
   if (!ok) {
     // Undo the tick: nothing of it reaches the device.
-    std::memcpy(s.x.data(), s.good_x.data(), s.x.size() * sizeof(float));
+    copy_free(m, s.good_x.data(), s.x.data());
     // At rest: a tick that failed from this state with these velocities would fail again.
     std::fill(s.v.begin(), s.v.end(), 0.0f);
     s.forces_valid = false;

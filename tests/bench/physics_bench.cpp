@@ -78,11 +78,21 @@ void fused_tick(benchmark::State& st, const char* text) {
   s.tool.shapes[1] = {.a_m = Vec3(0, 0, 4e-3), .b_m = Vec3(0, 0, 30e-3), .radius_m = 1.0e-3};
   s.tool.device_rotation = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), n).toRotationMatrix();
   std::size_t tick = 0;
+  double candidates = 0, sweeps = 0, contacts = 0, in_pathology = 0;
   for (auto _ : st) {
     const double press = 1.25e-3 * (1.0 - std::cos(2.0 * std::numbers::pi * static_cast<double>(tick++) * 1e-3));
     s.tool.device_position_m = target.position_m + (2.0e-3 - press) * n;
     step(m, s, m.options.tick_s);
+    candidates += static_cast<double>(s.tool_candidate_count);
+    sweeps += s.proxy_sweeps;
+    contacts += static_cast<double>(s.tool_contact_count);
+    for (std::size_t i = 0; i < s.tool_candidate_count; ++i) in_pathology += m.triangle_group[s.candidates[i]] != 0;
   }
+  st.counters["cand_pathology"] = in_pathology / std::max<double>(1.0, static_cast<double>(tick));
+  const double ticks = std::max<double>(1.0, static_cast<double>(tick));
+  st.counters["candidates"] = candidates / ticks;
+  st.counters["sweeps"] = sweeps / ticks;
+  st.counters["contacts"] = contacts / ticks;
   st.counters["nodes"] = static_cast<double>(m.node_count());
   st.counters["blowups"] = static_cast<double>(s.blowups);
 }

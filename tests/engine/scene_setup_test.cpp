@@ -1,16 +1,21 @@
 // The session scene as the physics runs it: every library case builds a session that runs without a
-// physics restore, and the fused myoma scene survives a long probing at 1 kHz.
+// physics restore, the fused myoma scene survives a long probing at 1 kHz, and a pathology collides
+// through a coarse surface that follows its fine one.
 #include "engine/scene_setup.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
 #include "engine/bench_cases.hpp"
 #include "engine/session.hpp"
+#include "pathology/mesh_query.hpp"
+#include "pathology/scene.hpp"
+#include "pathology/uterus.hpp"
 #include "physics/step.hpp"
 #include "scenarios/case.hpp"
 
@@ -47,6 +52,90 @@ INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
                                          CaseSeed{"polyps-multiple", 1}, CaseSeed{"myoma-figo0-pedunculated", 1},
                                          CaseSeed{"myoma-figo1", 3}, CaseSeed{"myoma-figo2", 6},
                                          CaseSeed{"random", 2}));
+
+TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
+  for (const auto type : {pathology::PathologyType::myoma, pathology::PathologyType::polyp}) {
+    pathology::SceneRequest r;
+    r.seed = 4;
+    r.organ_params = pathology::OrganParams{};
+    pathology::PathologyParams p;
+    p.type = type;
+    p.myoma.diameter_m = 0.010;
+    r.pathologies.push_back({pathology::with_defaults(p), type == pathology::PathologyType::myoma
+                                                              ? pathology::Region::anterior
+                                                              : pathology::Region::fundus});
+    const auto built = pathology::build_scene(r);
+    ASSERT_TRUE(built.scene) << built.error->message;
+    const auto& scene = *built.scene;
+    const auto& f = scene.pathologies[0];
+    const PathologySurface surface{f.first_vertex, f.vertex_count, f.params.points};
+    const auto collision = coarse_collision_surface(scene.mesh, surface);
+    const auto& coarse = collision.triangles;
+    ASSERT_FALSE(coarse.empty());
+    std::size_t kept_fine = 0;
+    for (const auto flag : collision.fine_vertex) kept_fine += flag;
+    EXPECT_LT(kept_fine, f.vertex_count / 5);  // the base band and a few patches keep their fine triangles
+    // Several times fewer triangles than the fine surface.
+    std::size_t fine = 0;
+    for (const auto& t : scene.mesh.triangles)
+      fine += t[0] >= f.first_vertex && t[0] < f.first_vertex + f.vertex_count &&
+              t[1] >= f.first_vertex && t[1] < f.first_vertex + f.vertex_count &&
+              t[2] >= f.first_vertex && t[2] < f.first_vertex + f.vertex_count;
+    EXPECT_LT(4 * coarse.size(), fine + 8 * f.params.points);
+    // Every fine point near the collision surface (coarse, plus the fine patches kept), whose coarse
+    // faces turn the same way as the fine surface beneath.
+    pathology::TriangleMesh hull;
+    hull.vertices_m = scene.mesh.vertices_m;
+    for (const auto& t : coarse) hull.triangles.push_back(t);
+    for (const auto& t : scene.mesh.triangles) {
+      bool kept = true;
+      for (const auto v : t)
+        kept = kept && v >= f.first_vertex && v < f.first_vertex + f.vertex_count &&
+               collision.fine_vertex[v - f.first_vertex] != 0;
+      if (kept) hull.triangles.push_back(t);
+    }
+    const pathology::MeshQuery query(hull);
+    double worst = 0.0, mean = 0.0;
+    for (std::uint32_t v = f.first_vertex; v < f.first_vertex + f.vertex_count; ++v) {
+      const double d = query.closest(scene.mesh.vertices_m[v]).distance_m;
+      worst = std::max(worst, d);
+      mean += d / f.vertex_count;
+    }
+    std::printf("%s: coarse surface off the fine one by %.3f mm mean, %.3f mm at most\n", pathology::to_string(type), mean * 1e3, worst * 1e3);
+    EXPECT_LT(worst, 0.25e-3);  // a sixth of the 1.5 mm scope tip's radius
+    EXPECT_LT(mean, 0.05e-3);
+    // Each coarse face turns the way of the fine triangle nearest its centre.
+    pathology::TriangleMesh fine_surface;
+    fine_surface.vertices_m = scene.mesh.vertices_m;
+    for (const auto& t : scene.mesh.triangles)
+      if (t[0] >= f.first_vertex && t[0] < f.first_vertex + f.vertex_count && t[1] >= f.first_vertex &&
+          t[1] < f.first_vertex + f.vertex_count && t[2] >= f.first_vertex && t[2] < f.first_vertex + f.vertex_count)
+        fine_surface.triangles.push_back(t);
+    const pathology::MeshQuery fine_query(fine_surface);
+    for (std::size_t t = 0; t < coarse.size(); ++t) {
+      const Vec3 centre =
+          (scene.mesh.vertices_m[coarse[t][0]] + scene.mesh.vertices_m[coarse[t][1]] + scene.mesh.vertices_m[coarse[t][2]]) /
+          3.0;
+      const auto near = fine_query.closest(centre);
+      EXPECT_GT(query.face_normal(static_cast<std::uint32_t>(t)).dot(fine_query.face_normal(near.triangle)), 0.0)
+          << pathology::to_string(type) << " band " << t / f.params.points << " dist " << near.distance_m
+          << " corners " << coarse[t][0] - f.first_vertex << " " << coarse[t][1] - f.first_vertex << " "
+          << coarse[t][2] - f.first_vertex << " near " << fine_surface.triangles[near.triangle][0] - f.first_vertex << " "
+          << fine_surface.triangles[near.triangle][1] - f.first_vertex << " "
+          << fine_surface.triangles[near.triangle][2] - f.first_vertex;
+    }
+    // In the session model the coarse triangles collide for the pathology, the fine ones not.
+    auto model = session_model(scene.mesh, scene.model, {surface}, SimulationOptions{});
+    ASSERT_TRUE(model) << model.error().message;
+    std::size_t colliding = 0;
+    for (std::size_t t = 0; t < model->triangle_count(); ++t) {
+      bool own = true;
+      for (const auto v : model->triangles[t]) own = own && v >= f.first_vertex && v < f.first_vertex + f.vertex_count;
+      if (own && (model->triangle_flags[t] & physics::kTriangleCollide)) ++colliding;
+    }
+    EXPECT_EQ(colliding, hull.triangles.size());
+  }
+}
 
 TEST(DrawSessionScene, AnImpossibleFirstDrawIsRedrawnTheSameWayEveryTime) {
   // myoma-figo2.toml with seed 1 first draws a myoma that collides with the cavity wall.

@@ -1,5 +1,7 @@
 // The SSE spring loop against the scalar reference, the pressure load against the derivative of the
-// enclosed volume, the refitted BVH against brute force, and the cavity opening with pressure.
+// enclosed volume, the refitted BVH against brute force, the lazily refit BVH's containment while
+// the tissue moves, springs between fixed nodes left out of the hot loop, and the cavity opening
+// with pressure.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <vector>
 
 #include "physics/bvh.hpp"
+#include "physics/contact.hpp"
 #include "physics/scene.hpp"
 #include "physics/springs.hpp"
 #include "physics/step.hpp"
@@ -122,6 +125,68 @@ TEST(Bvh, RefittedQueryFindsEveryOverlappingTriangle) {
     EXPECT_LE(got.size(), 4 * want.size() + 8) << "query " << q;
     EXPECT_FALSE(want.empty());
   }
+}
+
+TEST(Bvh, LazyRefitKeepsEveryTriangleInsideItsLeafBox) {
+  // The boxes are refit only when a node leaves the margin; whenever a tick queries them, every
+  // collision triangle must lie inside its leaf's box (else a query could miss it).
+  const Model m = small_cavity(Pathology::polyp);
+  State s = make_state(m);
+  s.cavity_pressure_pa = 6000.0;
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0].radius_m = 1.5e-3;
+  std::uint64_t ticks = 0;
+  for (int t = 0; t < 600; ++t) {
+    s.cavity_pressure_pa = 6000.0 + 4000.0 * std::sin(0.02 * t);  // the lining breathes by millimetres
+    s.tool.device_position_m = Vec3(0.0, 0.0, 0.02 + 0.01 * std::sin(0.01 * t));
+    ASSERT_EQ(step(m, s), StepStatus::ok);
+    ++ticks;
+    maintain_bvh(m, s);  // what the next tick does before its queries
+    for (std::size_t i = 0; i < m.bvh.size(); ++i) {
+      const BvhNode& node = m.bvh[i];
+      for (std::uint32_t k = node.first; node.count > 0 && k < node.first + node.count; ++k)
+        for (const std::uint32_t v : m.triangles[m.bvh_triangles[k]])
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_GE(s.x[4 * v + static_cast<std::size_t>(c)], s.bvh_boxes[i].lo[c]) << "tick " << t;
+            ASSERT_LE(s.x[4 * v + static_cast<std::size_t>(c)], s.bvh_boxes[i].hi[c]) << "tick " << t;
+          }
+    }
+  }
+  EXPECT_GT(s.bvh_refits, 1u);     // it does refit as the lining moves...
+  EXPECT_LT(s.bvh_refits, ticks);  // ...but not every tick
+}
+
+TEST(Springs, SpringsBetweenFixedNodesAreLeftOutAndChangeNothing) {
+  // The same chain with and without extra springs among its fixed end nodes: same motion.
+  const auto chain = [](bool extra) {
+    ModelBuilder b;
+    for (int i = 0; i < 6; ++i) b.add_node({0.01 * i, 0.0, 0.0}, 1e-3, Material::myometrium);
+    b.add_node({0.0, 0.01, 0.0}, 1e-3, Material::myometrium);
+    b.fix_node(0);
+    b.fix_node(5);
+    b.fix_node(6);
+    for (std::uint32_t i = 0; i + 1 < 6; ++i) b.add_spring({.a = i, .b = i + 1, .rest_length_m = 0.008, .stiffness_n_per_m = 50.0});
+    if (extra) {
+      b.add_spring({.a = 0, .b = 6, .rest_length_m = 0.002, .stiffness_n_per_m = 500.0});
+      b.add_spring({.a = 5, .b = 6, .rest_length_m = 0.004, .stiffness_n_per_m = 500.0});
+    }
+    return *b.build();
+  };
+  const Model plain = chain(false), padded = chain(true);
+  EXPECT_EQ(padded.spring_count(), 7u);
+  EXPECT_EQ(padded.stepped_springs, 5u);
+  EXPECT_EQ(plain.stepped_springs, 5u);
+  ASSERT_EQ(padded.free_runs.size(), 1u);
+  EXPECT_EQ(padded.free_runs[0][0], 1u);
+  EXPECT_EQ(padded.free_runs[0][1], 5u);
+  State a = make_state(plain), b = make_state(padded);
+  for (int t = 0; t < 500; ++t) {
+    step(plain, a, 1e-4);
+    step(padded, b, 1e-4);
+  }
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(a.position(i), b.position(i)) << i;
+  EXPECT_NE(a.position(2), plain.rest_position(2));  // the chain did move (springs 20 % short)
 }
 
 }  // namespace
