@@ -89,7 +89,7 @@ CoarseCollision coarse_collision_surface(const pathology::TriangleMesh& mesh, co
 
 Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, const physics::Model& m,
                                        const std::vector<PathologySurface>& pathologies,
-                                       const SimulationOptions& options) {
+                                       const SimulationOptions& options, const std::vector<std::uint8_t>& canal) {
   physics::ModelBuilder b;
   for (std::size_t i = 0; i < m.node_count(); ++i) {
     const double inv = m.inv_mass_per_kg[i];
@@ -128,10 +128,15 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
     bool own = true, fine_kept = true;
     for (const auto v : t) {
       own = own && group[v] == g;
-      fine_kept = fine_kept && g > 0 && coarse[g] &&
+      fine_kept = fine_kept && g > 0 && group[v] == g && coarse[g] &&
                   coarse_surfaces[g - 1].fine_vertex[v - pathologies[g - 1].first] != 0;
     }
-    const bool collide = g == 0 || !(own && coarse[g]) || fine_kept;
+    // The cervical canal holds the sheath: the scope pivots about the fulcrum at the external os
+    // (engine/scope.hpp), and the canal lining around the shaft is left out of the tool's contact
+    // (its ~1 800 triangles were most of a session tick's candidates; docs/session.md).
+    bool in_canal = !canal.empty();
+    for (const auto v : t) in_canal = in_canal && v < canal.size() && canal[v] != 0;
+    const bool collide = !in_canal && (g == 0 || !(own && coarse[g]) || fine_kept);
     b.add_triangle({.a = t[0], .b = t[2], .c = t[1], .pressure = g == 0, .collide = collide, .surface_group = g});
   }
   for (std::size_t k = 0; k < coarse_surfaces.size(); ++k)
@@ -207,7 +212,10 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   SessionScene out;
   std::vector<PathologySurface> surfaces;
   for (const auto& p : scene.pathologies) surfaces.push_back({p.first_vertex, p.vertex_count, p.params.points});
-  auto model = session_model(scene.mesh, scene.model, surfaces, options);
+  std::vector<std::uint8_t> canal_vertex(scene.mesh.vertex_count(), 0);
+  for (std::size_t v = 0; v < canal_vertex.size() && v < scene.region.size(); ++v)
+    canal_vertex[v] = scene.region[v] == pathology::Region::cervical_canal ? 1 : 0;
+  auto model = session_model(scene.mesh, scene.model, surfaces, options, canal_vertex);
   if (!model) return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, false}};
   out.model = std::move(*model);
   out.mesh = std::move(scene.mesh);

@@ -70,9 +70,10 @@ CoarseCollision coarse_collision_surface(const pathology::TriangleMesh& mesh, co
 //! colliding with the tool (the lining, and each pathology through its coarse collision surface),
 //! the lining alone loaded by the distension pressure, in physics' orientation (normal from the
 //! fluid into the tissue: the mesh's reversed); surface group 0 for the lining, 1 + k for the k-th
-//! pathology (pathology-vs-cavity contact).
+//! pathology (pathology-vs-cavity contact). `canal` (per mesh vertex, may be empty) marks the
+//! cervical canal, whose triangles hold the sheath and are left out of the tool's contact.
 Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, const physics::Model& scene_model,
                                        const std::vector<PathologySurface>& pathologies,
-                                       const SimulationOptions& options);
+                                       const SimulationOptions& options, const std::vector<std::uint8_t>& canal = {});
 
 }  // namespace hysim::engine

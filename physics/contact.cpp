@@ -310,21 +310,42 @@ void update_pathology_pairs(const Model& m, State& s) {
       const std::size_t cand = std::min(found, kMaxToolContacts);
       s.dropped_contacts += found - cand;
       const Vec3 rest_v = m.rest_position(v);
+      // The vertex's nearest few wall faces only: it can cross no other before the next re-pairing
+      // (a polyp's base has dozens of fine wall faces within reach; pairing them all filled the
+      // pair buffer and cost most of the tick).
+      struct Near {
+        double distance;
+        std::uint32_t triangle;
+      };
+      std::array<Near, kPairsPerNode> nearest;
+      std::size_t kept = 0;
       for (std::size_t c = 0; c < cand; ++c) {
         const std::uint32_t t = s.query_scratch[c];
         const auto& tri = m.triangles[t];
         if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
         const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
-        if ((now.point - x).norm() > kPathologyReach) continue;
+        const double d = (now.point - x).norm();
+        if (d > kPathologyReach) continue;
+        if (kept == kPairsPerNode && !(d < nearest[kept - 1].distance)) continue;
         // Fused neighbours (close at rest) are not contacts.
         const TrianglePoint r =
             closest_on_triangle(rest_v, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
         if ((r.point - rest_v).norm() < clearance) continue;
+        // Insert in distance order (ties by triangle index), dropping the farthest when full.
+        std::size_t at = kept < kPairsPerNode ? kept++ : kPairsPerNode - 1;
+        while (at > 0 && (d < nearest[at - 1].distance ||
+                          (d == nearest[at - 1].distance && t < nearest[at - 1].triangle))) {
+          nearest[at] = nearest[at - 1];
+          --at;
+        }
+        nearest[at] = {d, t};
+      }
+      for (std::size_t k = 0; k < kept; ++k) {
         if (count == kPairsPerSlice) {
           ++s.dropped_contacts;
           continue;
         }
-        pairs[count++] = {v, t};
+        pairs[count++] = {v, nearest[k].triangle};
       }
     }
   }

@@ -14,6 +14,8 @@ inline constexpr double kPathologyMaxDepth = 3.0e-3;
 //! Pathology vertex-triangle pairs are kept within this distance [m] (a vertex moving slower than
 //! reach / (slices * tick) = 0.19 m/s at 1 ms cannot cross a triangle unpaired).
 inline constexpr double kPathologyReach = 1.5e-3;
+//! Wall faces paired with one pathology vertex at most: its nearest within the reach.
+inline constexpr std::size_t kPairsPerNode = 4;
 //! Contact skin [m] of a shape of radius r [m]: triangles within r + skin share the tool's force,
 //! weighted (r + skin - distance) / skin. A skin as wide as the radius spreads the force like a contact
 //! patch and keeps the weights smooth as the tissue moves (a thin skin lets the contact set flip

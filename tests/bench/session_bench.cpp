@@ -33,10 +33,18 @@ void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
     return;
   }
   engine::TourInput tour;
+  double candidates = 0, sweeps = 0, pairs = 0;
   for (auto _ : state) {
     const auto in = tour.next(sim->ticks(), sim->time_s());
     sim->tick(in);
+    candidates += static_cast<double>(sim->state().tool_candidate_count);
+    sweeps += sim->state().proxy_sweeps;
+    pairs += static_cast<double>(sim->state().pathology_pair_count);
   }
+  state.counters["pathology_pairs"] = pairs / std::max<double>(1.0, static_cast<double>(state.iterations()));
+  const double n = std::max<double>(1.0, static_cast<double>(state.iterations()));
+  state.counters["tool_candidates"] = candidates / n;
+  state.counters["proxy_sweeps"] = sweeps / n;
   state.counters["realtime_factor"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * sim->options().tick_s, benchmark::Counter::kIsRate);
   state.counters["nodes"] = static_cast<double>(sim->scene().model.node_count());
