@@ -189,5 +189,53 @@ TEST(Springs, SpringsBetweenFixedNodesAreLeftOutAndChangeNothing) {
   EXPECT_NE(a.position(2), plain.rest_position(2));  // the chain did move (springs 20 % short)
 }
 
+TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
+  const Model m = small_cavity(Pathology::polyp);
+  State s = make_state(m);
+  // A free pathology vertex and a wall face well away from it at rest (not a fused neighbour).
+  std::uint32_t v = 0, face = 0;
+  bool found = false;
+  for (const std::uint32_t c : m.collide_nodes) {
+    if (m.node_group[c] == 0 || m.inv_mass_per_kg[c] <= 0.0) continue;
+    for (std::uint32_t t = 0; t < m.triangle_count() && !found; ++t) {
+      if (m.triangle_group[t] != 0 || !(m.triangle_flags[t] & kTriangleCollide)) continue;
+      const auto& tri = m.triangles[t];
+      const Vec3 centre = (m.rest_position(tri[0]) + m.rest_position(tri[1]) + m.rest_position(tri[2])) / 3.0;
+      const double d = (centre - m.rest_position(c)).norm();
+      if (d > 2.0 * m.options.pathology_clearance_m && d < 6e-3) v = c, face = t, found = true;
+    }
+    if (found) break;
+  }
+  ASSERT_TRUE(found);
+  const auto& tri = m.triangles[face];
+  const Vec3 a = s.position(tri[0]), b = s.position(tri[1]), c = s.position(tri[2]);
+  const Vec3 n = (b - a).cross(c - a).normalized();  // from the fluid into the tissue
+  const double depth = 0.3e-3;
+  s.set_position(v, (a + b + c) / 3.0 + depth * n);  // behind the face, in its face region
+  for (std::uint64_t k = 0; k < kPathologySlices; ++k) {
+    s.ticks = k;
+    update_pathology_pairs(m, s);
+  }
+  std::size_t of_v = 0;
+  bool has_face = false;
+  for (std::size_t sl = 0; sl < kPathologySlices; ++sl)
+    for (std::size_t i = 0; i < s.slice_pair_count[sl]; ++i) {
+      const PathologyPair& pp = s.pathology_pairs[sl * kPairsPerSlice + i];
+      if (pp.node != v) continue;
+      ++of_v;
+      has_face = has_face || pp.triangle == face;
+    }
+  EXPECT_LE(of_v, kPairsPerNode);
+  EXPECT_TRUE(has_face);
+  State unpaired = s;
+  unpaired.slice_pair_count.fill(0);
+  compute_forces(m, s);
+  compute_forces(m, unpaired);
+  const Vec3 push(s.f[4 * v] - unpaired.f[4 * v], s.f[4 * v + 1] - unpaired.f[4 * v + 1],
+                  s.f[4 * v + 2] - unpaired.f[4 * v + 2]);
+  const Vec3 expected = -m.options.pathology_contact_n_per_m * depth * n;
+  EXPECT_NEAR((push - expected).norm(), 0.0, 1e-3 * expected.norm() + 1e-7);
+}
+
 }  // namespace
 }  // namespace hysim::physics
