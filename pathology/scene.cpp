@@ -240,27 +240,12 @@ SceneResult build_scene(const SceneRequest& request) {
   std::vector<std::uint8_t> is_pathology(nv, 0);
   for (const auto& f : scene.pathologies)
     for (std::uint32_t v = f.first_vertex; v < f.first_vertex + f.vertex_count; ++v) is_pathology[v] = 1;
-  // Each undirected edge once, in the order of its first use (sorted, not hashed: faster, same order).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;  // (edge key, 3 * triangle + e)
-  uses.reserve(3 * work.mesh.triangle_count());
-  for (std::uint32_t t = 0; t < work.mesh.triangle_count(); ++t) {
-    const Triangle& tri = work.mesh.triangles[t];
+  // Each undirected edge once: in a closed, consistently oriented mesh it is used once in each
+  // direction, so the use from the smaller index to the larger one names it (no hash, no sort).
+  for (const Triangle& t : work.mesh.triangles) {
     for (std::uint32_t e = 0; e < 3; ++e) {
-      const std::uint32_t a = std::min(tri[e], tri[(e + 1) % 3]), b = std::max(tri[e], tri[(e + 1) % 3]);
-      if (is_pathology[a] || is_pathology[b]) continue;
-      uses.emplace_back((static_cast<std::uint64_t>(a) << 32) | b, 3 * t + e);
-    }
-  }
-  std::sort(uses.begin(), uses.end());
-  std::vector<std::uint32_t> first_use;
-  for (std::size_t i = 0; i < uses.size(); ++i)
-    if (i == 0 || uses[i].first != uses[i - 1].first) first_use.push_back(uses[i].second);
-  std::sort(first_use.begin(), first_use.end());
-  {
-    for (const std::uint32_t use : first_use) {
-      const Triangle& t = work.mesh.triangles[use / 3];
-      const std::uint32_t e = use % 3;
-      const std::uint32_t a = std::min(t[e], t[(e + 1) % 3]), b = std::max(t[e], t[(e + 1) % 3]);
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (a > b || is_pathology[a] || is_pathology[b]) continue;
       const double len = (work.mesh.vertices_m[a] - work.mesh.vertices_m[b]).norm();
       const Tissue material = work.cavity[a] && work.cavity[b] ? Tissue::endometrium : Tissue::myometrium;
       const double k = physics::lattice_spring_stiffness(material, len);
