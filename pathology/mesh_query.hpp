@@ -54,8 +54,8 @@ class MeshQuery {
   std::vector<Vec3> face_normal_;                 // unit
   std::vector<Vec3> vertex_pseudo_;               // angle-weighted
   std::vector<std::array<Vec3, 3>> edge_pseudo_;  // per triangle edge k = (v_k, v_k+1)
-  std::vector<Eigen::AlignedBox3d> tri_box_;  // build scratch
-  std::vector<Vec3> centre_;                  // build scratch: sum of the corners
+  std::vector<Eigen::AlignedBox3d> tri_box_;      // build scratch
+  std::vector<Vec3> centre_;                      // build scratch: sum of the corners
   std::vector<std::uint32_t> items_;
   std::vector<Node> nodes_;
 };

@@ -333,8 +333,8 @@ void update_pathology_pairs(const Model& m, State& s) {
         if ((r.point - rest_v).norm() < clearance) continue;
         // Insert in distance order (ties by triangle index), dropping the farthest when full.
         std::size_t at = kept < kPairsPerNode ? kept++ : kPairsPerNode - 1;
-        while (at > 0 && (d < nearest[at - 1].distance ||
-                          (d == nearest[at - 1].distance && t < nearest[at - 1].triangle))) {
+        while (at > 0 &&
+               (d < nearest[at - 1].distance || (d == nearest[at - 1].distance && t < nearest[at - 1].triangle))) {
           nearest[at] = nearest[at - 1];
           --at;
         }

@@ -176,7 +176,6 @@ void index_triangles(Model& m) {
   }
 }
 
-
 // The hot data and the step plan, derived from a validated cold description.
 Expected<Model> finish(Model m, const SolverOptions& options) {
   m.options = options;

@@ -128,8 +128,8 @@ struct Model {
 
   // Derived by build(): the hot data and the step plan.
   SolverOptions options;
-  std::vector<SpringBlock> spring_blocks;         //!< ceil(stepped_springs/4)
-  std::size_t stepped_springs = 0;                //!< springs in the blocks: all but those between two fixed nodes
+  std::vector<SpringBlock> spring_blocks;  //!< ceil(stepped_springs/4)
+  std::size_t stepped_springs = 0;         //!< springs in the blocks: all but those between two fixed nodes
   //! [begin, end) runs of free nodes: integration skips the fixed ones (outer wall, ground nodes).
   std::vector<std::array<std::uint32_t, 2>> free_runs;
   std::vector<float> step_inv_mass;               //!< [1/kg] n, effective (mass-scaled) inverse mass

@@ -112,10 +112,10 @@ struct State {
   double coupling_stiffness_used_n_per_m = 0.0;  //!< K after the passivity and model limits [N/m]
   bool proxy_valid = false;
   bool in_contact = false;
-  double time_s = 0.0;                 //!< simulated time [s]
-  std::uint64_t ticks = 0;             //!< step() calls that advanced
-  std::uint64_t blowups = 0;           //!< explosions detected and undone
-  std::uint64_t dropped_contacts = 0;  //!< candidates beyond the fixed capacities
+  double time_s = 0.0;                   //!< simulated time [s]
+  std::uint64_t ticks = 0;               //!< step() calls that advanced
+  std::uint64_t blowups = 0;             //!< explosions detected and undone
+  std::uint64_t dropped_contacts = 0;    //!< candidates beyond the fixed capacities
   std::size_t tool_candidate_count = 0;  //!< triangles the tool's broad phase kept this tick
   int proxy_sweeps = 0;                  //!< god-object sweeps this tick
   std::uint64_t bvh_refits = 0;          //!< BVH refits so far (most ticks need none)

@@ -112,7 +112,8 @@ void drift(const Model& m, State& s, float h) {
 // The free nodes' 4-float rows of one state array into another.
 void copy_free(const Model& m, const float* from, float* to) {
   for (const auto& [begin, end] : m.free_runs)
-    std::memcpy(to + 4 * std::size_t{begin}, from + 4 * std::size_t{begin}, 4 * std::size_t{end - begin} * sizeof(float));
+    std::memcpy(to + 4 * std::size_t{begin}, from + 4 * std::size_t{begin},
+                4 * std::size_t{end - begin} * sizeof(float));
 }
 
 bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_point& t) {

@@ -8,11 +8,11 @@
 #include "engine/bench_cases.hpp"
 #include "engine/scene_setup.hpp"
 #include "physics/bench.hpp"
-#include "scenarios/case.hpp"
-#include "scenarios/resolve.hpp"
 #include "physics/scene.hpp"
 #include "physics/springs.hpp"
 #include "physics/step.hpp"
+#include "scenarios/case.hpp"
+#include "scenarios/resolve.hpp"
 
 namespace {
 

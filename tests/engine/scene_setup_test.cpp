@@ -78,9 +78,9 @@ TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
     // Several times fewer triangles than the fine surface.
     std::size_t fine = 0;
     for (const auto& t : scene.mesh.triangles)
-      fine += t[0] >= f.first_vertex && t[0] < f.first_vertex + f.vertex_count &&
-              t[1] >= f.first_vertex && t[1] < f.first_vertex + f.vertex_count &&
-              t[2] >= f.first_vertex && t[2] < f.first_vertex + f.vertex_count;
+      fine += t[0] >= f.first_vertex && t[0] < f.first_vertex + f.vertex_count && t[1] >= f.first_vertex &&
+              t[1] < f.first_vertex + f.vertex_count && t[2] >= f.first_vertex &&
+              t[2] < f.first_vertex + f.vertex_count;
     EXPECT_LT(4 * coarse.size(), fine + 8 * f.params.points);
     // Every fine point near the collision surface (coarse, plus the fine patches kept), whose coarse
     // faces turn the same way as the fine surface beneath.
@@ -101,7 +101,8 @@ TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
       worst = std::max(worst, d);
       mean += d / f.vertex_count;
     }
-    std::printf("%s: coarse surface off the fine one by %.3f mm mean, %.3f mm at most\n", pathology::to_string(type), mean * 1e3, worst * 1e3);
+    std::printf("%s: coarse surface off the fine one by %.3f mm mean, %.3f mm at most\n", pathology::to_string(type),
+                mean * 1e3, worst * 1e3);
     EXPECT_LT(worst, 0.25e-3);  // a sixth of the 1.5 mm scope tip's radius
     EXPECT_LT(mean, 0.05e-3);
     // Each coarse face turns the way of the fine triangle nearest its centre.
@@ -113,15 +114,15 @@ TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
         fine_surface.triangles.push_back(t);
     const pathology::MeshQuery fine_query(fine_surface);
     for (std::size_t t = 0; t < coarse.size(); ++t) {
-      const Vec3 centre =
-          (scene.mesh.vertices_m[coarse[t][0]] + scene.mesh.vertices_m[coarse[t][1]] + scene.mesh.vertices_m[coarse[t][2]]) /
-          3.0;
+      const Vec3 centre = (scene.mesh.vertices_m[coarse[t][0]] + scene.mesh.vertices_m[coarse[t][1]] +
+                           scene.mesh.vertices_m[coarse[t][2]]) /
+                          3.0;
       const auto near = fine_query.closest(centre);
       EXPECT_GT(query.face_normal(static_cast<std::uint32_t>(t)).dot(fine_query.face_normal(near.triangle)), 0.0)
-          << pathology::to_string(type) << " band " << t / f.params.points << " dist " << near.distance_m
-          << " corners " << coarse[t][0] - f.first_vertex << " " << coarse[t][1] - f.first_vertex << " "
-          << coarse[t][2] - f.first_vertex << " near " << fine_surface.triangles[near.triangle][0] - f.first_vertex << " "
-          << fine_surface.triangles[near.triangle][1] - f.first_vertex << " "
+          << pathology::to_string(type) << " band " << t / f.params.points << " dist " << near.distance_m << " corners "
+          << coarse[t][0] - f.first_vertex << " " << coarse[t][1] - f.first_vertex << " "
+          << coarse[t][2] - f.first_vertex << " near " << fine_surface.triangles[near.triangle][0] - f.first_vertex
+          << " " << fine_surface.triangles[near.triangle][1] - f.first_vertex << " "
           << fine_surface.triangles[near.triangle][2] - f.first_vertex;
     }
     // In the session model the coarse triangles collide for the pathology, the fine ones not.

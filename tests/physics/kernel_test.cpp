@@ -166,7 +166,8 @@ TEST(Springs, SpringsBetweenFixedNodesAreLeftOutAndChangeNothing) {
     b.fix_node(0);
     b.fix_node(5);
     b.fix_node(6);
-    for (std::uint32_t i = 0; i + 1 < 6; ++i) b.add_spring({.a = i, .b = i + 1, .rest_length_m = 0.008, .stiffness_n_per_m = 50.0});
+    for (std::uint32_t i = 0; i + 1 < 6; ++i)
+      b.add_spring({.a = i, .b = i + 1, .rest_length_m = 0.008, .stiffness_n_per_m = 50.0});
     if (extra) {
       b.add_spring({.a = 0, .b = 6, .rest_length_m = 0.002, .stiffness_n_per_m = 500.0});
       b.add_spring({.a = 5, .b = 6, .rest_length_m = 0.004, .stiffness_n_per_m = 500.0});
