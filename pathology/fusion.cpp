@@ -321,17 +321,7 @@ double free_depth(const WorkMesh& work, const Placement& place) {
   const auto& x = work.mesh.vertices_m;
   double nearest = std::numeric_limits<double>::infinity();
   for (const Triangle& t : work.mesh.triangles) {
-    const Vec3 e1 = x[t[1]] - x[t[0]], e2 = x[t[2]] - x[t[0]];
-    const Vec3 pv = dir.cross(e2);
-    const double det = e1.dot(pv);
-    if (std::abs(det) < 1e-300) continue;
-    const Vec3 tv = origin - x[t[0]];
-    const double u = tv.dot(pv) / det;
-    if (u < 0 || u > 1) continue;
-    const Vec3 qv = tv.cross(e1);
-    const double v = dir.dot(qv) / det;
-    if (v < 0 || u + v > 1) continue;
-    const double s = e2.dot(qv) / det;
+    const double s = ray_triangle(origin, dir, x[t[0]], x[t[1]], x[t[2]]);
     if (s > 0.0 && s < nearest) nearest = s;
   }
   return nearest;

@@ -37,6 +37,21 @@ double box_distance2(const Eigen::AlignedBox3d& box, const Vec3& p) { return box
 
 }  // namespace
 
+double ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c) {
+  constexpr double miss = std::numeric_limits<double>::quiet_NaN();
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 pv = direction.cross(e2);
+  const double det = e1.dot(pv);
+  if (std::abs(det) < 1e-300) return miss;
+  const Vec3 tv = origin - a;
+  const double u = tv.dot(pv) / det;
+  if (u < 0 || u > 1) return miss;
+  const Vec3 qv = tv.cross(e1);
+  const double v = direction.dot(qv) / det;
+  if (v < 0 || u + v > 1) return miss;
+  return e2.dot(qv) / det;
+}
+
 MeshQuery::MeshQuery(const TriangleMesh& mesh) : vertices_(mesh.vertices_m), tris_(mesh.triangles) {
   const std::size_t nt = tris_.size();
   face_normal_.resize(nt);
@@ -186,19 +201,8 @@ std::size_t MeshQuery::crossings(const Vec3& origin, const Vec3& direction) cons
     if (miss) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.left; k < node.left + node.count; ++k) {
-        const auto t = items_[k];
-        const Vec3& a = vertices_[tris_[t][0]];
-        const Vec3 e1 = vertices_[tris_[t][1]] - a, e2 = vertices_[tris_[t][2]] - a;
-        const Vec3 pv = direction.cross(e2);
-        const double det = e1.dot(pv);
-        if (std::abs(det) < 1e-300) continue;
-        const Vec3 tv = origin - a;
-        const double u = tv.dot(pv) / det;
-        if (u < 0 || u > 1) continue;
-        const Vec3 qv = tv.cross(e1);
-        const double v = direction.dot(qv) / det;
-        if (v < 0 || u + v > 1) continue;
-        if (e2.dot(qv) / det > 0) ++count;
+        const auto& tri = tris_[items_[k]];
+        if (ray_triangle(origin, direction, vertices_[tri[0]], vertices_[tri[1]], vertices_[tri[2]]) > 0) ++count;
       }
     } else {
       stack[top++] = node.left;
@@ -247,19 +251,8 @@ std::optional<MeshQuery::Hit> MeshQuery::ray(const Vec3& origin, const Vec3& dir
     if (node.count > 0) {
       for (std::uint32_t k = node.left; k < node.left + node.count; ++k) {
         const auto t = items_[k];
-        // Moeller-Trumbore.
-        const Vec3& a = vertices_[tris_[t][0]];
-        const Vec3 e1 = vertices_[tris_[t][1]] - a, e2 = vertices_[tris_[t][2]] - a;
-        const Vec3 pv = direction.cross(e2);
-        const double det = e1.dot(pv);
-        if (std::abs(det) < 1e-300) continue;
-        const Vec3 tv = origin - a;
-        const double u = tv.dot(pv) / det;
-        if (u < 0 || u > 1) continue;
-        const Vec3 qv = tv.cross(e1);
-        const double v = direction.dot(qv) / det;
-        if (v < 0 || u + v > 1) continue;
-        const double s = e2.dot(qv) / det;
+        const double s = ray_triangle(origin, direction, vertices_[tris_[t][0]], vertices_[tris_[t][1]],
+                                      vertices_[tris_[t][2]]);
         if (s > t_min && s < limit) {
           limit = s;
           hit = Hit{s, t};

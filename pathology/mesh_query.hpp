@@ -12,6 +12,10 @@
 
 namespace hysim::pathology {
 
+//! Moeller-Trumbore: the ray parameter s of the hit origin + s * direction on triangle abc (either
+//! side), or NaN when the ray misses it or is parallel to it.
+double ray_triangle(const Vec3& origin, const Vec3& direction, const Vec3& a, const Vec3& b, const Vec3& c);
+
 class MeshQuery {
  public:
   //! Copies what it needs of `mesh`; later edits of the mesh are not seen.
