@@ -653,9 +653,19 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     centre /= static_cast<double>(ns);
     double bound = 0;
     for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (net.position_m[v] - centre).norm());
+    // A triangle within `reach` of a point within `bound` has a corner within bound + reach plus
+    // one edge; the longest edge near the polyp covers that (and the rounds move it by a clearance).
+    double longest_edge = 0.0;
+    for (const Triangle& t : before_triangles) {
+      bool close = false;
+      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * reach;
+      if (!close) continue;
+      for (std::size_t k = 0; k < 3; ++k)
+        longest_edge = std::max(longest_edge, (w.mesh.vertices_m[t[k]] - w.mesh.vertices_m[t[(k + 1) % 3]]).norm());
+    }
     TriangleMesh nearby;
     nearby.vertices_m = w.mesh.vertices_m;
-    const double keep = bound + 2.0 * reach;  // the polyp may move by up to `reach` in the rounds
+    const double keep = bound + reach + longest_edge + clearance;
     for (const Triangle& t : before_triangles) {
       bool close = false;
       for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < keep;
