@@ -52,12 +52,14 @@ void Simulation::tick(const TickInputs& in) {
   }
   const ScopePose commanded = scope_pose(scene_.scope, scope_state_);
 
-  // The tool: sheath tip ball, the shaft behind it, and the instrument ahead of the lens, in the
-  // tool frame (origin at the lens, z along the shaft).
+  // The tool: the sheath's tip ball and the instrument ahead of the lens, in the tool frame (origin
+  // at the lens, z along the shaft). The shaft behind the tip does not collide: the cervix holds it
+  // as the fulcrum at the external os, and a straight rigid shaft in a tilted cavity that cannot
+  // straighten pressed the walls at the 3.3 N limit through a whole tour (docs/session.md).
   physics::ToolInput& tool = state_.tool;
   tool.active = true;
   tool.shape_count = 0;
-  tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, -0.04), options_.scope_radius_m};
+  tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3::Zero(), options_.scope_radius_m};
   if (scope_state_.extension_m > 1e-4)
     tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m),
                                        options_.instrument_radius_m};
@@ -76,10 +78,11 @@ void Simulation::tick(const TickInputs& in) {
   state_.cavity_pressure_pa = distension_.pressure_pa();
   physics::step(scene_.model, state_, dt);
 
-  // The camera follows the commanded scope. Riding on the god-object proxy would keep it out of the
-  // wall, but the proxy still jumps between ticks in the canal and on fine pathology meshes (a tour
-  // session's camera path came out 3.3 m in 10 s): docs/session.md, known issues.
+  // The camera rides on the god-object proxy: where the tissue stops the scope's tip, the view stops
+  // too (the commanded pose may be inside the wall, which shows black backfaces). With the shaft's
+  // wall contact gone, a 10 s tour's proxy path equals the commanded one (0.19 m; it was 3.5 m).
   pose_ = commanded;
+  if (state_.proxy_valid && state_.proxy_position_m.allFinite()) pose_.tip_m = state_.proxy_position_m;
 
   // Metrics: force on the wall (group 0) counts toward perforation risk.
   bool wall = false;
