@@ -83,7 +83,6 @@ void maintain_bvh(const Model& m, State& s) {
 }
 
 void update_tool_contact(const Model& m, State& s, double tick_s) {
-  maintain_bvh(m, s);
   const ToolInput& tool = s.tool;
   if (!tool.active || tool.shape_count == 0 || m.bvh.empty() || !tool.device_position_m.allFinite() ||
       !tool.device_rotation.allFinite()) {
@@ -290,7 +289,6 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
-  maintain_bvh(m, s);  // a no-op after update_tool_contact in the same tick
   // One slice of the pathology's collision nodes per tick (every node re-paired each
   // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
   const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);

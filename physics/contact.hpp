@@ -30,13 +30,13 @@ double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, doubl
 //! margin since the last refit, or when the boxes were never fit; otherwise leaves them.
 void maintain_bvh(const Model& model, State& state);
 
-//! Once per tick: maintains the BVH boxes (maintain_bvh), moves the proxy onto the surface (god-object) and picks the
+//! Once per tick, after maintain_bvh: moves the proxy onto the surface (god-object) and picks the
 //! contact triangles. Every substep the proxy then rides on its contact points and the coupling
 //! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, goes to the
 //! device and, negated, into the tissue.
 void update_tool_contact(const Model& model, State& state, double tick_s);
 
-//! Every tick, one slice of the pathology vertices: their pairs with cavity triangles within
+//! Every tick, after maintain_bvh, one slice of the pathology vertices: their pairs with cavity triangles within
 //! kPathologyReach (not fused neighbours at rest).
 void update_pathology_pairs(const Model& model, State& state);
 

@@ -173,6 +173,7 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   copy_free(m, s.x.data(), s.good_x.data());
   copy_free(m, s.v.data(), s.good_v.data());
   if (prof) prof->integration_s += seconds_since(t);
+  maintain_bvh(m, s);  // once: both contact searches query the same boxes
   update_tool_contact(m, s, dt);
   update_pathology_pairs(m, s);
   if (prof) prof->collisions_s += seconds_since(t);

@@ -213,6 +213,7 @@ TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
   const Vec3 n = (b - a).cross(c - a).normalized();  // from the fluid into the tissue
   const double depth = 0.3e-3;
   s.set_position(v, (a + b + c) / 3.0 + depth * n);  // behind the face, in its face region
+  maintain_bvh(m, s);                                // as step() does before the pair search
   for (std::uint64_t k = 0; k < kPathologySlices; ++k) {
     s.ticks = k;
     update_pathology_pairs(m, s);
