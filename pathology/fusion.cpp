@@ -61,6 +61,19 @@ Eigen::Matrix3d frame(const Placement& place) {
   return r;
 }
 
+// Centroid and radius of points [first, first + count) of x: a sphere holding them all.
+struct Sphere {
+  Vec3 centre = Vec3::Zero();
+  double radius_m = 0.0;
+};
+Sphere enclosing(const std::vector<Vec3>& x, std::size_t first, std::size_t count) {
+  Sphere s;
+  for (std::size_t v = first; v < first + count; ++v) s.centre += x[v];
+  s.centre /= static_cast<double>(count);
+  for (std::size_t v = first; v < first + count; ++v) s.radius_m = std::max(s.radius_m, (x[v] - s.centre).norm());
+  return s;
+}
+
 // Longest-edge bisection of organ cavity edges near p until they are no longer than target(d).
 template <class Target>
 void refine_around(WorkMesh& w, const Vec3& p, double radius, Target target) {
@@ -557,11 +570,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     const TriangleMesh closed = closed_pathology(
         std::vector<Vec3>(net.position_m.begin(), net.position_m.begin() + static_cast<std::ptrdiff_t>(ns)), path);
     const MeshQuery myoma(closed);
-    Vec3 centre = Vec3::Zero();
-    for (std::size_t v = 0; v < ns; ++v) centre += net.position_m[v];
-    centre /= static_cast<double>(ns);
-    double bound = 0;
-    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (net.position_m[v] - centre).norm());
+    const Sphere sphere = enclosing(net.position_m, 0, ns);
+    const Vec3 centre = sphere.centre;
+    const double bound = sphere.radius_m;
     const double reach = bound + 4.0 * rim_spacing + w.wall_thickness_m;
     std::vector<std::uint32_t> region_nodes;  // organ vertices that may move
     std::unordered_map<std::uint32_t, std::uint32_t> node_of;
@@ -648,11 +659,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     // point farther than half a wall from every surface is in the free cavity (the height check
     // above keeps the polyp from crossing a whole wall).
     const double reach = 0.5 * w.wall_thickness_m;
-    Vec3 centre = Vec3::Zero();
-    for (std::size_t v = 0; v < ns; ++v) centre += net.position_m[v];
-    centre /= static_cast<double>(ns);
-    double bound = 0;
-    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (net.position_m[v] - centre).norm());
+    const Sphere sphere = enclosing(net.position_m, 0, ns);
+    const Vec3 centre = sphere.centre;
+    const double bound = sphere.radius_m;
     // A triangle within `reach` of a point within `bound` has a corner within bound + reach plus
     // one edge; the longest edge near the polyp covers that (and the rounds move it by a clearance).
     double longest_edge = 0.0;
@@ -718,11 +727,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   // Local check: the new surface and what surrounds it must not intersect.
   {
-    Vec3 centre = Vec3::Zero();
-    for (std::size_t v = 0; v < ns; ++v) centre += w.mesh.vertices_m[base + v];
-    centre /= static_cast<double>(ns);
-    double bound = 0;
-    for (std::size_t v = 0; v < ns; ++v) bound = std::max(bound, (w.mesh.vertices_m[base + v] - centre).norm());
+    const Sphere sphere = enclosing(w.mesh.vertices_m, base, ns);
+    const Vec3 centre = sphere.centre;
+    double bound = sphere.radius_m;
     for (auto v : rim) bound = std::max(bound, (w.mesh.vertices_m[v] - centre).norm());
     TriangleMesh near;
     near.vertices_m = w.mesh.vertices_m;
