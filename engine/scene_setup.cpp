@@ -104,15 +104,17 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
                   m.spring_kind[s], m.spring_material[s]});
   // Which pathology (1-based surface group) each vertex belongs to; 0 for the organ.
   std::vector<std::uint8_t> group(mesh.vertex_count(), 0);
-  std::vector<std::uint8_t> coarse(pathologies.size() + 1, 0);  // per group: collides coarsely
   std::vector<CoarseCollision> coarse_surfaces;
   for (std::size_t k = 0; k < pathologies.size(); ++k) {
     for (std::uint32_t v = pathologies[k].first; v < pathologies[k].first + pathologies[k].count && v < group.size();
          ++v)
       group[v] = static_cast<std::uint8_t>(std::min<std::size_t>(k + 1, 255));
     coarse_surfaces.push_back(coarse_collision_surface(mesh, pathologies[k]));
-    if (k + 1 < coarse.size() && k + 1 < 256) coarse[k + 1] = coarse_surfaces.back().fine_vertex.empty() ? 0 : 1;
   }
+  // Whether group g collides through a coarse surface (groups from 255 on are shared: fine).
+  const auto coarse = [&](std::uint8_t g) {
+    return g > 0 && g < 255 && g <= coarse_surfaces.size() && !coarse_surfaces[g - 1].fine_vertex.empty();
+  };
   for (const auto& t : mesh.triangles) {
     bool inner = true;
     std::uint8_t g = 0;
@@ -128,7 +130,7 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
     bool own = true, fine_kept = true;
     for (const auto v : t) {
       own = own && group[v] == g;
-      fine_kept = fine_kept && g > 0 && group[v] == g && coarse[g] &&
+      fine_kept = fine_kept && group[v] == g && coarse(g) &&
                   coarse_surfaces[g - 1].fine_vertex[v - pathologies[g - 1].first] != 0;
     }
     // The cervical canal holds the sheath: the scope pivots about the fulcrum at the external os
@@ -136,10 +138,10 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
     // (its ~1 800 triangles were most of a session tick's candidates; docs/session.md).
     bool in_canal = !canal.empty();
     for (const auto v : t) in_canal = in_canal && v < canal.size() && canal[v] != 0;
-    const bool collide = !in_canal && (g == 0 || !(own && coarse[g]) || fine_kept);
+    const bool collide = !in_canal && (g == 0 || !(own && coarse(g)) || fine_kept);
     b.add_triangle({.a = t[0], .b = t[2], .c = t[1], .pressure = g == 0, .collide = collide, .surface_group = g});
   }
-  for (std::size_t k = 0; k < coarse_surfaces.size(); ++k)
+  for (std::size_t k = 0; k < coarse_surfaces.size() && k + 1 < 255; ++k)
     for (const auto& t : coarse_surfaces[k].triangles)
       b.add_triangle({.a = t[0],
                       .b = t[2],
