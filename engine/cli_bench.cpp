@@ -174,11 +174,12 @@ int run_bench(const BenchOptions& opt) {
     << ", \"scene\": \"fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior (polyp scene: sessile "
        "10 mm fundal polyp)\""
     << ", \"scene_nodes\": " << m.node_count() << ", \"scene_springs\": " << m.spring_count()
-    << ", \"scene_springs_stepped\": " << m.stepped_springs << ", \"scene_free_nodes\": " << [&] {
-         std::size_t free = 0;
-         for (const auto& [begin, end] : m.free_runs) free += end - begin;
-         return free;
-       }()
+    << ", \"scene_springs_stepped\": " << m.stepped_springs << ", \"scene_free_nodes\": " <<
+      [&] {
+        std::size_t free = 0;
+        for (const auto& [begin, end] : m.free_runs) free += end - begin;
+        return free;
+      }()
     << ", \"scene_triangles\": " << m.triangle_count() << ", \"tick_ms\": " << num(opt.tick_ms)
     << ", \"pressure_mmhg\": " << num(opt.pressure_mmhg) << ", \"scene_tick_median_ms\": " << num(tm.median_ms)
     << ", \"scene_tick_p99_ms\": " << num(tm.p99_ms) << ", \"substeps_per_tick\": " << m.substeps_per_tick

@@ -251,8 +251,8 @@ std::optional<MeshQuery::Hit> MeshQuery::ray(const Vec3& origin, const Vec3& dir
     if (node.count > 0) {
       for (std::uint32_t k = node.left; k < node.left + node.count; ++k) {
         const auto t = items_[k];
-        const double s = ray_triangle(origin, direction, vertices_[tris_[t][0]], vertices_[tris_[t][1]],
-                                      vertices_[tris_[t][2]]);
+        const double s =
+            ray_triangle(origin, direction, vertices_[tris_[t][0]], vertices_[tris_[t][1]], vertices_[tris_[t][2]]);
         if (s > t_min && s < limit) {
           limit = s;
           hit = Hit{s, t};
