@@ -10,6 +10,7 @@
 
 #include "engine/bench_cases.hpp"
 #include "engine/commands.hpp"
+#include "engine/probe_site.hpp"
 #include "engine/scene_setup.hpp"
 #include "physics/bench.hpp"
 #include "physics/probe.hpp"
@@ -136,16 +137,26 @@ int run_bench(const BenchOptions& opt) {
     ratio += sep + num(cm[i].device_force_n / cp[i].device_force_n);
   }
 
-  // The same probe on the fused scenes: the device pressed along the pathology's axis at its tip.
-  const auto fused_probe = [&](const SessionScene& s) {
-    ProbeSpec spec;
-    spec.surface_point_m = s.targets.back().position_m;
-    spec.outward = s.targets.back().outward;
-    spec.pressure_pa = pressure;
-    spec.settle_ticks = opt.quick ? 300 : 1000;
+  // The same probe on the fused scenes: the device pressed along the surface normal at the point of
+  // the pathology's outer half nearest its axis with room for the sphere in front of it (the bench
+  // polyp's tip is 2-3 mm from the opposite wall: a 4 mm ball pressed there is wedged, not probing).
+  ProbeSpec fused_spec;
+  fused_spec.pressure_pa = pressure;
+  fused_spec.settle_ticks = opt.quick ? 300 : 1000;
+  const double wanted_room = 2.0 * fused_spec.tool_radius_m + 4.0e-3;
+  const auto fused_probe = [&](const SessionScene& s, pathology::Tissue tissue, ProbeSite& site) {
+    site = probe_site(s, s.targets.back(), tissue, wanted_room).value_or(ProbeSite{});
+    ProbeSpec spec = fused_spec;
+    spec.surface_point_m = site.point_m;
+    spec.outward = site.outward;
     return probe_curve(s.model, spec, disp);
   };
-  const auto fcm = fused_probe(*myoma), fcp = fused_probe(*polyp);
+  ProbeSite site_m, site_p;
+  const auto fcm = fused_probe(*myoma, pathology::Tissue::myoma, site_m);
+  const auto fcp = fused_probe(*polyp, pathology::Tissue::polyp, site_p);
+  const auto site_json = [&](const ProbeSite& site) {
+    return "{\"room_mm\": " + num(site.room_m * 1e3) + ", \"axis_angle_deg\": " + num(site.axis_angle_deg) + "}";
+  };
   std::string ffm = "[", ffp = "[", fratio = "[";
   for (std::size_t i = 0; i < fcm.size(); ++i) {
     const std::string sep = i ? ", " : "";
@@ -190,8 +201,10 @@ int run_bench(const BenchOptions& opt) {
     << "], \"myoma_force_n\": " << fm << "], \"polyp_force_n\": " << fp << "], \"ratio\": " << ratio
     << "], \"coupling_n_per_m\": 600, \"tool_radius_mm\": 2, \"scene\": \"13x13x6 lattice of 1 mm, bottom fixed\"}"
     << ", \"fused_probe\": {\"displacement_mm\": " << dmm << "], \"myoma_force_n\": " << ffm
-    << "], \"polyp_force_n\": " << ffp << "], \"ratio\": " << fratio
-    << "], \"scene\": \"the fused myoma and polyp scenes, pressed along the pathology axis at its tip\"}"
+    << "], \"polyp_force_n\": " << ffp << "], \"ratio\": " << fratio << "], \"myoma_site\": " << site_json(site_m)
+    << ", \"polyp_site\": " << site_json(site_p)
+    << ", \"scene\": \"the fused myoma and polyp scenes, pressed along the surface normal where the sphere has "
+       "room, nearest the pathology axis\"}"
     << ", \"load_average_1min\": " << load_average() << "}";
   if (opt.json) {
     std::cout << j.str() << "\n";

@@ -178,8 +178,10 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
   // own side. Gauss-Seidel sweeps.
   Vec3 p = xd;
   s.proxy_sweeps = 0;
-  for (int sweep = 0; sweep < 8; ++sweep) {
+  bool converged = false;
+  for (int sweep = 0; sweep < kProxySweeps; ++sweep) {
     bool moved = false;
+    double largest_push2 = 0.0;
     ++s.proxy_sweeps;
     for (std::size_t i = 0; i < cand; ++i) {
       const auto& tri = m.triangles[s.candidates[i]];
@@ -210,10 +212,24 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
         if (push.squaredNorm() > 1e-24) {
           p += push;
           moved = true;
+          largest_push2 = std::max(largest_push2, push.squaredNorm());
         }
       }
     }
-    if (!moved) break;
+    // Settled: no push left, or only ones far below what the hand can feel (tiny fan triangles
+    // at a pathology's tip trade pushes of nanometres for many sweeps).
+    if (!moved || largest_push2 <= kProxyTolerance * kProxyTolerance) {
+      converged = true;
+      break;
+    }
+  }
+  // Still pushed back and forth after every sweep: the tool is wedged where it does not fit (a gap
+  // narrower than the tip, between a pathology and the opposite wall). The last iterate then jumps
+  // millimetres between ticks (forces flipping up to the device's maximum); keep the previous
+  // proxy, which was clear of the tissue a tick ago, so the coupling pushes the tissue apart.
+  if (!converged && s.proxy_valid) {
+    p = prev;
+    ++s.proxy_unsettled;
   }
 
   // Contacts: triangles within radius + skin of a shape share the tissue force by closeness.

@@ -118,6 +118,7 @@ struct State {
   std::uint64_t dropped_contacts = 0;    //!< candidates beyond the fixed capacities
   std::size_t tool_candidate_count = 0;  //!< triangles the tool's broad phase kept this tick
   int proxy_sweeps = 0;                  //!< god-object sweeps this tick
+  std::uint64_t proxy_unsettled = 0;     //!< ticks whose god-object did not settle (kept the last proxy)
   std::uint64_t bvh_refits = 0;          //!< BVH refits so far (most ticks need none)
 
   std::size_t node_count() const { return x.size() / 4; }

@@ -180,3 +180,89 @@ TEST(Coupling, ASmallPatchGetsAtMostItsPlannedShareOfK) {
 
 }  // namespace
 }  // namespace hysim::physics
+
+namespace hysim::physics {
+namespace {
+
+// Two fixed plates 3 mm apart, their tissue outside the gap (fluid between them).
+Model gap_model(double gap_m) {
+  ModelBuilder b;
+  const int n = 9;
+  const double h = 1.5e-3, half = 0.5 * (n - 1) * h;
+  for (int plate = 0; plate < 2; ++plate) {
+    const std::uint32_t first = static_cast<std::uint32_t>(b.node_count());
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t v = b.add_node(Vec3(i * h - half, j * h - half, plate * gap_m), 1e-6, Material::polyp);
+        b.fix_node(v);
+      }
+    const auto id = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * n + i); };
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i) {
+        // Normal from the fluid (the gap) into the tissue: -z for the lower plate, +z for the upper.
+        const std::uint32_t a = id(i, j), bb = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+        if (plate == 0) {
+          b.add_triangle({.a = a, .b = c, .c = bb});
+          b.add_triangle({.a = a, .b = d, .c = c});
+        } else {
+          b.add_triangle({.a = a, .b = bb, .c = c});
+          b.add_triangle({.a = a, .b = c, .c = d});
+        }
+      }
+  }
+  auto model = b.build(default_scene_options());
+  EXPECT_TRUE(model) << model.error().message;
+  return std::move(*model);
+}
+
+TEST(Coupling, AToolWedgedInAGapNarrowerThanItselfKeepsItsProxyInsteadOfJumping) {
+  // A 4 mm ball between plates 3 mm apart fits nowhere: the god-object pushes it back and forth
+  // for every sweep. The proxy must stay put (force changing only as the device moves, by at most
+  // K per metre of device motion) rather than jump to wherever the last sweep left it.
+  const Model model = gap_model(3.0e-3);
+  State s = make_state(model);
+  s.haptic.max_force_n = 100.0;  // unclamped, to see every jump
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2.0e-3};
+  // Enter from the side at mid-gap, then slide across and up and down a little.
+  s.tool.device_position_m = Vec3(-20e-3, 0.0, 1.5e-3);
+  step(model, s);
+  ASSERT_FALSE(s.in_contact);
+  Vec3 last_force = s.device_force_n;
+  Vec3 last_device = s.tool.device_position_m;
+  double largest_jump = 0.0;
+  const double k = s.coupling_stiffness_used_n_per_m > 0.0 ? s.coupling_stiffness_used_n_per_m : 600.0;
+  for (int t = 1; t <= 400; ++t) {
+    const double u = t / 400.0;
+    s.tool.device_position_m = Vec3(-20e-3 + 24e-3 * u, 1e-3 * std::sin(7.0 * u), 1.5e-3 + 0.4e-3 * std::sin(13.0 * u));
+    step(model, s);
+    ASSERT_TRUE(s.device_force_n.allFinite());
+    const double moved = (s.tool.device_position_m - last_device).norm();
+    if (t > 1) largest_jump = std::max(largest_jump, (s.device_force_n - last_force).norm() - 1.01 * k * moved);
+    last_force = s.device_force_n;
+    last_device = s.tool.device_position_m;
+  }
+  EXPECT_GT(s.proxy_unsettled, 0u);  // it was wedged
+  EXPECT_TRUE(s.in_contact);
+  EXPECT_LE(largest_jump, 0.05);  // [N] nothing beyond the device's own motion and sliding on the plates' edges
+  EXPECT_GT(s.device_force_n.norm(), 0.5);  // and the tool is held back (pushes the tissue apart)
+}
+
+TEST(Coupling, AToolThatFitsTheGapSettlesWithoutFallback) {
+  const Model model = gap_model(6.0e-3);
+  State s = make_state(model);
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2.0e-3};
+  for (int t = 0; t <= 200; ++t) {
+    s.tool.device_position_m = Vec3(-20e-3 + 24e-3 * t / 200.0, 0.0, 1.0e-3);  // 1 mm into the lower plate
+    step(model, s);
+  }
+  EXPECT_EQ(s.proxy_unsettled, 0u);
+  EXPECT_TRUE(s.in_contact);
+  EXPECT_NEAR(s.proxy_position_m.z(), 2.0e-3, 1e-6);
+}
+
+}  // namespace
+}  // namespace hysim::physics
