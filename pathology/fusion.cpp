@@ -327,6 +327,10 @@ std::uint32_t WorkMesh::add_vertex(const Vec3& x, Tissue tissue, Region reg, boo
   return static_cast<std::uint32_t>(mesh.vertices_m.size() - 1);
 }
 
+// What an instructor can change when a pathology does not fit the cavity's depth.
+constexpr const char* kRoomHint =
+    " (a smaller pathology, another location, or a deeper distended cavity, organ ap_depth, would fit)";
+
 double free_depth(const WorkMesh& work, const Placement& place) {
   // One ray: a plain loop over the triangles (Moeller-Trumbore) beats building a tree for it.
   const Vec3 origin = place.origin_m + 1e-6 * place.normal;
@@ -367,7 +371,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const double depth = free_depth(w, place);
   if (path.height_m > 0.9 * depth) {
     return fail(what + " is larger than the cavity here: height " + mm(path.height_m) + " exceeds 90 % of the free " +
-                "depth " + mm(depth) + " in front of the wall");
+                "depth " + mm(depth) + " in front of the wall" + kRoomHint);
   }
   // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
   const std::vector<Triangle> before_triangles =
@@ -410,7 +414,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
   if (sigma + path.height_m > 0.9 * depth) {
     return fail(what + " is larger than the cavity here: its top at " + mm(sigma + path.height_m) +
-                " from the wall exceeds 90 % of the free depth " + mm(depth));
+                " from the wall exceeds 90 % of the free depth " + mm(depth) + kRoomHint);
   }
   const Vec3 origin = place.origin_m + sigma * R.col(2);
   auto to_local = [&](const Vec3& x) { return Vec3(R.transpose() * (x - origin)); };

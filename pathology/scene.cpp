@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "pathology/mesh_check.hpp"
+#include "pathology/mesh_query.hpp"
 #include "physics/material.hpp"
 
 namespace hysim::pathology {
@@ -43,6 +44,19 @@ std::vector<double> vertex_areas(const TriangleMesh& m) {
     for (auto v : t) area[v] += a / 3.0;
   }
   return area;
+}
+
+// Free depth [m] in front of every free cavity vertex: the first surface its normal ray meets
+// (infinity for other vertices, or when the ray leaves the mesh).
+std::vector<double> free_depths(const WorkMesh& w, const std::vector<Vec3>& normals) {
+  std::vector<double> depth(w.mesh.vertex_count(), std::numeric_limits<double>::infinity());
+  const MeshQuery query(w.mesh);
+  for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v) {
+    if (!w.cavity[v] || w.locked[v] || normals[v].squaredNorm() == 0.0) continue;
+    const auto hit = query.ray(w.mesh.vertices_m[v], normals[v], 1e-6, 1.0);
+    if (hit) depth[v] = hit->t;
+  }
+  return depth;
 }
 
 }  // namespace
@@ -136,6 +150,11 @@ SceneResult build_scene(const SceneRequest& request) {
     std::string last_error;
     bool placed = false;
     const int attempts = 12;
+    // Free depth in front of each vertex (ray along its normal), computed once the first try has
+    // failed: later tries then pick among the region's points with room for the pathology, so a
+    // tall myoma or polyp on a flattened cavity's anterior or posterior wall (8-14 mm deep) is
+    // moved to where the cavity is deep instead of failing at random points.
+    std::vector<double> room;
     for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
       auto td = Clock::now();
       if (drawn && attempt > 0 && attempt % 3 == 0) {
@@ -154,13 +173,22 @@ SceneResult build_scene(const SceneRequest& request) {
       scene.timings.design_ms += since_ms(td);
       if (!designed) return bad(designed.error().message);
       const Region region = wanted[k].region ? *wanted[k].region : random_region(place_rng, params.type);
-      const auto candidates = region_vertices(work, region);
+      auto candidates = region_vertices(work, region);
       if (candidates.empty()) {
         if (wanted[k].region) return bad(std::string("no free cavity surface left in region ") + to_string(region));
         continue;
       }
-      const std::uint32_t v = candidates[place_rng.below(candidates.size())];
       const auto normals = vertex_normals(work.mesh);
+      if (attempt > 0) {
+        if (room.empty()) room = free_depths(work, normals);
+        // Room for the height with the margin fusion's own check asks (90 %) and some for sigma.
+        const double needed = designed->height_m / 0.8;
+        std::vector<std::uint32_t> roomy;
+        for (const auto c : candidates)
+          if (room[c] >= needed) roomy.push_back(c);
+        if (!roomy.empty()) candidates = std::move(roomy);
+      }
+      const std::uint32_t v = candidates[place_rng.below(candidates.size())];
       Placement place;
       place.vertex = v;
       place.origin_m = work.mesh.vertices_m[v];

@@ -29,18 +29,18 @@ TEST(CliScene, AnUnbuildableFirstDrawIsRedrawnDeterministically) {
   const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
   fs::create_directories(dir);
   const std::string a = (dir / "a.ply").string(), b = (dir / "b.ply").string();
-  // Seed 7 at the left cornu first draws a polyp taller than the free depth in front of the wall
-  // (found by a sweep; default seeds 1-300 now all build on the first draw).
+  // Seed 31 at the left cornu first draws a myoma that fusion cannot fit into the narrow cornu (found
+  // by a sweep of seeds 1-40 at three locations; placement tries only points with room after a miss).
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "7", "--location", "left-cornu", "--out", a.c_str(), "--json"}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "31", "--location", "left-cornu", "--out", a.c_str(), "--json"}), kOk);
   const std::string json = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_NE(json.find("\"redraws\": 1"), std::string::npos) << json.substr(0, 200);
-  EXPECT_NE(err.find("is larger than the cavity here"), std::string::npos) << err;
+  EXPECT_NE(json.find("\"redraws\": 2"), std::string::npos) << json.substr(0, 200);
+  EXPECT_NE(err.find("the first draw of seed 31 cannot be built"), std::string::npos) << err;
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "7", "--location", "left-cornu", "--out", b.c_str()}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "31", "--location", "left-cornu", "--out", b.c_str()}), kOk);
   testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   EXPECT_EQ(slurp(a), slurp(b));

@@ -53,6 +53,27 @@ INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
                                          CaseSeed{"myoma-figo1", 3}, CaseSeed{"myoma-figo2", 6},
                                          CaseSeed{"random", 2}));
 
+TEST(LibraryCaseSeeds, TheSeedsThatOnceFoundNoPlaceNowBuild) {
+  // polyp-sessile and myoma-figo0-pedunculated failed every one of their 16 draws for these seeds:
+  // a 9-20 mm pathology standing on a 5-12 mm deep anterior or posterior wall. The cases now ask for
+  // a cavity distended deep enough, and placement retries only points with room in front.
+  const struct {
+    const char* name;
+    std::uint64_t seed;
+  } cases[] = {{"polyp-sessile", 1},
+               {"polyp-sessile", 7},
+               {"myoma-figo0-pedunculated", 6},
+               {"myoma-figo0-pedunculated", 11},
+               {"myoma-figo0-pedunculated", 14}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::string(c.name) + " seed " + std::to_string(c.seed));
+    auto load = scenarios::load_case_file(kCases + c.name + ".toml");
+    ASSERT_TRUE(load.ok());
+    const DrawnScene d = draw_session_scene(*load.spec, c.seed, SimulationOptions{});
+    EXPECT_TRUE(d.setup.scene) << d.first_error;
+  }
+}
+
 TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
   for (const auto type : {pathology::PathologyType::myoma, pathology::PathologyType::polyp}) {
     pathology::SceneRequest r;
