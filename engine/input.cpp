@@ -1,5 +1,8 @@
 #include "engine/input.hpp"
 
+#include "pathology/mesh_query.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 namespace hysim::engine {
@@ -13,27 +16,74 @@ void apply_valve_buttons(haptics::DeviceSample& s) {
 }
 }  // namespace
 
+TourInput::TourInput(const SessionScene& scene, double tick_s)
+    : config_(scene.scope), tick_s_(tick_s > 0.0 ? tick_s : 1e-3) {
+  // The simulation's start (Simulation's constructor): the tip at the isthmus, on the entry axis.
+  state_.insertion_m = config_.start_insertion_m;
+  clamp_state(config_, state_);
+  start_insertion_m_ = state_.insertion_m;
+  // Aim: a third of the way from the internal os (just behind the start) to the ostia's midpoint.
+  const Vec3 axis = config_.entry_axis.normalized();
+  const Vec3 internal_os = config_.fulcrum_m + std::max(0.0, start_insertion_m_ - 0.004) * axis;
+  Vec3 ostia = Vec3::Zero();
+  int landmarks = 0;
+  for (const SceneTarget& t : scene.targets)
+    if (t.outward.squaredNorm() == 0.0) ostia += t.position_m, ++landmarks;
+  const Vec3 aim =
+      landmarks > 0 ? Vec3(internal_os + (ostia / landmarks - internal_os) / 3.0) : Vec3(internal_os + 0.012 * axis);
+  // Pitch and yaw of scope_pose() that put the shaft along fulcrum -> aim.
+  const Vec3 anterior = (config_.anterior - config_.anterior.dot(axis) * axis).normalized();
+  const Vec3 left = axis.cross(anterior);
+  const Vec3 d = (aim - config_.fulcrum_m).normalized();
+  aim_pitch_rad_ = std::asin(std::clamp(d.dot(anterior), -1.0, 1.0));
+  aim_yaw_rad_ = std::asin(std::clamp(d.dot(left) / std::max(1e-9, std::cos(aim_pitch_rad_)), -1.0, 1.0));
+  aim_insertion_m_ = std::min((aim - config_.fulcrum_m).norm(), config_.max_insertion_m);
+  // The instrument comes out only as far as the cavity is free ahead of the aimed tip (a myoma in
+  // the way would otherwise be poked at the device's force limit), less the tip's own travel.
+  if (scene.mesh.triangle_count() > 0) {
+    const pathology::MeshQuery query(scene.mesh);
+    const Vec3 tip = config_.fulcrum_m + aim_insertion_m_ * d;
+    const auto hit = query.ray(tip, d, 0.0, 1.0);
+    const double room = hit ? hit->t : 1.0;
+    extension_m_ = std::clamp(room - 0.006, 0.0, 0.012);
+  }
+}
+
 TickInputs TourInput::next(std::uint64_t, double t) {
+  // The planned pose at time t: a 2 s approach (smoothstep), then the lens rolls once every 10 s
+  // while the tip moves 3 mm in and out and circles 2 degrees about the aim.
+  constexpr double approach_s = 2.0;
+  double insertion = aim_insertion_m_, pitch = aim_pitch_rad_, yaw = aim_yaw_rad_, roll = 0.0;
+  if (t < approach_s) {
+    const double u = t / approach_s, s = u * u * (3.0 - 2.0 * u);
+    insertion = start_insertion_m_ + s * (aim_insertion_m_ - start_insertion_m_);
+    pitch *= s;
+    yaw *= s;
+  } else {
+    const double u = t - approach_s;
+    roll = 2.0 * M_PI * u / 10.0;
+    insertion += 0.003 * std::sin(2.0 * M_PI * u / 7.0);
+    pitch += 0.035 * std::sin(2.0 * M_PI * u / 5.0);
+    yaw += 0.035 * (std::cos(2.0 * M_PI * u / 5.0) - 1.0);
+  }
+  // Rates that reach it from the integrated state within a tick, where the speeds allow.
+  const auto rate = [&](double error, double speed) { return std::clamp(error / (speed * tick_s_), -1.0, 1.0); };
   TickInputs in;
   auto& e = in.endoscope;
   e.connected = true;
   e.time_s = t;
   e.inflow = 1.0;
   e.outflow = 0.3;
-  if (t < 0.8) {
-    e.translation_rate = {0.0, 0.0, 1.0};  // from the isthmus about 16 mm up into the cavity
-  } else {
-    // Sweep the tilt around a circle (fundus, both cornua, the walls), rolling the lens slowly,
-    // with a gentle in-out motion.
-    const double u = t - 0.8;
-    e.translation_rate = {0.5 * std::sin(0.8 * u), 0.5 * std::cos(0.8 * u), 0.25 * std::sin(0.5 * u)};
-    e.rotation_rate = {0.0, 0.0, 0.3};
-  }
+  e.translation_rate = {rate(yaw - state_.yaw_rad, config_.tilt_speed_rad_per_s),
+                        rate(pitch - state_.pitch_rad, config_.tilt_speed_rad_per_s),
+                        rate(insertion - state_.insertion_m, config_.insertion_speed_m_per_s)};
+  e.rotation_rate = {0.0, 0.0, rate(std::remainder(roll - state_.roll_rad, 2.0 * M_PI), config_.roll_speed_rad_per_s)};
+  apply_rates(config_, state_, e, tick_s_);
   // The instrument comes out of the working channel for a while and goes back.
   auto& i = in.instrument;
   i.connected = true;
   i.time_s = t;
-  const double ext = t > 6.0 && t < 12.0 ? 0.012 * std::sin(M_PI * (t - 6.0) / 6.0) : 0.0;
+  const double ext = t > 6.0 && t < 12.0 ? extension_m_ * std::sin(M_PI * (t - 6.0) / 6.0) : 0.0;
   i.position_m = {0.0, 0.0, ext};
   return in;
 }

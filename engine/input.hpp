@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/scope.hpp"
 #include "engine/simulation.hpp"
 #include "haptics/device.hpp"
 #include "haptics/latest_slot.hpp"
@@ -28,12 +29,35 @@ class InputSource {
   virtual std::string describe() const = 0;
 };
 
-//! A deterministic guided inspection: enter through the canal, look at the fundus, sweep both
-//! cornua and the walls with the lens rolled, fluid on. Used when nobody drives the scope.
+//! A deterministic guided inspection, fluid on: from the isthmus the shaft turns onto the line from
+//! the fulcrum to a point a third of the way up the cavity (the internal os to the midpoint of the
+//! tubal ostia) and advances the tip there, then rolls the 30-degree lens round and round (fundus,
+//! both cornua, the walls) with a slight in-out and circling of the tip, the instrument out for a
+//! while. Rate-driven and closed-loop: it integrates the scope state exactly as the simulation does
+//! (apply_rates from the same start), so each tick's rates steer toward the planned pose.
 class TourInput final : public InputSource {
  public:
+  //! The plan from the scene's scope and landmarks; tick_s is the session's tick.
+  TourInput(const SessionScene& scene, double tick_s);
   TickInputs next(std::uint64_t tick, double t_s) override;
   std::string describe() const override { return "built-in inspection tour"; }
+
+  //! The scope state the tour aims at after its approach: shaft tilt [rad] and tip depth [m].
+  double aim_pitch_rad() const { return aim_pitch_rad_; }
+  double aim_yaw_rad() const { return aim_yaw_rad_; }
+  double aim_insertion_m() const { return aim_insertion_m_; }
+  //! How far the instrument comes out [m]: up to 12 mm, less where tissue is ahead.
+  double extension_m() const { return extension_m_; }
+
+ private:
+  ScopeConfig config_;
+  ScopeState state_;  // the simulation's scope state, integrated alongside it
+  double tick_s_ = 1e-3;
+  double start_insertion_m_ = 0.0;
+  double aim_pitch_rad_ = 0.0;
+  double aim_yaw_rad_ = 0.0;
+  double aim_insertion_m_ = 0.0;
+  double extension_m_ = 0.012;  // instrument travel out of the channel [m]
 };
 
 //! A device script (haptics/scripted_device.hpp format) sampled at session time: the latest pose

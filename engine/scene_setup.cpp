@@ -258,13 +258,15 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     out.summary += line;
   }
   if (scene.pathologies.empty()) out.summary = "normal cavity (no pathology)\n";
-  // The scope pivots at the external os (organ frame origin) and enters along +z, anterior +y.
+  // The scope pivots at the external os (organ frame origin) and enters along the cervical canal:
+  // the organ's axis, which the version angle tilts about x through the os (it entered along +z,
+  // so at 20 degrees of anteversion the tip started 11 mm off the canal, inside the wall).
   double deepest = 0.0;
   for (std::size_t v = 0; v < out.mesh.vertex_count(); ++v)
     if (out.mesh.tissue[v] != physics::Material::myometrium) deepest = std::max(deepest, out.mesh.vertices_m[v].norm());
   out.scope.fulcrum_m = Vec3::Zero();
-  out.scope.entry_axis = Vec3::UnitZ();
-  out.scope.anterior = Vec3::UnitY();
+  out.scope.entry_axis = scene.organ.axis.normalized();
+  out.scope.anterior = Vec3::UnitY();  // scope_pose() keeps its part across the axis: the tilted anterior
   out.scope.max_insertion_m = deepest;
   // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
   const auto canal = session.organ.find("cervical_canal_length");

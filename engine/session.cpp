@@ -386,10 +386,7 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
     input = std::make_unique<ScriptInput>(script.script);
     return kExitOk;
   }
-  if (kind == "tour") {
-    input = std::make_unique<TourInput>();
-    return kExitOk;
-  }
+  if (kind == "tour") return kExitOk;  // made once the scene is loaded (it plans on the scene)
   if (kind == "keyboard") {
     if (!window) {
       err << "--input keyboard: needs a window (drop --headless, and have a display)\n";
@@ -421,8 +418,7 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
       input = std::move(k);
       out << "hysim: no device connected: keyboard (" << kKeyHelp << ")\n";
     } else {
-      input = std::make_unique<TourInput>();
-      out << "hysim: no device connected: built-in inspection tour\n";
+      out << "hysim: no device connected: built-in inspection tour\n";  // made with the scene
     }
     return kExitOk;
   }
@@ -483,7 +479,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
 
   SimulationOptions sim_options;
   sim_options.tick_s = o.tick_ms * 1e-3;
-  sim_options.scope_absolute = input->absolute();
+  sim_options.scope_absolute = input && input->absolute();  // no input yet: the tour (rates)
   if (auto* dev = dynamic_cast<DeviceInput*>(input.get())) {
     const auto& spec =
         dev->endoscope().info().spec.actuated_dof > 0 ? dev->endoscope().info().spec : dev->instrument().info().spec;
@@ -493,6 +489,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   }
   Loaded l;
   if (const int rc = load_session(case_name, case_text, o.seed, sim_options, l, out, err); rc != kExitOk) return rc;
+  if (!input) input = std::make_unique<TourInput>(l.sim->scene(), sim_options.tick_s);
   out << "hysim: input: " << input->describe() << "\n";
 
   if (defaulted_headless && o.report.empty() && o.screenshot.empty()) {

@@ -32,7 +32,7 @@ void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
     state.SkipWithError("scene failed to load");
     return;
   }
-  engine::TourInput tour;
+  engine::TourInput tour(sim->scene(), sim->options().tick_s);
   double candidates = 0, sweeps = 0, pairs = 0;
   for (auto _ : state) {
     const auto in = tour.next(sim->ticks(), sim->time_s());
