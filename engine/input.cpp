@@ -38,10 +38,16 @@ TourInput::TourInput(const SessionScene& scene, double tick_s)
   aim_pitch_rad_ = std::asin(std::clamp(d.dot(anterior), -1.0, 1.0));
   aim_yaw_rad_ = std::asin(std::clamp(d.dot(left) / std::max(1e-9, std::cos(aim_pitch_rad_)), -1.0, 1.0));
   aim_insertion_m_ = std::min((aim - config_.fulcrum_m).norm(), config_.max_insertion_m);
-  // The instrument comes out only as far as the cavity is free ahead of the aimed tip (a myoma in
-  // the way would otherwise be poked at the device's force limit), less the tip's own travel.
   if (scene.mesh.triangle_count() > 0) {
     const pathology::MeshQuery query(scene.mesh);
+    // The tip stops short of what lies ahead on its line (a large polyp filling the lower cavity):
+    // by the sheath's radius and its 3 mm in-out, 5 mm in all.
+    const Vec3 from = config_.fulcrum_m + start_insertion_m_ * d;
+    if (const auto ahead = query.ray(from, d, 0.0, 1.0))
+      aim_insertion_m_ =
+          std::max(start_insertion_m_, std::min(aim_insertion_m_, start_insertion_m_ + ahead->t - 0.005));
+    // The instrument comes out only as far as the cavity is free ahead of the aimed tip (a myoma in
+    // the way would otherwise be poked at the device's force limit), less the tip's own travel.
     const Vec3 tip = config_.fulcrum_m + aim_insertion_m_ * d;
     const auto hit = query.ray(tip, d, 0.0, 1.0);
     const double room = hit ? hit->t : 1.0;

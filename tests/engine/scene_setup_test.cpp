@@ -44,14 +44,12 @@ TEST_P(LibraryCase, BuildsAndRunsWithoutAPhysicsRestore) {
   EXPECT_NE(out.str().find("physics restores 0"), std::string::npos) << out.str();
 }
 
-// polyp-large-cervical is left out: fusion cannot yet bend a 35-45 mm polyp down the canal
-// (docs/fusion.md, known limits), so it exits 2 with the reason.
 INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
                          testing::Values(CaseSeed{"normal-cavity", 1}, CaseSeed{"polyp-sessile", 3},
                                          CaseSeed{"polyp-pedunculated-fundal", 1}, CaseSeed{"polyp-cornual", 2},
                                          CaseSeed{"polyps-multiple", 1}, CaseSeed{"myoma-figo0-pedunculated", 1},
-                                         CaseSeed{"myoma-figo1", 3}, CaseSeed{"myoma-figo2", 6},
-                                         CaseSeed{"random", 2}));
+                                         CaseSeed{"myoma-figo1", 3}, CaseSeed{"myoma-figo2", 6}, CaseSeed{"random", 2},
+                                         CaseSeed{"polyp-large-cervical", 2}));
 
 TEST(LibraryCaseSeeds, TheSeedsThatOnceFoundNoPlaceNowBuild) {
   // polyp-sessile and myoma-figo0-pedunculated failed every one of their 16 draws for these seeds:
