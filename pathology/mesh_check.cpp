@@ -402,7 +402,7 @@ struct BvhNode {
 
 class TriangleBvh {
  public:
-  TriangleBvh(const TriangleMesh& mesh) : mesh_(mesh) {
+  explicit TriangleBvh(const TriangleMesh& mesh) {
     const std::size_t n = mesh.triangle_count();
     items_.resize(n);
     std::iota(items_.begin(), items_.end(), 0u);
@@ -470,7 +470,6 @@ class TriangleBvh {
     build(left + 1, mid, end);
   }
 
-  const TriangleMesh& mesh_;
   std::vector<std::uint32_t> items_;
   std::vector<Eigen::AlignedBox3d> boxes_;
   std::vector<Vec3> centroids_;

@@ -2,7 +2,9 @@
 
 // OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized (a false positive in
 // third-party templates instantiated here).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <unistd.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>

@@ -21,8 +21,6 @@ constexpr const char* kRegionNames[kRegionCount] = {"fundus",     "left-cornu", 
                                                     "anterior",   "posterior",  "left-wall",
                                                     "right-wall", "isthmus",    "cervical-canal"};
 
-constexpr const char* kFacts = "../shared/clinical-facts.md";
-
 const OrganParamInfo kTable[] = {
     {"cavity_length", 25.0, 50.0, 35.0, "mm",
      "clinical-facts.md: uterus 70-80 mm fundus to external os (multiparous 73 +- 13) minus cervix ~30 mm and "
