@@ -24,7 +24,7 @@ TourInput::TourInput(const SessionScene& scene, double tick_s)
   start_insertion_m_ = state_.insertion_m;
   // Aim: a third of the way from the internal os (just behind the start) to the ostia's midpoint.
   const Vec3 axis = config_.entry_axis.normalized();
-  const Vec3 internal_os = config_.fulcrum_m + std::max(0.0, start_insertion_m_ - 0.004) * axis;
+  const Vec3 internal_os = config_.fulcrum_m + std::max(0.0, start_insertion_m_ - kStartPastInternalOsM) * axis;
   Vec3 ostia = Vec3::Zero();
   int landmarks = 0;
   for (const SceneTarget& t : scene.targets)

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "pathology/mesh_query.hpp"
+#include "pathology/uterus.hpp"
 
 namespace hysim::engine {
 
@@ -15,12 +16,8 @@ std::optional<ProbeSite> probe_site(const SessionScene& scene, const SceneTarget
   if (!(axis_norm > 0.0) || mesh.tissue.size() != mesh.vertex_count()) return std::nullopt;
   const Vec3 axis = target.outward / axis_norm;
 
-  // Area-weighted vertex normals (the mesh is outward: out of the tissue, into the cavity).
-  std::vector<Vec3> normal(mesh.vertex_count(), Vec3::Zero());
-  for (const auto& t : mesh.triangles) {
-    const Vec3 n = (mesh.vertices_m[t[1]] - mesh.vertices_m[t[0]]).cross(mesh.vertices_m[t[2]] - mesh.vertices_m[t[0]]);
-    for (const auto v : t) normal[v] += n;
-  }
+  // Unit vertex normals (the mesh is outward: out of the tissue, into the cavity).
+  const std::vector<Vec3> normal = pathology::vertex_normals(mesh);
   // The pathology's height below its tip along the axis, over its labelled vertices.
   double height = 0.0;
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
@@ -37,7 +34,7 @@ std::optional<ProbeSite> probe_site(const SessionScene& scene, const SceneTarget
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     if (mesh.tissue[v] != tissue || normal[v].squaredNorm() == 0.0) continue;
     if ((target.position_m - mesh.vertices_m[v]).dot(axis) > 0.5 * height) continue;
-    const Vec3 n = normal[v].normalized();
+    const Vec3& n = normal[v];
     // Room: the first surface the normal ray meets (a small start offset skips the vertex's own fan).
     constexpr double start = 1.0e-6;  // [m]
     const auto hit = query.ray(mesh.vertices_m[v], n, start, 1.0);

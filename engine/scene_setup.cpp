@@ -270,7 +270,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   out.scope.max_insertion_m = deepest;
   // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
   const auto canal = session.organ.find("cervical_canal_length");
-  out.scope.start_insertion_m = (canal != session.organ.end() ? canal->second * 1e-3 : 0.03) + 0.004;
+  out.scope.start_insertion_m = (canal != session.organ.end() ? canal->second * 1e-3 : 0.03) + kStartPastInternalOsM;
   return {std::move(out), std::nullopt};
 }
 

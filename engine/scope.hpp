@@ -13,6 +13,9 @@ namespace hysim::engine {
 
 using Vec3 = Eigen::Vector3d;
 
+//! A rate-driven session starts the tip this far past the internal os, at the isthmus [m].
+inline constexpr double kStartPastInternalOsM = 0.004;
+
 struct ScopeConfig {
   Vec3 fulcrum_m{0, 0, 0};                 //!< pivot point: the external os [m]
   Vec3 entry_axis{0, 0, 1};                //!< unit, along the cervical canal into the cavity

@@ -155,6 +155,8 @@ SceneResult build_scene(const SceneRequest& request) {
     // tall myoma or polyp on a flattened cavity's anterior or posterior wall (8-14 mm deep) is
     // moved to where the cavity is deep instead of failing at random points.
     std::vector<double> room;
+    // Every try fuses into a copy, so the mesh, and its normals, stay as they are until one succeeds.
+    const auto normals = vertex_normals(work.mesh);
     for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
       auto td = Clock::now();
       if (drawn && attempt > 0 && attempt % 3 == 0) {
@@ -178,7 +180,6 @@ SceneResult build_scene(const SceneRequest& request) {
         if (wanted[k].region) return bad(std::string("no free cavity surface left in region ") + to_string(region));
         continue;
       }
-      const auto normals = vertex_normals(work.mesh);
       if (attempt > 0) {
         if (room.empty()) room = free_depths(work, normals);
         // Room for the height with the margin fusion's own check asks (90 %) and some for sigma.

@@ -16,13 +16,13 @@ inline constexpr double kPathologyMaxDepth = 3.0e-3;
 inline constexpr double kPathologyReach = 1.5e-3;
 //! Wall faces paired with one pathology vertex at most: its nearest within the reach.
 inline constexpr std::size_t kPairsPerNode = 4;
+//! God-object sweeps per tick at most, and the push [m] below which a sweep counts as settled.
+inline constexpr int kProxySweeps = 8;
+inline constexpr double kProxyTolerance = 1.0e-6;
 //! Contact skin [m] of a shape of radius r [m]: triangles within r + skin share the tool's force,
 //! weighted (r + skin - distance) / skin. A skin as wide as the radius spreads the force like a contact
 //! patch and keeps the weights smooth as the tissue moves (a thin skin lets the contact set flip
 //! between ticks, a tick-rate limit cycle on fast, unscaled tissue).
-//! God-object sweeps per tick at most, and the push [m] below which a sweep counts as settled.
-inline constexpr int kProxySweeps = 8;
-inline constexpr double kProxyTolerance = 1.0e-6;
 inline double tool_skin(double radius_m) { return radius_m > 0.2e-3 ? radius_m : 0.2e-3; }
 
 //! Coupling stiffness actually used [N/m]: min(requested, margin * 2 (b - B) / T, the model's planned K),

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/render_scene.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/visibility.hpp"
 #include "pathology/mesh_query.hpp"
@@ -38,9 +39,7 @@ TEST(Tour, KeepsTheTipInTheCavityAndSeesMostOfItForEveryVersionAngle) {
     std::vector<double> rest(3 * mesh.vertex_count());
     for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
       for (int k = 0; k < 3; ++k) rest[3 * i + k] = mesh.vertices_m[i][k];
-    std::vector<std::uint32_t> tris;
-    for (const auto& t : mesh.triangles) tris.insert(tris.end(), t.begin(), t.end());
-    VisibilityMap map(rest, tris, sim->scene().cavity_triangle);
+    VisibilityMap map(rest, triangle_indices(mesh), sim->scene().cavity_triangle);
     double max_force = 0.0, closest_m = 1.0;
     const int ticks = 8000;
     for (int k = 0; k < ticks; ++k) {
