@@ -17,11 +17,18 @@
 
 #include "pathology/mesh_check.hpp"
 #include "pathology/mesh_query.hpp"
-#include "pathology/relax.hpp"
 #include "pathology/rim_triangulation.hpp"
 #include "physics/material.hpp"
+#include "physics/relax.hpp"
 
 namespace hysim::pathology {
+// The zero-length rim springs and the collision corrections are relaxed by the physics module's
+// quasi-static solver.
+using physics::max_free_force;
+using physics::relax;
+using physics::RelaxResult;
+using physics::SpringNetwork;
+
 namespace {
 
 std::uint64_t directed(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }

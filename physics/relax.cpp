@@ -1,10 +1,10 @@
 // Nonlinear Gauss-Seidel spring relaxation (see relax.hpp).
-#include "pathology/relax.hpp"
+#include "physics/relax.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace hysim::pathology {
+namespace hysim::physics {
 
 double max_free_force(const SpringNetwork& net) {
   std::vector<Vec3> force(net.position_m.size(), Vec3::Zero());
@@ -75,4 +75,4 @@ RelaxResult relax(SpringNetwork& net, int max_iterations, double tolerance_m, co
   return result;
 }
 
-}  // namespace hysim::pathology
+}  // namespace hysim::physics

@@ -1,17 +1,17 @@
-// Static relaxation of a spring network: the equilibrium of springs (rest lengths, stiffnesses)
+// Quasi-static solver of a spring network: the equilibrium of springs (rest lengths, stiffnesses)
 // with some nodes held fixed, by nonlinear Gauss-Seidel (each free node moves to the minimiser of
-// its springs' energy with the springs' current directions; the energy never increases). Used by
-// fusion for the zero-length rim springs and the collision corrections; the physics solver
-// (issue 5) steps the same springs dynamically during a session.
+// its springs' energy with the springs' current directions; the energy never increases). Fusion
+// relaxes its zero-length rim springs and the collision corrections with it (paper section 4);
+// step() integrates the session's springs dynamically. Knows nothing of meshes.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <vector>
 
-#include "pathology/mesh.hpp"
+#include "physics/model.hpp"
 
-namespace hysim::pathology {
+namespace hysim::physics {
 
 struct SpringNetwork {
   std::vector<Vec3> position_m;     //!< [m] node positions, relaxed in place
@@ -40,4 +40,4 @@ RelaxResult relax(SpringNetwork& network, int max_iterations, double tolerance_m
 //! Largest net force on a free node [N].
 double max_free_force(const SpringNetwork& network);
 
-}  // namespace hysim::pathology
+}  // namespace hysim::physics
