@@ -44,12 +44,13 @@ VisibilityMap::VisibilityMap(std::span<const double> positions_m, std::span<cons
     hi = hi.cwiseMax(a.cwiseMax(b).cwiseMax(c));
   }
   if (nt == 0) return;
-  // Cells about four mean edges wide, at most 64 per axis; a margin covers small deformations.
-  cell_m_ = std::max(4.0 * edge_sum / static_cast<double>(nt), 1e-4);
+  // Cells about 1.5 mean edges wide (a sight line meets few triangles per cell), at most 128 per axis;
+  // a margin covers small deformations.
+  cell_m_ = std::max(1.5 * edge_sum / static_cast<double>(nt), 1e-4);
   const double margin = cell_m_;
   origin_ = lo - Eigen::Vector3d::Constant(margin);
   for (int k = 0; k < 3; ++k) {
-    dims_[k] = std::clamp(static_cast<int>(std::ceil((hi[k] - lo[k] + 2 * margin) / cell_m_)), 1, 64);
+    dims_[k] = std::clamp(static_cast<int>(std::ceil((hi[k] - lo[k] + 2 * margin) / cell_m_)), 1, 128);
   }
   cell_m_ = std::max({(hi[0] - lo[0] + 2 * margin) / dims_[0], (hi[1] - lo[1] + 2 * margin) / dims_[1],
                       (hi[2] - lo[2] + 2 * margin) / dims_[2]});
@@ -89,19 +90,45 @@ VisibilityMap::VisibilityMap(std::span<const double> positions_m, std::span<cons
 
 bool VisibilityMap::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, std::uint32_t ignore,
                              std::span<const double> p) const {
-  // March the segment through the grid in steps of half a cell, testing each new cell's triangles.
+  // Walk every grid cell the segment passes through, in order (Amanatides & Woo's 3D DDA), and test
+  // each cell's triangles; the first hit ends the walk.
   const Eigen::Vector3d d = to - from;
-  const double length = d.norm();
-  const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * length / cell_m_)));
-  std::size_t last_cell = static_cast<std::size_t>(-1);
-  for (int s = 0; s <= steps; ++s) {
-    const Eigen::Vector3d q = from + d * (static_cast<double>(s) / steps) - origin_;
-    std::array<int, 3> c{};
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<int>(std::floor(q[k] / cell_m_));
-    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= dims_[0] || c[1] >= dims_[1] || c[2] >= dims_[2]) continue;
+  const Eigen::Vector3d a = (from - origin_) / cell_m_, b = (to - origin_) / cell_m_;  // in cells
+  // Clip the segment to the grid box: parts outside hold no triangle.
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = 0.0, hi = dims_[k], dk = b[k] - a[k];
+    if (std::abs(dk) < 1e-300) {
+      if (a[k] < lo || a[k] > hi) return false;
+      continue;
+    }
+    double e0 = (lo - a[k]) / dk, e1 = (hi - a[k]) / dk;
+    if (e0 > e1) std::swap(e0, e1);
+    t0 = std::max(t0, e0);
+    t1 = std::min(t1, e1);
+  }
+  if (t0 > t1) return false;
+  const Eigen::Vector3d start = a + (b - a) * t0;
+  std::array<int, 3> c{}, step{};
+  std::array<double, 3> next{}, delta{};  // segment parameter of the next cell boundary per axis, and per cell
+  for (int k = 0; k < 3; ++k) {
+    c[k] = std::clamp(static_cast<int>(std::floor(start[k])), 0, dims_[k] - 1);
+    const double dk = b[k] - a[k];
+    if (dk > 0.0) {
+      step[k] = 1;
+      delta[k] = 1.0 / dk;
+      next[k] = (c[k] + 1 - a[k]) / dk;
+    } else if (dk < 0.0) {
+      step[k] = -1;
+      delta[k] = -1.0 / dk;
+      next[k] = (c[k] - a[k]) / dk;
+    } else {
+      step[k] = 0;
+      delta[k] = next[k] = 1e300;
+    }
+  }
+  for (;;) {
     const std::size_t cell = (static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
-    if (cell == last_cell) continue;
-    last_cell = cell;
     for (std::uint32_t i = cell_start_[cell]; i < cell_start_[cell + 1]; ++i) {
       const std::uint32_t t = cell_tris_[i];
       if (t == ignore) continue;
@@ -109,8 +136,13 @@ bool VisibilityMap::occluded(const Eigen::Vector3d& from, const Eigen::Vector3d&
                                 vertex(p, tri_[3 * t + 2])))
         return true;
     }
+    // Into the neighbour across the nearest boundary, until the segment ends or leaves the grid.
+    const int k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    if (next[k] > t1) return false;
+    c[k] += step[k];
+    if (c[k] < 0 || c[k] >= dims_[k]) return false;
+    next[k] += delta[k];
   }
-  return false;
 }
 
 void VisibilityMap::observe(const ViewCone& cone, std::span<const double> p) {

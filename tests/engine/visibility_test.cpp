@@ -78,5 +78,61 @@ TEST(Visibility, OccluderHidesWhatIsBehindIt) {
   EXPECT_TRUE(map.point_visible(cone, {0, 0, 0.005}, p));
 }
 
+// Brute force: does the segment from o to o + d cross any triangle (Möller–Trumbore, same
+// end margins as the map)?
+bool brute_force_blocked(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const std::vector<double>& p,
+                         const std::vector<std::uint32_t>& t) {
+  for (std::size_t k = 0; k + 2 < t.size(); k += 3) {
+    const Eigen::Vector3d a(p[3 * t[k]], p[3 * t[k] + 1], p[3 * t[k] + 2]);
+    const Eigen::Vector3d b(p[3 * t[k + 1]], p[3 * t[k + 1] + 1], p[3 * t[k + 1] + 2]);
+    const Eigen::Vector3d c(p[3 * t[k + 2]], p[3 * t[k + 2] + 1], p[3 * t[k + 2] + 2]);
+    const Eigen::Vector3d e1 = b - a, e2 = c - a, q = d.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-20) continue;
+    const Eigen::Vector3d s = o - a;
+    const double u = s.dot(q) / det;
+    const Eigen::Vector3d r = s.cross(e1);
+    const double v = d.dot(r) / det, h = e2.dot(r) / det;
+    if (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && h > 1e-4 && h < 1.0 - 1e-4) return true;
+  }
+  return false;
+}
+
+TEST(Visibility, TheGridWalkFindsEveryOccluderABruteForceSearchFinds) {
+  // 400 small triangles scattered in a 40 mm box (a fine grid, so segments cross many cells and
+  // clip their corners), 3000 random sight lines: blocked exactly when some triangle crosses them.
+  std::vector<double> p;
+  std::vector<std::uint32_t> t;
+  std::uint64_t state = 12345;
+  const auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d c(0.04 * uniform(), 0.04 * uniform(), 0.04 * uniform());
+    const auto base = static_cast<std::uint32_t>(p.size() / 3);
+    for (int v = 0; v < 3; ++v)
+      p.insert(p.end(), {c.x() + 0.003 * (uniform() - 0.5), c.y() + 0.003 * (uniform() - 0.5),
+                         c.z() + 0.003 * (uniform() - 0.5)});
+    t.insert(t.end(), {base, base + 1, base + 2});
+  }
+  const std::vector<std::uint8_t> counted(t.size() / 3, 1);
+  const VisibilityMap map(p, t, counted);
+  int blocked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d from(0.04 * uniform(), 0.04 * uniform(), 0.04 * uniform());
+    const Eigen::Vector3d to(0.04 * uniform(), 0.04 * uniform(), 0.04 * uniform());
+    const double dist = (to - from).norm();
+    // point_visible looks along the whole cone; stop 1 mm short of the point, as it does.
+    const ViewCone cone{.tip_m = from, .dir = (to - from) / dist, .half_fov_rad = 0.5, .max_range_m = 1.0};
+    const Eigen::Vector3d end = from + (to - from) * (1.0 - std::min(0.5, 1e-3 / dist));
+    const bool expect_blocked = brute_force_blocked(from, end - from, p, t);
+    blocked += expect_blocked ? 1 : 0;
+    ASSERT_EQ(map.point_visible(cone, to, p), !expect_blocked) << "sight line " << i;
+  }
+  EXPECT_GT(blocked, 300);  // both outcomes are well represented
+  EXPECT_LT(blocked, 2700);
+}
+
 }  // namespace
 }  // namespace hysim::engine
