@@ -161,6 +161,9 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
   solver.mass_damping_per_s = 200.0;
   // A polyp pressed against the wall meets a penalty about as stiff as the lining it touches.
   solver.pathology_contact_n_per_m = 50.0;
+  // Untouched and at rest (0.1 mm/s: 0.1 um a tick), the scene sleeps until the tool or the pressure
+  // moves it: most of an inspection never touches the tissue.
+  solver.sleep_speed_m_s = options.physics_sleep ? 1.0e-4 : 0.0;
   return std::move(b).build(solver);
 }
 

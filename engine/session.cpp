@@ -437,7 +437,11 @@ int finish(Loaded& l, const std::string& case_name, const SightTracker& sight, c
   const auto& m = in.metrics;
   out << "hysim: " << l.sim->ticks() << " ticks (" << l.sim->time_s() << " s simulated); path "
       << m.scope_path_length_m * 1e3 << " mm; max force " << m.max_force_n << " N; cavity seen "
-      << 100.0 * m.surface_seen_fraction << " %; physics restores " << l.sim->state().blowups << "\n";
+      << 100.0 * m.surface_seen_fraction << " %; physics restores " << l.sim->state().blowups << ", asleep "
+      << (l.sim->ticks()
+              ? 100.0 * static_cast<double>(l.sim->state().asleep_ticks) / static_cast<double>(l.sim->ticks())
+              : 0.0)
+      << " % of ticks\n";
   if (!report.empty()) {
     if (const auto st = write_report(report, in); !st) {
       err << st.error().message << "\n";

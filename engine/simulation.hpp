@@ -48,6 +48,7 @@ struct SimulationOptions {
   double instrument_radius_m = 0.8e-3;  //!< working-channel instrument (5 Fr) [m]
   physics::HapticParams haptic{};       //!< device coupling limits (from the device spec)
   MetricsConfig metrics{};
+  bool physics_sleep = true;  //!< an untouched scene at rest skips its integration (docs/physics.md, sleep)
 };
 
 //! What the render thread needs of one tick: sized at load, copied without allocation.

@@ -142,7 +142,7 @@ MeshReport check_mesh(const TriangleMesh& mesh, double degenerate_ratio) {
       report.non_manifold_edges.push_back(
           {static_cast<std::uint32_t>(half[i].key >> 32), static_cast<std::uint32_t>(half[i].key & 0xffffffffu)});
     }
-    for (std::size_t k = i + 1; k < j; ++k) faces_sets.unite(half[i].triangle, half[k].triangle);
+    for (std::size_t k = 1; k < count; ++k) faces_sets.unite(half[i].triangle, half[i + k].triangle);
     i = j;
   }
   {

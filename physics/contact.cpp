@@ -64,15 +64,25 @@ double coupling_stiffness_limit(const HapticParams& h, double tick_s, double pla
 
 void maintain_bvh(const Model& m, State& s) {
   if (m.bvh.empty()) return;
-  // Refit only once some collision node has left the margin it was refit with.
-  bool stale = !s.bvh_fresh;
-  const float limit2 = kBvhMargin * kBvhMargin;
+  // One pass over the free collision nodes (fixed ones never move): has one left the margin the boxes
+  // were refit with, or drifted past kPairDrift since the pair epoch began? (NaN counts as moved.)
+  // Positions set by hand (set_position clears bvh_fresh) begin a new epoch too.
+  bool stale = !s.bvh_fresh, new_epoch = stale || s.pair_epoch == 0;
+  const float limit2 = kBvhMargin * kBvhMargin, drift2 = kPairDrift * kPairDrift;
   const float* x = s.x.data();
   const float* r = s.bvh_ref_x.data();
-  for (std::size_t i = 0; i < m.collide_nodes.size() && !stale; ++i) {
-    const std::size_t j = 4 * std::size_t{m.collide_nodes[i]};
+  const float* p = s.pair_ref_x.data();
+  for (const std::uint32_t v : m.moving_collide_nodes) {
+    const std::size_t j = 4 * std::size_t{v};
     const float dx = x[j] - r[j], dy = x[j + 1] - r[j + 1], dz = x[j + 2] - r[j + 2];
-    stale = !(dx * dx + dy * dy + dz * dz <= limit2);  // NaN counts as moved
+    const float ex = x[j] - p[j], ey = x[j + 1] - p[j + 1], ez = x[j + 2] - p[j + 2];
+    stale |= !(dx * dx + dy * dy + dz * dz <= limit2);
+    new_epoch |= !(ex * ex + ey * ey + ez * ez <= drift2);
+  }
+  if (new_epoch) {
+    for (const std::uint32_t v : m.moving_collide_nodes)
+      for (std::size_t c = 0; c < 3; ++c) s.pair_ref_x[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+    ++s.pair_epoch;
   }
   if (!stale) return;
   refit_bvh(m, x, kBvhMargin, s.bvh_boxes);
@@ -308,6 +318,10 @@ void update_pathology_pairs(const Model& m, State& s) {
   // One slice of the pathology's collision nodes per tick (every node re-paired each
   // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
   const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);
+  // Paired in this epoch: nothing has moved more than kPairDrift since, so the pairs still hold.
+  if (s.slice_epoch[slice] == s.pair_epoch) return;
+  s.slice_epoch[slice] = s.pair_epoch;
+  ++s.pair_slice_updates;
   PathologyPair* pairs = s.pathology_pairs.data() + slice * kPairsPerSlice;
   std::size_t count = 0;
   if (m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty()) {
@@ -373,19 +387,23 @@ void accumulate_contact_forces(const Model& m, State& s) {
   // The tool's force on the tissue, re-evaluated at this substep, spread over the contact triangles.
   if (s.in_contact) {
     coupling_force(m, s);
-    const float tf[3] = {static_cast<float>(s.tissue_force_n.x()), static_cast<float>(s.tissue_force_n.y()),
-                         static_cast<float>(s.tissue_force_n.z())};
+    const Vec3 load = s.contact_load_scale * s.tissue_force_n;
+    const float tf[3] = {static_cast<float>(load.x()), static_cast<float>(load.y()), static_cast<float>(load.z())};
     for (std::size_t i = 0; i < s.tool_contact_count; ++i) {
       const ToolContact& tc = s.tool_contacts[i];
       for (std::size_t j = 0; j < 3; ++j)
         for (std::size_t k = 0; k < 3; ++k) f[4 * std::size_t{m.triangles[tc.triangle][j]} + k] += tc.w[j] * tf[k];
     }
   }
-  // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth.
-  const double kp = m.options.pathology_contact_n_per_m;
+  // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth. First
+  // the active pairs and each node's summed weight in them (a wall node under a polyp's base can sit
+  // in dozens of pairs; planned for one k, summing them all blew the wall up, tested).
+  const double kp = m.options.pathology_contact_n_per_m * s.contact_load_scale;
+  std::size_t active = 0;
   for (std::size_t slice = 0; slice < kPathologySlices; ++slice)
     for (std::size_t i = 0; i < s.slice_pair_count[slice]; ++i) {
-      const PathologyPair& pp = s.pathology_pairs[slice * kPairsPerSlice + i];
+      const std::size_t index = slice * kPairsPerSlice + i;
+      const PathologyPair& pp = s.pathology_pairs[index];
       const auto& tri = m.triangles[pp.triangle];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
       const TrianglePoint cp = closest_on_triangle(x, a, b, c);
@@ -393,14 +411,33 @@ void accumulate_contact_forces(const Model& m, State& s) {
       const Vec3 n = unit_normal(a, b, c);
       const double depth = (x - cp.point).dot(n);
       if (!(depth > 0.0 && depth < kPathologyMaxDepth)) continue;
-      const Vec3 push = kp * depth * n;  // pushes the triangle into the wall, the vertex back out
-      const double w[3] = {cp.wa, cp.wb, cp.wc};
-      for (std::size_t k = 0; k < 3; ++k) {
-        f[4 * std::size_t{pp.node} + k] -= static_cast<float>(push[static_cast<int>(k)]);
-        for (std::size_t j = 0; j < 3; ++j)
-          f[4 * std::size_t{tri[j]} + k] += static_cast<float>(w[j] * push[static_cast<int>(k)]);
-      }
+      PairContact& pc = s.pair_contacts[active++];
+      pc = {static_cast<std::uint32_t>(index),
+            static_cast<float>(depth),
+            {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())},
+            {static_cast<float>(cp.wa), static_cast<float>(cp.wb), static_cast<float>(cp.wc)}};
+      s.node_weight[pp.node] += 1.0f;
+      for (std::size_t j = 0; j < 3; ++j) s.node_weight[tri[j]] += pc.w[j];
     }
+  // Each pair's force is divided by the largest summed weight among its nodes: equal and opposite
+  // within the pair, and no node takes more than the one k its stable step was planned for.
+  for (std::size_t i = 0; i < active; ++i) {
+    const PairContact& pc = s.pair_contacts[i];
+    const PathologyPair& pp = s.pathology_pairs[pc.pair];
+    const auto& tri = m.triangles[pp.triangle];
+    const float share =
+        std::max({1.0f, s.node_weight[pp.node], s.node_weight[tri[0]], s.node_weight[tri[1]], s.node_weight[tri[2]]});
+    const float push = static_cast<float>(kp) * pc.depth_m / share;  // the triangle into the wall, the vertex out
+    for (std::size_t k = 0; k < 3; ++k) {
+      f[4 * std::size_t{pp.node} + k] -= push * pc.n[k];
+      for (std::size_t j = 0; j < 3; ++j) f[4 * std::size_t{tri[j]} + k] += pc.w[j] * push * pc.n[k];
+    }
+  }
+  for (std::size_t i = 0; i < active; ++i) {
+    const PathologyPair& pp = s.pathology_pairs[s.pair_contacts[i].pair];
+    s.node_weight[pp.node] = 0.0f;
+    for (const std::uint32_t v : m.triangles[pp.triangle]) s.node_weight[v] = 0.0f;
+  }
 }
 
 }  // namespace hysim::physics

@@ -12,7 +12,7 @@ namespace hysim::physics {
 //! Largest pathology penetration handled [m]; deeper vertex-triangle pairs are taken as not in contact.
 inline constexpr double kPathologyMaxDepth = 3.0e-3;
 //! Pathology vertex-triangle pairs are kept within this distance [m] (a vertex moving slower than
-//! reach / (slices * tick) = 0.19 m/s at 1 ms cannot cross a triangle unpaired).
+//! (reach - 4 kPairDrift) / (slices * tick) = 0.16 m/s at 1 ms cannot cross a triangle unpaired).
 inline constexpr double kPathologyReach = 1.5e-3;
 //! Wall faces paired with one pathology vertex at most: its nearest within the reach.
 inline constexpr std::size_t kPairsPerNode = 4;
@@ -30,7 +30,8 @@ inline double tool_skin(double radius_m) { return radius_m > 0.2e-3 ? radius_m :
 double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, double planned_n_per_m);
 
 //! Refits the BVH boxes (grown by kBvhMargin) when a collision node has moved farther than the
-//! margin since the last refit, or when the boxes were never fit; otherwise leaves them.
+//! margin since the last refit, or when the boxes were never fit; otherwise leaves them. In the same
+//! pass, begins a new pathology pair epoch when a collision node has moved farther than kPairDrift.
 void maintain_bvh(const Model& model, State& state);
 
 //! Once per tick, after maintain_bvh: moves the proxy onto the surface (god-object) and picks the
@@ -40,7 +41,7 @@ void maintain_bvh(const Model& model, State& state);
 void update_tool_contact(const Model& model, State& state, double tick_s);
 
 //! Every tick, after maintain_bvh, one slice of the pathology vertices: their pairs with cavity triangles within
-//! kPathologyReach (not fused neighbours at rest).
+//! kPathologyReach (not fused neighbours at rest). A slice already paired in this pair epoch keeps its pairs.
 void update_pathology_pairs(const Model& model, State& state);
 
 //! Every substep: adds the tool's tissue force and the pathology penalty forces to state.f.

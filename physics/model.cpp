@@ -119,6 +119,10 @@ Status validate_options(const SolverOptions& o) {
     return fail("solver option pathology_contact_n_per_m must be finite and >= 0 N/m");
   if (!(o.pathology_clearance_m >= 0.0) || !std::isfinite(o.pathology_clearance_m))
     return fail("solver option pathology_clearance_m must be finite and >= 0 m");
+  if (!(o.sleep_speed_m_s >= 0.0) || !std::isfinite(o.sleep_speed_m_s))
+    return fail("solver option sleep_speed_m_s must be finite and >= 0 m/s");
+  if (!(o.wake_pressure_pa > 0.0) || !std::isfinite(o.wake_pressure_pa))
+    return fail("solver option wake_pressure_pa must be finite and > 0 Pa");
   return {};
 }
 
@@ -162,14 +166,25 @@ void pack_springs(Model& m) {
 void index_triangles(Model& m) {
   const std::size_t n = m.node_count();
   m.pressure_triangles.clear();
+  m.loaded_triangles.clear();
   m.collide_nodes.clear();
+  m.moving_collide_nodes.clear();
   m.node_group.assign(n, 0);
   std::vector<char> seen(n, 0);
+  const auto free = [&](std::uint32_t v) { return m.inv_mass_per_kg[v] > 0.0; };
   for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-    if (m.triangle_flags[t] & kTrianglePressure) m.pressure_triangles.push_back(static_cast<std::uint32_t>(t));
+    const auto& tri = m.triangles[t];
+    if (m.triangle_flags[t] & kTrianglePressure) {
+      m.pressure_triangles.push_back(static_cast<std::uint32_t>(t));
+      // A load on three fixed nodes moves nothing.
+      if (free(tri[0]) || free(tri[1]) || free(tri[2])) m.loaded_triangles.push_back(static_cast<std::uint32_t>(t));
+    }
     if (!(m.triangle_flags[t] & kTriangleCollide)) continue;
-    for (const std::uint32_t v : m.triangles[t]) {
-      if (!seen[v]) m.collide_nodes.push_back(v);
+    for (const std::uint32_t v : tri) {
+      if (!seen[v]) {
+        m.collide_nodes.push_back(v);
+        if (free(v)) m.moving_collide_nodes.push_back(v);
+      }
       seen[v] = 1;
       if (m.triangle_group[t] != 0) m.node_group[v] = m.triangle_group[t];
     }

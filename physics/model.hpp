@@ -79,6 +79,12 @@ struct SolverOptions {
   double max_speed_m_s = 20.0;             //!< a node faster than this counts as an explosion [m/s]
   double pathology_contact_n_per_m = 0.0;  //!< pathology-vs-cavity penalty stiffness [N/m]; 0 = off
   double pathology_clearance_m = 1.0e-3;   //!< pairs closer than this at rest are fused neighbours, never contacts [m]
+  //! Sleep threshold [m/s]; 0 = never sleep. After kSleepTicks ticks in a row without tool contact,
+  //! under a steady pressure, in which every free node moves slower than this and would gain less
+  //! than this in one tick, the scene sleeps: its ticks skip the integration until the tool touches,
+  //! the pressure moves by wake_pressure_pa or a node is set by hand (docs/physics.md).
+  double sleep_speed_m_s = 0.0;
+  double wake_pressure_pa = 1.0;  //!< pressure change [Pa] that wakes a sleeping scene, > 0
 };
 
 //! Springs as the solver streams them: four per block, float, sorted by first node.
@@ -132,17 +138,19 @@ struct Model {
   std::size_t stepped_springs = 0;         //!< springs in the blocks: all but those between two fixed nodes
   //! [begin, end) runs of free nodes: integration skips the fixed ones (outer wall, ground nodes).
   std::vector<std::array<std::uint32_t, 2>> free_runs;
-  std::vector<float> step_inv_mass;               //!< [1/kg] n, effective (mass-scaled) inverse mass
-  std::vector<float> gravity_scale;               //!< [-] n, physical/effective mass (0 when fixed)
-  std::vector<double> critical_step_s;            //!< [s] n, per-node Gershgorin bound, physical mass
-  std::vector<std::uint32_t> pressure_triangles;  //!< indices of pressure-loaded triangles
-  std::vector<std::uint32_t> collide_nodes;       //!< nodes of collision triangles
-  std::vector<std::uint8_t> node_group;           //!< n, 0 or the pathology group of a collision node
-  std::vector<BvhNode> bvh;                       //!< BVH over collision triangles, root at 0
-  std::vector<std::uint32_t> bvh_triangles;       //!< triangle indices in leaf order
-  std::vector<std::uint8_t> bvh_has_wall;         //!< per BVH node: 1 if its subtree holds a group-0 triangle
-  double substep_s = 0.0;                         //!< largest stable substep [s]
-  int substeps_per_tick = 1;                      //!< substeps in one nominal tick
+  std::vector<float> step_inv_mass;                 //!< [1/kg] n, effective (mass-scaled) inverse mass
+  std::vector<float> gravity_scale;                 //!< [-] n, physical/effective mass (0 when fixed)
+  std::vector<double> critical_step_s;              //!< [s] n, per-node Gershgorin bound, physical mass
+  std::vector<std::uint32_t> pressure_triangles;    //!< indices of pressure-loaded triangles
+  std::vector<std::uint32_t> loaded_triangles;      //!< pressure triangles with a free node: the step loads only these
+  std::vector<std::uint32_t> collide_nodes;         //!< nodes of collision triangles
+  std::vector<std::uint32_t> moving_collide_nodes;  //!< the free ones: only these can leave the BVH margin
+  std::vector<std::uint8_t> node_group;             //!< n, 0 or the pathology group of a collision node
+  std::vector<BvhNode> bvh;                         //!< BVH over collision triangles, root at 0
+  std::vector<std::uint32_t> bvh_triangles;         //!< triangle indices in leaf order
+  std::vector<std::uint8_t> bvh_has_wall;           //!< per BVH node: 1 if its subtree holds a group-0 triangle
+  double substep_s = 0.0;                           //!< largest stable substep [s]
+  int substeps_per_tick = 1;                        //!< substeps in one nominal tick
   std::array<RegionPlan, kMaterialCount> regions{};
 
   std::size_t node_count() const { return inv_mass_per_kg.size(); }

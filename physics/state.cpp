@@ -5,11 +5,16 @@ namespace hysim::physics {
 void State::set_position(std::size_t i, const Vec3& p) {
   for (int c = 0; c < 3; ++c) x[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(p[c]);
   forces_valid = false;
+  bvh_fresh = false;  // a node moved outside step(), perhaps a fixed one: refit, re-pair
+  asleep = false;
+  rest_ticks = 0;
 }
 
 void State::set_velocity(std::size_t i, const Vec3& u) {
   for (int c = 0; c < 3; ++c) v[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(u[c]);
   forces_valid = false;
+  asleep = false;
+  rest_ticks = 0;
 }
 
 State make_state(const Model& model) {
@@ -24,7 +29,10 @@ State make_state(const Model& model) {
   s.good_v = s.v;
   s.bvh_boxes.assign(model.bvh.size(), Box{});
   s.bvh_ref_x = s.x;
+  s.pair_ref_x = s.x;
+  s.slice_epoch.fill(~std::uint64_t{0});
   s.node_weight.assign(n, 0.0f);
+  s.pair_contacts.resize(kMaxPathologyPairs);
   s.triangle_stamp.assign(model.triangle_count(), 0u);
   return s;
 }

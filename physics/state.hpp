@@ -23,6 +23,11 @@ inline constexpr std::size_t kPairsPerSlice = kMaxPathologyPairs / kPathologySli
 //! farther from where they were refit: tissue creeps far less than this per tick, so most ticks
 //! skip the refit; queries get a few more candidates, never fewer.
 inline constexpr float kBvhMargin = 0.25e-3f;
+//! [m] A slice's pathology pairs hold until some collision node has moved farther than this since the
+//! pair epoch began (then a new epoch starts and each slice is re-paired at its next turn): a resting
+//! scene, the common case away from the tool, re-pairs nothing. Node and face each moved at most
+//! 2 kPairDrift since the slice was paired, so 4 kPairDrift of kPathologyReach is spent on staleness.
+inline constexpr float kPairDrift = 0.05e-3f;
 
 //! A capsule in the tool frame: the segment a-b swept by a ball; a sphere when a == b.
 struct Capsule {
@@ -65,6 +70,14 @@ struct PathologyPair {
   std::uint32_t triangle = 0;
 };
 
+//! An active pathology contact of this substep: pair i's vertex is `depth_m` behind its face.
+struct PairContact {
+  std::uint32_t pair = 0;  //!< index into State::pathology_pairs
+  float depth_m = 0.0f;    //!< penetration along the face normal [m], (0, kPathologyMaxDepth)
+  float n[3] = {0, 0, 0};  //!< face unit normal (fluid -> tissue)
+  float w[3] = {0, 0, 0};  //!< barycentric weights of the closest point on the face
+};
+
 //! Wall-clock time per phase, summed over calls [s] (filled only when step() is given a profile).
 struct StepProfile {
   double springs_s = 0.0;      //!< spring and dashpot forces
@@ -94,8 +107,12 @@ struct State {
   std::size_t tool_contact_count = 0;
   std::array<PathologyPair, kMaxPathologyPairs> pathology_pairs{};
   std::array<std::size_t, kPathologySlices> slice_pair_count{};  //!< slice k: pairs [k * kPairsPerSlice, + count)
-  std::size_t pathology_pair_count = 0;                          //!< sum over the slices
-  bool forces_valid = false;  //!< f holds the forces at x (velocity Verlet reuses them)
+  std::vector<PairContact> pair_contacts;  //!< scratch of accumulate_contact_forces, kMaxPathologyPairs
+  std::size_t pathology_pair_count = 0;    //!< sum over the slices
+  std::vector<float> pair_ref_x;           //!< positions of the collision nodes when the pair epoch began [m], 4n
+  std::uint64_t pair_epoch = 0;            //!< pair epochs begun so far (0: none yet)
+  std::array<std::uint64_t, kPathologySlices> slice_epoch{};  //!< epoch each slice was paired in (~0: never)
+  bool forces_valid = false;                                  //!< f holds the forces at x (velocity Verlet reuses them)
 
   // Inputs.
   double cavity_pressure_pa = 0.0;  //!< distension pressure [Pa] on the pressure triangles
@@ -120,6 +137,17 @@ struct State {
   int proxy_sweeps = 0;                  //!< god-object sweeps this tick
   std::uint64_t proxy_unsettled = 0;     //!< ticks whose god-object did not settle (kept the last proxy)
   std::uint64_t bvh_refits = 0;          //!< BVH refits so far (most ticks need none)
+  std::uint64_t pair_slice_updates = 0;  //!< pathology slices re-paired so far (none while nothing moves)
+  //! Share of the contact loads the tissue takes (the tool's force and the pathology penalty) [-],
+  //! (0, 1]: a restored tick cuts it to a quarter and each good tick grows it back by kLoadRecovery,
+  //! so a load that broke a tick is applied gradually instead of failing the same way every tick
+  //! (the device still feels the full coupling force).
+  double contact_load_scale = 1.0;
+  bool asleep = false;                //!< at rest: ticks skip the integration (SolverOptions::sleep_speed_m_s)
+  int rest_ticks = 0;                 //!< awake ticks at rest in a row
+  double rest_pressure_ref_pa = 0.0;  //!< pressure when the rest ticks began / the scene fell asleep [Pa]
+  std::uint64_t asleep_ticks = 0;     //!< ticks spent asleep so far
+  std::uint64_t sleeps = 0;           //!< times the scene fell asleep
 
   std::size_t node_count() const { return x.size() / 4; }
   Vec3 position(std::size_t i) const { return {x[4 * i], x[4 * i + 1], x[4 * i + 2]}; }

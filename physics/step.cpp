@@ -36,7 +36,7 @@ void accumulate_pressure(const Model& m, State& s) {
 #if defined(__SSE2__)
   // (x, y, z, 0) rows: the cross product by shuffles, the three adds as whole rows.
   const __m128 scale = _mm_set1_ps(p6);
-  for (const std::uint32_t t : m.pressure_triangles) {
+  for (const std::uint32_t t : m.loaded_triangles) {
     const auto& tri = m.triangles[t];
     const __m128 a = _mm_loadu_ps(x + 4 * std::size_t{tri[0]});
     const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(x + 4 * std::size_t{tri[1]}), a);
@@ -51,7 +51,7 @@ void accumulate_pressure(const Model& m, State& s) {
     }
   }
 #else
-  for (const std::uint32_t t : m.pressure_triangles) {
+  for (const std::uint32_t t : m.loaded_triangles) {
     const auto& tri = m.triangles[t];
     const float* a = x + 4 * std::size_t{tri[0]};
     const float* b = x + 4 * std::size_t{tri[1]};
@@ -148,6 +148,55 @@ bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_p
   return ok;
 }
 
+// True when every free node is slower than the sleep speed and would gain less than it in a tick of
+// dt at the forces in f (velocity Verlet keeps them at x; symplectic Euler's are a substep old).
+bool at_rest(const Model& m, const State& s, double dt) {
+  const float vs2 = static_cast<float>(m.options.sleep_speed_m_s * m.options.sleep_speed_m_s);
+  const float h = static_cast<float>(dt), alpha = static_cast<float>(m.options.mass_damping_per_s);
+  const float g[3] = {static_cast<float>(m.options.gravity_m_s2.x()), static_cast<float>(m.options.gravity_m_s2.y()),
+                      static_cast<float>(m.options.gravity_m_s2.z())};
+  const float* v = s.v.data();
+  const float* f = s.f.data();
+  bool rest = true;
+  for (const auto& [begin, end] : m.free_runs)
+    for (std::size_t i = begin; i < end; ++i) {
+      float v2 = 0.0f, dv2 = 0.0f;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const float vk = v[4 * i + k];
+        const float dv = h * (f[4 * i + k] * m.step_inv_mass[i] + g[k] * m.gravity_scale[i] - alpha * vk);
+        v2 += vk * vk;
+        dv2 += dv * dv;
+      }
+      rest &= v2 <= vs2 && dv2 <= vs2;  // false for NaN too
+    }
+  return rest;
+}
+
+// After an awake tick: count it at rest or not; after kSleepTicks at rest under a steady pressure,
+// stop the free nodes and sleep (the boxes refit to where they stopped).
+void update_sleep(const Model& m, State& s, double dt) {
+  if (!(m.options.sleep_speed_m_s > 0.0) || s.in_contact || !at_rest(m, s, dt)) {
+    s.rest_ticks = 0;
+    return;
+  }
+  if (s.rest_ticks == 0) s.rest_pressure_ref_pa = s.cavity_pressure_pa;
+  if (std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) > m.options.wake_pressure_pa) {
+    s.rest_ticks = 0;
+    return;
+  }
+  if (++s.rest_ticks < kSleepTicks) return;
+  std::fill(s.v.begin(), s.v.end(), 0.0f);
+  s.forces_valid = false;  // the dashpots' share of f changed with v
+  s.asleep = true;
+  ++s.sleeps;
+  maintain_bvh(m, s);
+}
+
+// Asleep, the pressure moved or a node was set by hand (set_position clears bvh_fresh).
+bool wakes(const Model& m, const State& s) {
+  return !s.bvh_fresh || !(std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) <= m.options.wake_pressure_pa);
+}
+
 }  // namespace
 
 void compute_forces(const Model& m, State& s) {
@@ -169,12 +218,33 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   Clock::time_point t = prof ? Clock::now() : Clock::time_point{};
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dt / m.substep_s - 1e-9)));
   const float h = static_cast<float>(dt / static_cast<double>(n));
+  if (s.asleep && wakes(m, s)) {
+    s.asleep = false;
+    s.rest_ticks = 0;
+  }
+  // Asleep, nothing has moved since the boxes were refit: only the tool is placed, and a touch wakes.
+  bool tool_placed = false;
+  if (s.asleep) {
+    tool_placed = true;
+    update_tool_contact(m, s, dt);
+    if (prof) prof->collisions_s += seconds_since(t);
+    if (!s.in_contact) {
+      s.time_s += dt;
+      ++s.ticks;
+      ++s.asleep_ticks;
+      if (prof) ++prof->ticks;
+      return StepStatus::ok;
+    }
+    s.asleep = false;
+    s.rest_ticks = 0;
+  }
   // Last good state: the start of this tick (only free nodes change within a tick).
   copy_free(m, s.x.data(), s.good_x.data());
   copy_free(m, s.v.data(), s.good_v.data());
   if (prof) prof->integration_s += seconds_since(t);
   maintain_bvh(m, s);  // once: both contact searches query the same boxes
-  update_tool_contact(m, s, dt);
+  // Woken by a touch above: the tool is already placed (nothing has moved since).
+  if (!tool_placed) update_tool_contact(m, s, dt);
   update_pathology_pairs(m, s);
   if (prof) prof->collisions_s += seconds_since(t);
 
@@ -191,9 +261,13 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
     s.tissue_force_n.setZero();
     s.tool_contact_count = 0;
     s.proxy_valid = false;
+    s.rest_ticks = 0;
+    s.contact_load_scale = std::max(kMinLoadScale, 0.25 * s.contact_load_scale);
     ++s.blowups;
     return StepStatus::restored;
   }
+  s.contact_load_scale = std::min(1.0, kLoadRecovery * s.contact_load_scale);
+  update_sleep(m, s, dt);
   s.time_s += dt;
   ++s.ticks;
   return StepStatus::ok;

@@ -14,8 +14,17 @@ namespace hysim::physics {
 inline constexpr double kPaPerMmHg = 133.322387415;
 inline double mmhg_to_pa(double mmhg) { return mmhg * kPaPerMmHg; }
 
+//! Awake ticks at rest in a row before the scene sleeps [-] (SolverOptions::sleep_speed_m_s).
+inline constexpr int kSleepTicks = 20;
+
+//! After a restored tick the tissue takes a quarter of the contact loads, at least kMinLoadScale of them,
+//! and each good tick grows the share by kLoadRecovery until it is whole again [-].
+inline constexpr double kMinLoadScale = 1.0 / 256.0;
+inline constexpr double kLoadRecovery = 1.1;
+
 //! One tick of dt [s]. On a NaN or a node faster than options.max_speed_m_s the tick is undone:
-//! x, v return to the start of the tick, state.blowups counts it, the device force is zero.
+//! x, v return to the start of the tick, state.blowups counts it, the device force is zero, and the
+//! tissue's share of the contact loads drops (State::contact_load_scale).
 StepStatus step(const Model& model, State& state, double dt_s, StepProfile* profile = nullptr);
 //! One tick of the model's nominal tick.
 inline StepStatus step(const Model& model, State& state) { return step(model, state, model.options.tick_s); }

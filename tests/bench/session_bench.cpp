@@ -16,18 +16,21 @@ namespace {
 
 using namespace hysim;
 
-std::unique_ptr<engine::Simulation> load(const char* case_file, std::uint64_t seed) {
+std::unique_ptr<engine::Simulation> load(const char* case_file, std::uint64_t seed, bool sleep) {
   const auto load = scenarios::load_case_file(std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/" + case_file);
   if (!load.ok()) return nullptr;
   engine::SimulationOptions options;
+  options.physics_sleep = sleep;
   auto drawn = engine::draw_session_scene(*load.spec, seed, options);
   if (!drawn.setup.scene) return nullptr;
   return std::make_unique<engine::Simulation>(std::move(*drawn.setup.scene), options);
 }
 
-// Headless ticks of a fused myoma scene driven by the tour: real-time factor = ticks * dt / wall.
-void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
-  auto sim = load(case_file, 7);
+// Headless ticks of a fused scene driven by the 20 s tour: real-time factor = ticks * dt / wall. The
+// tour does not touch the tissue, so once the distension settles the scene mostly sleeps; the
+// "awake" runs keep it awake, as a session in constant contact would be.
+void BM_HeadlessSession(benchmark::State& state, const char* case_file, bool sleep) {
+  auto sim = load(case_file, 7, sleep);
   if (!sim) {
     state.SkipWithError("scene failed to load");
     return;
@@ -49,11 +52,27 @@ void BM_HeadlessSession(benchmark::State& state, const char* case_file) {
       benchmark::Counter(static_cast<double>(state.iterations()) * sim->options().tick_s, benchmark::Counter::kIsRate);
   state.counters["nodes"] = static_cast<double>(sim->scene().model.node_count());
   state.counters["springs"] = static_cast<double>(sim->scene().model.spring_count());
+  state.counters["repaired_slices"] = static_cast<double>(sim->state().pair_slice_updates) / n;
+  state.counters["bvh_refits"] = static_cast<double>(sim->state().bvh_refits) / n;
+  state.counters["asleep"] = static_cast<double>(sim->state().asleep_ticks) / n;
+  state.counters["sleeps"] = static_cast<double>(sim->state().sleeps);
 }
-BENCHMARK_CAPTURE(BM_HeadlessSession, myoma, "myoma-figo1.toml")->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_HeadlessSession, polyp, "polyp-pedunculated-fundal.toml")
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+// Each case with sleep allowed (as sessions run) and kept awake, 20 s of the tour each.
+const bool kHeadlessRegistered = [] {
+  const struct {
+    const char* name;
+    const char* case_file;
+    bool sleep;
+  } runs[] = {{"BM_HeadlessSession/myoma", "myoma-figo1.toml", true},
+              {"BM_HeadlessSession/polyp", "polyp-pedunculated-fundal.toml", true},
+              {"BM_HeadlessSession/myoma_awake", "myoma-figo1.toml", false},
+              {"BM_HeadlessSession/polyp_awake", "polyp-pedunculated-fundal.toml", false}};
+  for (const auto& r : runs)
+    benchmark::RegisterBenchmark(r.name, BM_HeadlessSession, r.case_file, r.sleep)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(20000);
+  return true;
+}();
 
 // Wake-up lateness of a 1 kHz loop sleeping on absolute deadlines (no work): p50 and p99 [us].
 void BM_TickJitter(benchmark::State& state) {

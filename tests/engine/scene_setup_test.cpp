@@ -47,8 +47,12 @@ TEST_P(LibraryCase, BuildsAndRunsWithoutAPhysicsRestore) {
 INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
                          testing::Values(CaseSeed{"normal-cavity", 1}, CaseSeed{"polyp-sessile", 3},
                                          CaseSeed{"polyp-pedunculated-fundal", 1}, CaseSeed{"polyp-cornual", 2},
-                                         CaseSeed{"polyps-multiple", 1}, CaseSeed{"myoma-figo0-pedunculated", 1},
-                                         CaseSeed{"myoma-figo1", 3}, CaseSeed{"myoma-figo2", 6}, CaseSeed{"random", 2},
+                                         CaseSeed{"polyps-multiple", 1},
+                                         // Restored every tick from tick 52 on: the tour pressed a polyp at the
+                                         // isthmus into the wall, whose nodes summed the penalty of dozens of pairs.
+                                         CaseSeed{"polyps-multiple", 7}, CaseSeed{"polyps-multiple", 8},
+                                         CaseSeed{"myoma-figo0-pedunculated", 1}, CaseSeed{"myoma-figo1", 3},
+                                         CaseSeed{"myoma-figo2", 6}, CaseSeed{"random", 2},
                                          CaseSeed{"polyp-large-cervical", 2}));
 
 TEST(LibraryCaseSeeds, TheSeedsThatOnceFoundNoPlaceNowBuild) {

@@ -239,5 +239,48 @@ TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
   EXPECT_NEAR((push - expected).norm(), 0.0, 1e-3 * expected.norm() + 1e-7);
 }
 
+TEST(PathologyContact, AWallFaceUnderManyVerticesTakesNoMoreThanOneK) {
+  // Six pathology vertices behind one wall face, 0.3 mm deep: each pair is divided by the largest
+  // summed weight among its nodes, so the face's nodes together take k * depth, not six times that,
+  // and each pair stays equal and opposite (the forces sum to zero).
+  const Model m = small_cavity(Pathology::polyp);
+  State s = make_state(m);
+  // Any wall face and any six free pathology vertices: the pairs are set by hand below.
+  std::uint32_t face = 0;
+  while (face < m.triangle_count() && (m.triangle_group[face] != 0 || !(m.triangle_flags[face] & kTriangleCollide)))
+    ++face;
+  ASSERT_LT(face, m.triangle_count());
+  std::vector<std::uint32_t> verts;
+  for (const std::uint32_t c : m.collide_nodes)
+    if (m.node_group[c] != 0 && m.inv_mass_per_kg[c] > 0.0 && verts.size() < 6) verts.push_back(c);
+  ASSERT_EQ(verts.size(), 6u);
+  const auto& tri = m.triangles[face];
+  const Vec3 a = s.position(tri[0]), b = s.position(tri[1]), c = s.position(tri[2]);
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const double depth = 0.3e-3;
+  for (const std::uint32_t v : verts) s.set_position(v, (a + b + c) / 3.0 + depth * n);
+  // Only these six pairs: the vertices against this face.
+  s.slice_pair_count.fill(0);
+  for (std::size_t i = 0; i < verts.size(); ++i) s.pathology_pairs[i] = {verts[i], face};
+  s.slice_pair_count[0] = verts.size();
+  State unpaired = s;
+  unpaired.slice_pair_count.fill(0);
+  compute_forces(m, s);
+  compute_forces(m, unpaired);
+  const auto extra = [&](std::uint32_t v) {
+    return Vec3(s.f[4 * v] - unpaired.f[4 * v], s.f[4 * v + 1] - unpaired.f[4 * v + 1],
+                s.f[4 * v + 2] - unpaired.f[4 * v + 2]);
+  };
+  const double k = m.options.pathology_contact_n_per_m;
+  Vec3 on_face = Vec3::Zero(), on_vertices = Vec3::Zero();
+  for (const std::uint32_t v : tri) on_face += extra(v);
+  for (const std::uint32_t v : verts) on_vertices += extra(v);
+  // Each vertex has weight 1 and each face node 6/3 = 2: every pair is divided by 2.
+  EXPECT_NEAR((on_face - 6.0 * k * depth / 2.0 * n).norm(), 0.0, 1e-3 * k * depth);
+  EXPECT_NEAR((on_face + on_vertices).norm(), 0.0, 1e-3 * k * depth);  // float sums of large spring forces
+  for (const std::uint32_t v : tri) EXPECT_LE(extra(v).norm(), k * depth * 1.001) << v;
+  for (const std::uint32_t v : verts) EXPECT_NEAR((extra(v) + k * depth / 2.0 * n).norm(), 0.0, 1e-3 * k * depth);
+}
+
 }  // namespace
 }  // namespace hysim::physics

@@ -71,6 +71,26 @@ TEST(ModelBuilder, RejectsBadNodes) {
   EXPECT_NE(model.error().message.find("node 0"), std::string::npos);
 }
 
+TEST(ModelBuilder, RejectsBadSleepOptions) {
+  const auto build = [](double speed, double wake) {
+    ModelBuilder b;
+    b.add_node({0, 0, 0}, 1.0, Material::myoma);
+    SolverOptions o;
+    o.sleep_speed_m_s = speed;
+    o.wake_pressure_pa = wake;
+    return b.build(o);
+  };
+  EXPECT_TRUE(build(0.0, 1.0));
+  EXPECT_TRUE(build(1e-4, 0.5));
+  const auto slow = build(-1e-4, 1.0);
+  ASSERT_FALSE(slow);
+  EXPECT_NE(slow.error().message.find("sleep_speed_m_s"), std::string::npos) << slow.error().message;
+  const auto wake = build(1e-4, 0.0);
+  ASSERT_FALSE(wake);
+  EXPECT_NE(wake.error().message.find("wake_pressure_pa"), std::string::npos) << wake.error().message;
+  EXPECT_FALSE(build(std::nan(""), 1.0));
+}
+
 TEST(Expected, CarriesValueOrError) {
   Expected<int> good = 3;
   Expected<int> bad = fail("x: out of range");

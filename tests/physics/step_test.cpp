@@ -194,6 +194,23 @@ TEST(Pressure, TheRestShapeIsInEquilibriumAtTheRestPressure) {
   EXPECT_NEAR(settle(0.0), at40, 1e-6 * std::abs(rest));  // floored at 40 mmHg
 }
 
+TEST(Recovery, AfterARestoreTheContactLoadsComeBackGradually) {
+  // A load that broke a tick would break the next one the same way: the tissue's share of the
+  // contact loads drops to a quarter per restore (floor 1/256) and grows by 10 % per good tick.
+  const Model model = HangingChain{}.build(SolverOptions{});
+  State s = make_state(model);
+  EXPECT_EQ(s.contact_load_scale, 1.0);
+  for (int restore = 0; restore < 6; ++restore) {
+    s.v[4 * 3 + 1] = std::numeric_limits<float>::quiet_NaN();
+    ASSERT_EQ(step(model, s), StepStatus::restored);
+  }
+  EXPECT_DOUBLE_EQ(s.contact_load_scale, kMinLoadScale);  // 4^-6 is below the floor
+  ASSERT_EQ(step(model, s), StepStatus::ok);
+  EXPECT_DOUBLE_EQ(s.contact_load_scale, kMinLoadScale * kLoadRecovery);
+  for (int t = 0; t < 100; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
+  EXPECT_EQ(s.contact_load_scale, 1.0);  // 1.1^59 > 256: whole again within 60 ticks
+}
+
 TEST(Recovery, ARestoredTickRestartsFromRest) {
   // Restoring x and v of a tick that failed would fail again forever under the same input: the
   // restored state keeps the positions and drops the velocities.
@@ -204,6 +221,131 @@ TEST(Recovery, ARestoredTickRestartsFromRest) {
   ASSERT_EQ(step(model, s), StepStatus::restored);
   for (const float v : s.v) ASSERT_EQ(v, 0.0f);
   EXPECT_EQ(step(model, s), StepStatus::ok);
+}
+
+}  // namespace
+}  // namespace hysim::physics
+
+namespace hysim::physics {
+namespace {
+
+// Sleep: the stand-in cavity with a polyp, built distended at 80 mmHg, let down to 60 mmHg (the walls
+// move in by a fraction of a millimetre and come to rest), untouched.
+struct Sleepy {
+  CavityScene scene;
+  Model model;
+  explicit Sleepy(double sleep_speed_m_s) {
+    CavitySpec spec;
+    spec.around = 24;
+    spec.rings = 10;
+    spec.pathology = Pathology::polyp;
+    scene = make_cavity(spec);
+    SolverOptions o = default_scene_options();
+    o.rest_pressure_pa = mmhg_to_pa(80.0);
+    o.sleep_speed_m_s = sleep_speed_m_s;
+    auto built = scene.builder.build(o);
+    EXPECT_TRUE(built) << built.error().message;
+    model = std::move(*built);
+  }
+  State settled(int ticks) const {
+    State s = make_state(model);
+    s.cavity_pressure_pa = mmhg_to_pa(60.0);
+    s.tool.active = true;
+    s.tool.shape_count = 1;
+    s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 1.5e-3};
+    s.tool.device_position_m = scene.pathology_apex_m + 6e-3 * scene.pathology_normal;  // clear of it
+    for (int t = 0; t < ticks; ++t) EXPECT_EQ(step(model, s), StepStatus::ok);
+    return s;
+  }
+};
+
+double largest_gap_m(const State& a, const State& b) {
+  double gap = 0.0;
+  for (std::size_t i = 0; i < a.node_count(); ++i) gap = std::max(gap, (a.position(i) - b.position(i)).norm());
+  return gap;
+}
+
+TEST(Sleep, IsOffByDefault) {
+  const Model model = HangingChain{}.build(SolverOptions{});
+  State s = make_state(model);
+  for (int t = 0; t < 3000; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
+  EXPECT_FALSE(s.asleep);
+  EXPECT_EQ(s.asleep_ticks, 0u);
+}
+
+TEST(Sleep, AnUntouchedSceneAtRestSleepsWhereTheAwakeSolverComesToRest) {
+  const Sleepy sleepy(1e-4), awake(0.0);
+  State s = sleepy.settled(2000);
+  const State reference = awake.settled(2000);
+  EXPECT_TRUE(s.asleep);
+  EXPECT_GE(s.sleeps, 1u);
+  EXPECT_GT(s.asleep_ticks, 1000u);  // it settles within a fraction of a second (mass damping 150/s)
+  EXPECT_GT(largest_gap_m(s, make_state(sleepy.model)), 50e-6);  // it did move before it slept
+  EXPECT_FALSE(reference.asleep);
+  EXPECT_EQ(reference.asleep_ticks, 0u);
+  // Where it stopped is where the awake solver is: 0.1 mm/s is 0.1 um a tick.
+  EXPECT_LT(largest_gap_m(s, reference), 1e-6);
+  // Asleep, ticks advance time exactly and move nothing.
+  const std::vector<float> x = s.x;
+  const double t0 = s.time_s;
+  const std::uint64_t ticks = s.ticks;
+  for (int t = 0; t < 100; ++t) ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+  EXPECT_EQ(s.x, x);
+  EXPECT_EQ(s.ticks, ticks + 100);
+  EXPECT_NEAR(s.time_s - t0, 0.1, 1e-12);
+  EXPECT_TRUE(s.asleep);
+}
+
+TEST(Sleep, TheToolWakesItInTheTickItTouchesAndFeelsWhatTheAwakeSceneFeels) {
+  const Sleepy sleepy(1e-4), awake(0.0);
+  State s = sleepy.settled(2000), r = awake.settled(2000);
+  ASSERT_TRUE(s.asleep);
+  // Press into the polyp at 20 mm/s and out again: the same forces, tick by tick.
+  int first_s = -1, first_r = -1;
+  double largest = 0.0, worst = 0.0;
+  for (int t = 0; t < 600; ++t) {
+    const double depth = 2e-5 * (t < 300 ? t : 600 - t);
+    for (State* st : {&s, &r})
+      st->tool.device_position_m = sleepy.scene.pathology_apex_m + (6e-3 - depth) * sleepy.scene.pathology_normal;
+    ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+    ASSERT_EQ(step(awake.model, r), StepStatus::ok);
+    if (first_s < 0 && s.device_force_n.norm() > 0.0) first_s = t;
+    if (first_r < 0 && r.device_force_n.norm() > 0.0) first_r = t;
+    if (s.in_contact) {
+      EXPECT_FALSE(s.asleep) << "tick " << t;
+    }
+    largest = std::max(largest, r.device_force_n.norm());
+    worst = std::max(worst, (s.device_force_n - r.device_force_n).norm());
+  }
+  ASSERT_GE(first_r, 0);
+  EXPECT_EQ(first_s, first_r);
+  EXPECT_GT(largest, 0.05);
+  EXPECT_LT(worst, 0.01 * largest);
+  // Out of contact again, it falls asleep again.
+  for (int t = 0; t < 1000; ++t) ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+  EXPECT_TRUE(s.asleep);
+  EXPECT_GE(s.sleeps, 2u);
+}
+
+TEST(Sleep, APressureChangeBeyondTheThresholdOrAHandSetNodeWakesIt) {
+  const Sleepy sleepy(1e-4);
+  State s = sleepy.settled(2000);
+  ASSERT_TRUE(s.asleep);
+  const double p0 = s.cavity_pressure_pa;
+  s.cavity_pressure_pa = p0 + 0.5 * sleepy.model.options.wake_pressure_pa;
+  ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+  EXPECT_TRUE(s.asleep);
+  s.cavity_pressure_pa = p0 + 1.5 * sleepy.model.options.wake_pressure_pa;
+  ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+  EXPECT_FALSE(s.asleep);
+  // A large change moves the wall, and the scene sleeps again once it has come to rest there.
+  s.cavity_pressure_pa = mmhg_to_pa(70.0);
+  const std::vector<float> before = s.x;
+  for (int t = 0; t < 2000; ++t) ASSERT_EQ(step(sleepy.model, s), StepStatus::ok);
+  EXPECT_NE(s.x, before);
+  EXPECT_TRUE(s.asleep);
+  s.set_position(sleepy.model.free_runs.front()[0], s.position(sleepy.model.free_runs.front()[0]));
+  EXPECT_FALSE(s.asleep);
 }
 
 }  // namespace
