@@ -7,6 +7,9 @@ set_property(GLOBAL PROPERTY HYSIM_MODULES "")
 function(hysim_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
+  # No fused multiply-adds behind the code's back: with -march=native GCC would contract a*b+c into
+  # an FMA and the native build would compute other bits than the portable one (replays differ).
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
   if(HYSIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -348,5 +348,41 @@ TEST(Sleep, APressureChangeBeyondTheThresholdOrAHandSetNodeWakesIt) {
   EXPECT_FALSE(s.asleep);
 }
 
+// FNV-1a over the bytes of the positions and velocities.
+std::uint64_t state_bits_hash(const State& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const std::vector<float>* a : {&s.x, &s.v}) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(a->data());
+    for (std::size_t i = 0; i < a->size() * sizeof(float); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+TEST(Determinism, TheStandInSceneReachesItsKnownHash) {
+  // Box2D style: 500 ticks of the stand-in myoma cavity under a swinging pressure and a pressing
+  // tool end in these exact bits on every build of this code (SSE2, no FMA contraction: see
+  // cmake/HysimModule.cmake). A change here means the physics computes something else: if that
+  // is intended, update the constant and say why in the commit.
+  CavitySpec spec;
+  spec.around = 24;
+  spec.rings = 10;
+  CavityScene scene = make_cavity(spec);
+  const auto model = scene.builder.build(default_scene_options());
+  ASSERT_TRUE(model) << model.error().message;
+  State s = make_state(*model);
+  s.tool.active = true;
+  s.tool.shape_count = 1;
+  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2e-3};
+  double largest = 0.0;
+  for (int t = 0; t < 500; ++t) {
+    s.cavity_pressure_pa = mmhg_to_pa(60.0 + 0.06 * t);
+    s.tool.device_position_m = scene.pathology_apex_m + (2.5e-3 - 6e-6 * t) * scene.pathology_normal;
+    ASSERT_EQ(step(*model, s), StepStatus::ok) << "tick " << t;
+    largest = std::max(largest, s.device_force_n.norm());
+  }
+  EXPECT_GT(largest, 0.01) << "the tool touched the myoma";
+  EXPECT_EQ(state_bits_hash(s), 0x651a2d874eb20ddaull) << std::hex << state_bits_hash(s);
+}
+
 }  // namespace
 }  // namespace hysim::physics
