@@ -133,33 +133,46 @@ TEST(Allocation, StepAllocatesNothing) {
   }
 }
 
-TEST(Scene, MyomaCavityRunsSixtySecondsAtOneKilohertz) {
-  // Reduced resolution (the full stand-in is benchmarked, not run for a minute under sanitizers),
-  // same generator and options: pressure swings, the tool presses the myoma and slides off.
+// The stand-in myoma cavity at reduced resolution (the full one is benchmarked, not run for a minute
+// under sanitizers), same generator and options, at rest, with a 2 mm ball for a tool.
+struct ProbedMyoma {
+  CavityScene scene;
+  Model model;
+  State state;
+};
+ProbedMyoma probed_myoma() {
   CavitySpec spec;
   spec.around = 24;
   spec.rings = 10;
-  CavityScene scene = make_cavity(spec);
-  const auto model = scene.builder.build(default_scene_options());
-  ASSERT_TRUE(model) << model.error().message;
-  State s = make_state(*model);
-  s.tool.active = true;
-  s.tool.shape_count = 1;
-  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2e-3};
+  ProbedMyoma p{make_cavity(spec), {}, {}};
+  auto model = p.scene.builder.build(default_scene_options());
+  EXPECT_TRUE(model) << model.error().message;
+  if (model) p.model = std::move(*model);
+  p.state = make_state(p.model);
+  p.state.tool.active = true;
+  p.state.tool.shape_count = 1;
+  p.state.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2e-3};
+  return p;
+}
+
+TEST(Scene, MyomaCavityRunsSixtySecondsAtOneKilohertz) {
+  // Pressure swings, the tool presses the myoma and slides off.
+  ProbedMyoma p = probed_myoma();
+  ASSERT_GT(p.model.node_count(), 0u);
   double max_force = 0.0;
   for (int t = 0; t < 60000; ++t) {
     const double time = t * 1e-3;
-    s.cavity_pressure_pa = mmhg_to_pa(60.0 + 30.0 * std::sin(0.5 * time));
+    p.state.cavity_pressure_pa = mmhg_to_pa(60.0 + 30.0 * std::sin(0.5 * time));
     const double press = 2e-3 * (1.0 - std::cos(2.0 * time));  // 0 .. 4 mm into the myoma
-    s.tool.device_position_m =
-        scene.pathology_apex_m + (2.5e-3 - press) * scene.pathology_normal + Vec3(3e-3 * std::sin(0.3 * time), 0, 0);
-    ASSERT_EQ(step(*model, s), StepStatus::ok) << "tick " << t;
-    max_force = std::max(max_force, s.device_force_n.norm());
+    p.state.tool.device_position_m = p.scene.pathology_apex_m + (2.5e-3 - press) * p.scene.pathology_normal +
+                                     Vec3(3e-3 * std::sin(0.3 * time), 0, 0);
+    ASSERT_EQ(step(p.model, p.state), StepStatus::ok) << "tick " << t;
+    max_force = std::max(max_force, p.state.device_force_n.norm());
   }
-  EXPECT_EQ(s.blowups, 0u);
-  for (const float x : s.x) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_EQ(p.state.blowups, 0u);
+  for (const float x : p.state.x) ASSERT_TRUE(std::isfinite(x));
   EXPECT_GT(max_force, 0.1);  // the myoma was felt
-  EXPECT_LE(max_force, s.haptic.max_force_n + 1e-9);
+  EXPECT_LE(max_force, p.state.haptic.max_force_n + 1e-9);
 }
 
 }  // namespace
@@ -363,25 +376,17 @@ TEST(Determinism, TheStandInSceneReachesItsKnownHash) {
   // tool end in these exact bits on every build of this code (SSE2, no FMA contraction: see
   // cmake/HysimModule.cmake). A change here means the physics computes something else: if that
   // is intended, update the constant and say why in the commit.
-  CavitySpec spec;
-  spec.around = 24;
-  spec.rings = 10;
-  CavityScene scene = make_cavity(spec);
-  const auto model = scene.builder.build(default_scene_options());
-  ASSERT_TRUE(model) << model.error().message;
-  State s = make_state(*model);
-  s.tool.active = true;
-  s.tool.shape_count = 1;
-  s.tool.shapes[0] = {.a_m = Vec3::Zero(), .b_m = Vec3::Zero(), .radius_m = 2e-3};
+  ProbedMyoma p = probed_myoma();
+  ASSERT_GT(p.model.node_count(), 0u);
   double largest = 0.0;
   for (int t = 0; t < 500; ++t) {
-    s.cavity_pressure_pa = mmhg_to_pa(60.0 + 0.06 * t);
-    s.tool.device_position_m = scene.pathology_apex_m + (2.5e-3 - 6e-6 * t) * scene.pathology_normal;
-    ASSERT_EQ(step(*model, s), StepStatus::ok) << "tick " << t;
-    largest = std::max(largest, s.device_force_n.norm());
+    p.state.cavity_pressure_pa = mmhg_to_pa(60.0 + 0.06 * t);
+    p.state.tool.device_position_m = p.scene.pathology_apex_m + (2.5e-3 - 6e-6 * t) * p.scene.pathology_normal;
+    ASSERT_EQ(step(p.model, p.state), StepStatus::ok) << "tick " << t;
+    largest = std::max(largest, p.state.device_force_n.norm());
   }
   EXPECT_GT(largest, 0.01) << "the tool touched the myoma";
-  EXPECT_EQ(state_bits_hash(s), 0x651a2d874eb20ddaull) << std::hex << state_bits_hash(s);
+  EXPECT_EQ(state_bits_hash(p.state), 0x651a2d874eb20ddaull) << std::hex << state_bits_hash(p.state);
 }
 
 }  // namespace
