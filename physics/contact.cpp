@@ -25,6 +25,12 @@ void grow(Box& box, const Vec3& p, double r) {
   }
 }
 
+// Copies the (x, y, z) rows of `nodes` from x into ref (the positions a later drift is measured from).
+void remember_rows(const std::vector<std::uint32_t>& nodes, const float* x, std::vector<float>& ref) {
+  for (const std::uint32_t v : nodes)
+    for (std::size_t c = 0; c < 3; ++c) ref[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+}
+
 void clear_tool(State& s) {
   s.device_force_n.setZero();
   s.tissue_force_n.setZero();
@@ -80,14 +86,12 @@ void maintain_bvh(const Model& m, State& s) {
     new_epoch |= !(ex * ex + ey * ey + ez * ez <= drift2);
   }
   if (new_epoch) {
-    for (const std::uint32_t v : m.moving_collide_nodes)
-      for (std::size_t c = 0; c < 3; ++c) s.pair_ref_x[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+    remember_rows(m.moving_collide_nodes, x, s.pair_ref_x);
     ++s.pair_epoch;
   }
   if (!stale) return;
   refit_bvh(m, x, kBvhMargin, s.bvh_boxes);
-  for (const std::uint32_t v : m.collide_nodes)
-    for (std::size_t c = 0; c < 3; ++c) s.bvh_ref_x[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+  remember_rows(m.collide_nodes, x, s.bvh_ref_x);
   s.bvh_fresh = true;
   ++s.bvh_refits;
 }

@@ -6,15 +6,13 @@ void State::set_position(std::size_t i, const Vec3& p) {
   for (int c = 0; c < 3; ++c) x[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(p[c]);
   forces_valid = false;
   bvh_fresh = false;  // a node moved outside step(), perhaps a fixed one: refit, re-pair
-  asleep = false;
-  rest_ticks = 0;
+  wake();
 }
 
 void State::set_velocity(std::size_t i, const Vec3& u) {
   for (int c = 0; c < 3; ++c) v[4 * i + static_cast<std::size_t>(c)] = static_cast<float>(u[c]);
   forces_valid = false;
-  asleep = false;
-  rest_ticks = 0;
+  wake();
 }
 
 State make_state(const Model& model) {

@@ -154,6 +154,11 @@ struct State {
   Vec3 velocity(std::size_t i) const { return {v[4 * i], v[4 * i + 1], v[4 * i + 2]}; }
   void set_position(std::size_t i, const Vec3& p);
   void set_velocity(std::size_t i, const Vec3& u);
+  //! Ends a sleep, or a run of rest ticks toward one.
+  void wake() {
+    asleep = false;
+    rest_ticks = 0;
+  }
 };
 
 //! A state at the model's rest shape, at rest, with every buffer sized for the session.

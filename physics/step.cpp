@@ -172,6 +172,11 @@ bool at_rest(const Model& m, const State& s, double dt) {
   return rest;
 }
 
+// The pressure has left the band of wake_pressure_pa around where the rest began (NaN counts as moved).
+bool pressure_moved(const Model& m, const State& s) {
+  return !(std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) <= m.options.wake_pressure_pa);
+}
+
 // After an awake tick: count it at rest or not; after kSleepTicks at rest under a steady pressure,
 // stop the free nodes and sleep (the boxes refit to where they stopped).
 void update_sleep(const Model& m, State& s, double dt) {
@@ -180,7 +185,7 @@ void update_sleep(const Model& m, State& s, double dt) {
     return;
   }
   if (s.rest_ticks == 0) s.rest_pressure_ref_pa = s.cavity_pressure_pa;
-  if (std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) > m.options.wake_pressure_pa) {
+  if (pressure_moved(m, s)) {
     s.rest_ticks = 0;
     return;
   }
@@ -190,11 +195,6 @@ void update_sleep(const Model& m, State& s, double dt) {
   s.asleep = true;
   ++s.sleeps;
   maintain_bvh(m, s);
-}
-
-// Asleep, the pressure moved or a node was set by hand (set_position clears bvh_fresh).
-bool wakes(const Model& m, const State& s) {
-  return !s.bvh_fresh || !(std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) <= m.options.wake_pressure_pa);
 }
 
 }  // namespace
@@ -218,10 +218,8 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   Clock::time_point t = prof ? Clock::now() : Clock::time_point{};
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dt / m.substep_s - 1e-9)));
   const float h = static_cast<float>(dt / static_cast<double>(n));
-  if (s.asleep && wakes(m, s)) {
-    s.asleep = false;
-    s.rest_ticks = 0;
-  }
+  // Asleep, the pressure moved or a node was set by hand (set_position clears bvh_fresh).
+  if (s.asleep && (!s.bvh_fresh || pressure_moved(m, s))) s.wake();
   // Asleep, nothing has moved since the boxes were refit: only the tool is placed, and a touch wakes.
   bool tool_placed = false;
   if (s.asleep) {
@@ -235,8 +233,7 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
       if (prof) ++prof->ticks;
       return StepStatus::ok;
     }
-    s.asleep = false;
-    s.rest_ticks = 0;
+    s.wake();
   }
   // Last good state: the start of this tick (only free nodes change within a tick).
   copy_free(m, s.x.data(), s.good_x.data());
