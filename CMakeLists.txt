@@ -19,6 +19,7 @@ include(HysimModule)
 include(HysimVersion)
 
 # The module DAG, in dependency order; each folder declares its own DEPENDS in its CMakeLists.txt.
+add_subdirectory(base)
 add_subdirectory(physics)
 add_subdirectory(pathology)
 add_subdirectory(haptics)

@@ -29,7 +29,7 @@ function(hysim_add_module name)
   set(module_deps "")
   set(link_deps "")
   foreach(dep IN LISTS ARG_DEPENDS)
-    if(dep MATCHES "^(physics|pathology|haptics|render|scenarios|engine)$")
+    if(dep MATCHES "^(base|physics|pathology|haptics|render|scenarios|engine)$")
       if(NOT dep IN_LIST known)
         message(FATAL_ERROR "hysim module '${name}' depends on module '${dep}', which is not defined "
                             "before it: the module graph must be a DAG declared in dependency order.")

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
 #include "hysim/version.hpp"
 
@@ -17,8 +18,13 @@ int run_cli(int argc, const char* const* argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // Help and version exit 0; every other parse error is bad input (exit 2) with one line on stderr.
-    const int rc = app.exit(e, std::cout, std::cerr);
-    return rc == 0 ? kOk : kBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e, std::cout, std::cerr) == 0 ? kOk : kBadInput;
+    std::cerr << "hysim: " << e.what() << "\n";
+    return kBadInput;
+  }
+  if (const std::string empty = empty_value_error(app); !empty.empty()) {
+    std::cerr << "hysim: " << empty << "\n";
+    return kBadInput;
   }
   for (const auto& command : commands)
     if (command.app->parsed()) return command.run();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/bench_cases.hpp"
+#include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
 #include "engine/probe_site.hpp"
 #include "engine/scene_setup.hpp"
@@ -227,12 +228,12 @@ void add_bench_command(CLI::App& root, Commands& commands) {
   auto* physics = bench->add_subcommand("physics", "Spring evaluations/s, scene tick time by phase, probe curves");
   auto opt = std::make_shared<BenchOptions>();
   physics->add_flag("--json", opt->json, "Print one JSON object");
-  physics->add_option("--ticks", opt->ticks, "Timed ticks per scene")->check(CLI::Range(100, 1000000));
+  physics->add_option("--ticks", opt->ticks, "Timed ticks per scene")->transform(integer_in(100, 1000000));
   physics->add_option("--substeps", opt->substeps, "Substeps per tick (mass scaling covers the rest)")
-      ->check(CLI::Range(1, 64));
-  physics->add_option("--tick-ms", opt->tick_ms, "Tick [ms]")->check(CLI::Range(0.25, 2.0));
+      ->transform(integer_in(1, 64));
+  physics->add_option("--tick-ms", opt->tick_ms, "Tick [ms]")->transform(real_in(0.25, 2.0, "ms"));
   physics->add_option("--pressure-mmhg", opt->pressure_mmhg, "Distension pressure [mmHg]")
-      ->check(CLI::Range(0.0, 200.0));
+      ->transform(real_in(0.0, 200.0, "mmHg"));
   physics->add_flag("--quick", opt->quick, "Smaller lattices and shorter runs (for smoke tests)");
   commands.push_back({physics, [opt] { return run_bench(*opt); }});
 }

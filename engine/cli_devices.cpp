@@ -2,6 +2,7 @@
 // report with a profile (for people writing profiles).
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
 #include "haptics/device_handler.hpp"
 #include "haptics/profile.hpp"
@@ -146,23 +148,53 @@ std::string human_line(const std::string& name, double t_ms, const hp::DeviceSam
   return buf;
 }
 
+// A script is played in its own time, not the wall clock's: every event is printed once at its
+// script time, however busy the machine (a sample the polling loop would see is what a device
+// reports; malformed and NaN reports are dropped, as the device layer drops them).
+int play_script(const DevicesOptions& o) {
+  hp::ScriptResult script = hp::load_device_script(o.script);
+  if (!script.ok) {
+    std::cerr << "hysim devices --script: " << script.error << "\n";
+    return kBadInput;
+  }
+  const std::string name = std::filesystem::path(o.script).filename().string();
+  const double end_ms = o.duration_ms > 0
+                            ? static_cast<double>(o.duration_ms)
+                            : (script.script.events.empty() ? 0.0 : script.script.events.back().t_s * 1e3) + 1;
+  hp::ScriptedDriver driver(std::move(script.script), nullptr, false);
+  hp::DeviceSample sample;
+  sample.connected = driver.open(0.0);
+  for (std::int64_t t = 0; static_cast<double>(t) < end_ms; ++t) {
+    const double now_s = static_cast<double>(t) * 1e-3;
+    if (!sample.connected) {
+      if (!driver.open(now_s)) continue;
+      sample.connected = true;
+    }
+    for (;;) {
+      const hp::DeviceSample previous = sample;
+      const hp::PollStatus status = driver.poll(sample, now_s, 0);
+      if (status == hp::PollStatus::nothing) break;
+      if (status == hp::PollStatus::malformed) continue;
+      if (status == hp::PollStatus::disconnected) sample.connected = false;
+      if (status == hp::PollStatus::sample && !std::isfinite(sample.position_m[0])) {
+        sample = previous;
+        continue;
+      }
+      ++sample.sequence;
+      const double t_ms = static_cast<double>(t);
+      std::cout << (o.json ? hp::sample_json(name, t_ms, sample) : human_line(name, t_ms, sample)) << "\n";
+      if (!sample.connected) break;
+    }
+  }
+  return kOk;
+}
+
 int run_monitor(const DevicesOptions& o) {
+  if (!o.script.empty()) return play_script(o);
   std::vector<std::unique_ptr<hp::Device>> devices;
   hp::DeviceHandler handler(load_profiles(o));
   if (!o.falcon_firmware.empty()) handler.set_falcon_firmware(o.falcon_firmware);
-  if (!o.script.empty()) {
-    hp::ScriptResult script = hp::load_device_script(o.script);
-    if (!script.ok) {
-      std::cerr << "hysim devices --script: " << script.error << "\n";
-      return kBadInput;
-    }
-    hp::DeviceSpec spec;
-    spec.model_name = std::filesystem::path(o.script).filename().string();
-    spec.role = hp::Role::both;
-    auto device = hp::make_scripted_device(std::move(script.script), nullptr, spec, hp::PolledDeviceConfig{});
-    device->start();
-    devices.push_back(std::move(device));
-  } else {
+  {
     for (const hp::DeviceCandidate& c : handler.enumerate()) {
       if (!(c.profile || c.backend == "libusb") || !c.note.empty()) continue;
       std::unique_ptr<hp::Device> d = handler.open(c);
@@ -208,7 +240,7 @@ void add_devices_command(CLI::App& root, Commands& commands) {
   auto* monitor = app->add_flag("--monitor", o->monitor, "Print live decoded state of every supported device");
   app->add_flag("--json", o->json, "With --monitor: one JSON object per line (position in mm)")->needs(monitor);
   app->add_option("--duration-ms", o->duration_ms, "With --monitor: stop after N ms (default: until Ctrl-C)")
-      ->check(CLI::Range(1LL, 86400000LL))
+      ->transform(integer_in(1, 86400000))
       ->needs(monitor);
   app->add_option("--script", o->script, "With --monitor: play a device script file instead of hardware")
       ->needs(monitor);

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "base/output_files.hpp"
 #include "engine/commands.hpp"
 #include "engine/pathology_flags.hpp"
 #include "pathology/designer.hpp"
@@ -56,11 +57,7 @@ int failure(const std::string& message) {
 
 // The folder of an output file must exist: a missing one is a mistake in the command line.
 std::string check_output_path(const char* flag, const std::string& path) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-    return std::string(flag) + " '" + path + "': the folder '" + parent.string() + "' does not exist";
-  if (std::filesystem::is_directory(path, ec)) return std::string(flag) + " '" + path + "' is a folder";
+  if (const auto problem = base::output_problem(path)) return std::string(flag) + " '" + path + "' " + *problem;
   return {};
 }
 
@@ -134,22 +131,8 @@ std::string write_profile_png(const std::string& path, const Pathology& result) 
   polyline(1, undistorted, true, grey);
   polyline(1, right, false, red);
   polyline(1, left, false, red);
-  // Atomic: write beside the target, then rename.
-  const auto target = std::filesystem::path(path);
-  const auto temporary =
-      target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  if (!stbi_write_png(temporary.string().c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3)) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return "--profile-png '" + path + "': cannot write the file";
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return "--profile-png '" + path + "': " + ec.message();
-  }
+  if (!stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
+    return "--profile-png: cannot write the file";
   return {};
 }
 
@@ -230,10 +213,13 @@ int run_generate(const GenerateOptions& o) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!result) return failure(result.error().message);
   const pathology::TriangleMesh exported = o.cap ? pathology::capped_surface(*result) : result->surface;
+  base::OutputSet outputs;  // the mesh and the plot are published together
   if (!o.out.empty())
-    if (auto s = pathology::write_mesh(o.out, exported); !s) return failure(s.error().message);
+    if (auto s = pathology::write_mesh(outputs.stage(o.out), exported); !s) return failure(s.error().message);
   if (!o.profile_png.empty())
-    if (auto e = write_profile_png(o.profile_png, *result); !e.empty()) return failure(e);
+    if (auto e = write_profile_png(outputs.stage(o.profile_png).string(), *result); !e.empty())
+      return failure("--profile-png '" + o.profile_png + "': cannot write the file");
+  if (const auto error = outputs.commit()) return failure(*error);
   if (o.json) std::cout << json_summary(*result, exported, o.cap, ms, o.out) << std::endl;
   return kOk;
 }

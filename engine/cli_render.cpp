@@ -1,6 +1,7 @@
 // `hysim render`: one endoscope (or outside) view of a scene file or the default organ, as a PNG.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <iostream>
@@ -8,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "base/output_files.hpp"
+#include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
 #include "engine/render_scene.hpp"
 #include "pathology/mesh_io.hpp"
@@ -43,6 +46,8 @@ int fail_input(const std::string& message) {
 }
 
 int run_render(const RenderFlags& f) {
+  const std::filesystem::path inputs[] = {f.scene};
+  if (const auto problem = base::output_problem(f.out, inputs)) return fail_input("--out '" + f.out + "' " + *problem);
   // The scene: an organ (with ostia and a known axis) when the file is one, else a plain mesh.
   RenderScene scene;
   std::optional<pathology::Organ> organ;
@@ -140,8 +145,13 @@ int run_render(const RenderFlags& f) {
     std::cerr << "hysim render: " << status.error().message << "\n";
     return kFailure;
   }
-  if (auto status = render::save_png(r.read_pixels(), f.out); !status) {
+  base::OutputSet png;
+  if (auto status = render::save_png(r.read_pixels(), png.stage(f.out).string()); !status) {
     std::cerr << "hysim render: " << status.error().message << "\n";
+    return kFailure;
+  }
+  if (const auto moved = png.commit()) {
+    std::cerr << "hysim render: " << *moved << "\n";
     return kFailure;
   }
   std::cout << "wrote " << f.out << " (" << f.width << "x" << f.height << ", " << r.gl_description() << ")\n";
@@ -165,37 +175,39 @@ void add_render_command(CLI::App& root, Commands& commands) {
   app->add_option("--up", flags->up, "Scope up at zero lens rotation, X,Y,Z (light post opposite)")
       ->capture_default_str();
   app->add_option("--lens-rotation", flags->lens_rotation_deg, "Lens rotation about the shaft [deg]")
-      ->check(CLI::Range(-360.0f, 360.0f))
+      ->transform(real_in(-360.0, 360.0, "deg"))
       ->capture_default_str();
   app->add_option("--oblique", flags->oblique_deg, "Oblique angle of the lens [deg]: 0, 12 or 30")
-      ->check(CLI::IsMember({0.0f, 12.0f, 30.0f}))
+      ->transform(real_of({0.0, 12.0, 30.0}, "deg"))
       ->capture_default_str();
   app->add_option("--fov", flags->fov_deg, "Field of view across the round image [deg]")
-      ->check(CLI::Range(40.0f, 120.0f))
+      ->transform(real_in(40.0, 120.0, "deg"))
       ->capture_default_str();
   app->add_option("--distortion", flags->distortion, "Lens kappa: 1 rectilinear, 0.5 stereographic, ->0 equidistant")
-      ->check(CLI::Range(0.001f, 1.0f))
+      ->transform(real_in(0.001, 1.0))
       ->capture_default_str();
-  app->add_option("--width", flags->width, "Image width [px]")->check(CLI::Range(64, 4096))->capture_default_str();
-  app->add_option("--height", flags->height, "Image height [px]")->check(CLI::Range(64, 4096))->capture_default_str();
+  app->add_option("--width", flags->width, "Image width [px]")->transform(integer_in(64, 4096))->capture_default_str();
+  app->add_option("--height", flags->height, "Image height [px]")
+      ->transform(integer_in(64, 4096))
+      ->capture_default_str();
   app->add_option("--instrument", flags->instrument, "Instrument in the working channel")
       ->check(CLI::IsMember({"none", "grasper", "loop"}))
       ->capture_default_str();
   app->add_option("--instrument-extension", flags->extension_mm, "Instrument tip ahead of the lens [mm]")
-      ->check(CLI::Range(0.0f, 40.0f))
+      ->transform(real_in(0.0, 40.0, "mm"))
       ->capture_default_str();
   app->add_option("--jaw-opening", flags->jaw_opening_deg, "Grasper jaw opening [deg]")
-      ->check(CLI::Range(0.0f, 60.0f))
+      ->transform(real_in(0.0, 60.0, "deg"))
       ->capture_default_str();
   app->add_flag("--petechiae", flags->petechiae, "Hemorrhagic spots on polyps");
   app->add_option("--view", flags->view, "endoscope, or the instructor's outside view")
       ->check(CLI::IsMember({"endoscope", "outside"}))
       ->capture_default_str();
   app->add_flag("--overlay", flags->overlay, "Draw the overlay (time, force, pressure, briefing)");
-  app->add_option("--elapsed", flags->elapsed_s, "Overlay: elapsed time [s]")->check(CLI::Range(0.0f, 1e6f));
-  app->add_option("--force", flags->force_n, "Overlay: instrument force [N]")->check(CLI::Range(0.0f, 100.0f));
+  app->add_option("--elapsed", flags->elapsed_s, "Overlay: elapsed time [s]")->transform(real_in(0.0, 1e6, "s"));
+  app->add_option("--force", flags->force_n, "Overlay: instrument force [N]")->transform(real_in(0.0, 100.0, "N"));
   app->add_option("--pressure", flags->pressure_mmhg, "Overlay: distension pressure [mmHg]")
-      ->check(CLI::Range(0.0f, 300.0f));
+      ->transform(real_in(0.0, 300.0, "mmHg"));
   app->add_option("--briefing", flags->briefing, "Overlay: task briefing ('\\n' separates lines)");
   commands.push_back({app, [flags] {
                         if (flags->scene.empty() && !flags->default_organ)

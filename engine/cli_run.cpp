@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
 #include "engine/session.hpp"
 #include "scenarios/seed.hpp"
@@ -17,8 +18,8 @@ void add_run_command(CLI::App& root, Commands& commands) {
   app->add_option("--seed", *seed_text, "Session seed (decimal or 0x hex); default: the case's, else fresh");
   app->add_flag("--headless", o->headless, "No window (as fast as the machine allows unless --realtime)");
   app->add_flag("--realtime", o->realtime, "Headless at wall-clock pace");
-  app->add_option("--ticks", o->ticks, "Ticks to run (1 ms each by default)")->check(CLI::Range(1ULL, 1ULL << 40));
-  app->add_option("--tick-ms", o->tick_ms, "Tick period [ms], 0.25 to 2")->check(CLI::Range(0.25, 2.0));
+  app->add_option("--ticks", o->ticks, "Ticks to run (1 ms each by default)")->transform(integer_in(1, 1ULL << 40));
+  app->add_option("--tick-ms", o->tick_ms, "Tick period [ms], 0.25 to 2")->transform(real_in(0.25, 2.0, "ms"));
   app->add_option("--input", o->input, "auto | tour | keyboard | mock:SCRIPT | hid | falcon");
   app->add_option("--falcon-firmware", o->falcon_firmware, "Novint Falcon firmware file (for --input falcon)");
   app->add_option("--record", o->record, "Record the session to FILE");
@@ -26,9 +27,9 @@ void add_run_command(CLI::App& root, Commands& commands) {
   app->add_option("--screenshot", o->screenshot, "Write the final endoscope view as PNG");
   commands.push_back({app, [o, seed_text] {
                         if (!seed_text->empty()) {
-                          const auto seed = scenarios::parse_seed(*seed_text);
+                          const auto seed = scenarios::parse_seed(*seed_text, "--seed");
                           if (!seed) {
-                            std::cerr << "--seed " << seed.error().message << "\n";
+                            std::cerr << "hysim run: " << seed.error().message << "\n";
                             return static_cast<int>(kBadInput);
                           }
                           o->seed = *seed;
@@ -40,7 +41,7 @@ void add_run_command(CLI::App& root, Commands& commands) {
 void add_replay_command(CLI::App& root, Commands& commands) {
   auto o = std::make_shared<ReplayOptions>();
   auto* app = root.add_subcommand("replay", "Re-run a recorded session exactly");
-  app->add_option("file", o->file, "Recording file")->required()->check(CLI::ExistingFile);
+  app->add_option("RECORDING", o->file, "Recording file (.hysimrec)")->required()->check(CLI::ExistingFile);
   app->add_flag("--headless", o->headless, "No window (default)");
   auto window = std::make_shared<bool>(false);
   app->add_flag("--window", *window, "Show the replay in a window, in real time");

@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "base/number.hpp"
+#include "base/output_files.hpp"
 #include "engine/commands.hpp"
 #include "engine/pathology_flags.hpp"
 #include "pathology/mesh_io.hpp"
@@ -60,6 +62,11 @@ std::string vec_mm(const Vec3& v) {
   return o.str();
 }
 
+// The Figure 2 stage meshes `--stages` writes.
+constexpr const char* kStageFiles[] = {"before_merge.ply", "rim_connections.ply", "after_relaxation.ply"};
+// Pathologies one scene may carry (the case files' limit as well).
+constexpr std::uint64_t kMaxPathologies = 8;
+
 int bad_input(const std::string& message) {
   std::cerr << "hysim scene: " << message << "\n";
   return kBadInput;
@@ -67,26 +74,44 @@ int bad_input(const std::string& message) {
 
 int run_scene(CLI::App* app, const SceneOptions& o) {
   SceneRequest request;
-  {
-    std::uint64_t seed = 0;
-    std::istringstream in(o.seed);
-    if (!(in >> seed) || !in.eof() || o.seed.empty() || o.seed[0] == '-')
-      return bad_input("--seed '" + o.seed + "' is out of range: must be an unsigned 64-bit integer");
-    request.seed = seed;
+  if (const auto seed = base::parse_unsigned(o.seed, 0, UINT64_MAX, base::Hex::allowed); seed) {
+    request.seed = seed.value;
+  } else {
+    return bad_input(base::number_message("--seed", o.seed, seed.problem, "0 to 18446744073709551615, or 0x hex"));
   }
   if (o.out.empty()) return bad_input("--out is required");
   if (auto fmt = mesh_format_from_path(o.out); !fmt) return bad_input("--out " + fmt.error().message);
+  // Every output is checked before any work: the mesh, the labels beside it, the stage folder.
+  const std::filesystem::path out(o.out);
+  std::filesystem::path labels = out;
+  labels.replace_extension(".labels.json");
+  const std::filesystem::path inputs[] = {o.organ};
+  for (const auto& [flag, path] : {std::pair{"--out", out}, std::pair{"--out (labels)", labels}})
+    if (const auto problem = base::output_problem(path, inputs))
+      return bad_input(std::string(flag) + " '" + path.string() + "' " + *problem);
+  if (!o.stages.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(o.stages, ec) && !std::filesystem::is_directory(o.stages, ec))
+      return bad_input("--stages '" + o.stages + "' is a file, not a folder");
+    const std::filesystem::path stage_dir(o.stages);
+    const auto parent = stage_dir.has_parent_path() ? stage_dir.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(stage_dir, ec) && !std::filesystem::is_directory(parent, ec))
+      return bad_input("--stages '" + o.stages + "' is in a folder that does not exist ('" + parent.string() + "')");
+    for (const char* name : kStageFiles)
+      if (std::filesystem::is_directory(stage_dir / name, ec))
+        return bad_input("--stages '" + o.stages + "': '" + (stage_dir / name).string() + "' is a folder, not a file");
+  }
   if (!o.location.empty()) {
     auto r = region_from_string(o.location);
     if (!r) return bad_input("--location " + r.error().message);
     request.location = *r;
   }
   if (!o.pathologies.empty()) {
-    std::istringstream in(o.pathologies);
-    unsigned n = 0;
-    if (!(in >> n) || !in.eof() || n < 1 || n > 8 || o.pathologies[0] == '-')
-      return bad_input("--pathologies '" + o.pathologies + "' is out of range: must be an integer in [1, 8]");
-    request.count = n;
+    const auto n = base::parse_unsigned(o.pathologies, 1, kMaxPathologies);
+    if (!n)
+      return bad_input(base::number_message("--pathologies", o.pathologies, n.problem,
+                                            "an integer 1 to " + std::to_string(kMaxPathologies)));
+    request.count = static_cast<unsigned>(n.value);
   }
   // Group the pathology flags: each --type starts a pathology; flags before the first --type are an error.
   std::vector<PathologyFlags> groups;
@@ -101,7 +126,13 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
     if (!slot.empty()) return bad_input(flag + " given twice for pathology " + std::to_string(groups.size()));
     slot = value;
   }
-  const Rng root(request.seed);
+  if (groups.size() > kMaxPathologies)
+    return bad_input(std::to_string(groups.size()) + " pathologies given (--type " + std::to_string(groups.size()) +
+                     " times) (allowed: 1 to " + std::to_string(kMaxPathologies) + ")");
+  if (request.count && !groups.empty() && *request.count < groups.size())
+    return bad_input("--pathologies " + o.pathologies + " is fewer than the " + std::to_string(groups.size()) +
+                     " pathologies given with --type (allowed: " + std::to_string(groups.size()) + " to " +
+                     std::to_string(kMaxPathologies) + ")");
   for (std::size_t k = 0; k < groups.size(); ++k) {
     groups[k].seed = std::to_string(derive_seed(request.seed, "design/" + std::to_string(k)));
     auto params = pathology_params_from_flags(groups[k]);
@@ -138,17 +169,10 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
     return kFailure;
   }
   const Scene& scene = *result.scene;
-  // Outputs: the mesh (atomic), the labels JSON, the stages.
+  // Outputs: the mesh, the labels JSON and the stages, published together or not at all.
   auto tw = std::chrono::steady_clock::now();
-  const std::filesystem::path out(o.out);
-  std::filesystem::path labels = out;
-  labels.replace_extension(".labels.json");
-  if (!o.stages.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.stages, ec);
-    if (ec) return bad_input("--stages '" + o.stages + "': cannot create the folder: " + ec.message());
-  }
-  if (auto s = write_mesh(out, scene.mesh); !s) {
+  base::OutputSet outputs;
+  if (auto s = write_mesh(outputs.stage(out), scene.mesh); !s) {
     std::cerr << "hysim scene: " << s.error().message << "\n";
     return kFailure;
   }
@@ -161,27 +185,33 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
     for (std::size_t v = 0; v < scene.region.size(); ++v)
       j << (v ? "," : "") << "\"" << to_string(scene.region[v]) << "\"";
     j << "]}\n";
-    const std::filesystem::path tmp = labels.string() + ".tmp";
-    std::ofstream f(tmp);
+    std::ofstream f(outputs.stage(labels), std::ios::binary);
     f << j.str();
     f.close();
     if (!f) {
-      std::filesystem::remove(out);
       std::cerr << "hysim scene: cannot write '" << labels.string() << "'\n";
       return kFailure;
     }
-    std::filesystem::rename(tmp, labels);
   }
   if (!o.stages.empty()) {
     const std::filesystem::path dir(o.stages);
-    for (auto [name, mesh] : {std::pair{"before_merge.ply", &scene.stages.before_merge},
-                              std::pair{"rim_connections.ply", &scene.stages.rim_connections},
-                              std::pair{"after_relaxation.ply", &scene.stages.after_relaxation}}) {
-      if (auto s = write_mesh(dir / name, *mesh); !s) {
+    std::error_code ec;
+    const bool made_dir = !std::filesystem::exists(dir, ec);
+    std::filesystem::create_directories(dir, ec);
+    if (ec) return bad_input("--stages '" + o.stages + "': cannot create the folder: " + ec.message());
+    const TriangleMesh* meshes[] = {&scene.stages.before_merge, &scene.stages.rim_connections,
+                                    &scene.stages.after_relaxation};
+    for (std::size_t k = 0; k < std::size(kStageFiles); ++k) {
+      if (auto s = write_mesh(outputs.stage(dir / kStageFiles[k]), *meshes[k]); !s) {
         std::cerr << "hysim scene: " << s.error().message << "\n";
+        if (made_dir) std::filesystem::remove_all(dir, ec);
         return kFailure;
       }
     }
+  }
+  if (const auto error = outputs.commit()) {
+    std::cerr << "hysim scene: " << *error << "\n";
+    return kFailure;
   }
   const double write_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
   (void)t0;

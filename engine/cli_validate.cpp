@@ -26,9 +26,9 @@ void add_validate_command(CLI::App& root, Commands& commands) {
   commands.push_back({app, [options] {
                         std::optional<std::uint64_t> seed;
                         if (!options->resolve_seed.empty()) {
-                          const auto parsed = scenarios::parse_seed(options->resolve_seed);
+                          const auto parsed = scenarios::parse_seed(options->resolve_seed, "--resolve");
                           if (!parsed) {
-                            std::cerr << "--resolve: " << parsed.error().message << "\n";
+                            std::cerr << "hysim validate: " << parsed.error().message << "\n";
                             return static_cast<int>(kBadInput);
                           }
                           seed = *parsed;

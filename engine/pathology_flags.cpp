@@ -1,8 +1,10 @@
 #include "engine/pathology_flags.hpp"
 
 #include <charconv>
+
 #include <cmath>
 #include <limits>
+#include "base/number.hpp"
 
 namespace hysim::engine {
 
@@ -26,25 +28,18 @@ std::string range_hint(const std::string& flag) {
   return "a finite number";
 }
 
-// A whole-string finite number.
+// A whole-string finite decimal number, read and worded as every number is (base/number.hpp).
 Expected<double> parse_double(const std::string& flag, const std::string& text) {
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec == std::errc::invalid_argument || ptr != end)
-    return fail(flag + " '" + text + "' is not a number: must be " + range_hint(flag));
-  if (ec == std::errc::result_out_of_range || !std::isfinite(value))
-    return fail(flag + " '" + text + "' is out of range: must be " + range_hint(flag));
-  return value;
+  const auto r = base::parse_real(text);
+  if (!r) return fail(base::number_message(flag, text, r.problem, range_hint(flag)));
+  return r.value;
 }
 
-Expected<std::uint64_t> parse_unsigned(const std::string& flag, const std::string& text, const std::string& range) {
-  std::uint64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    return fail(flag + " '" + text + "' is out of range: must be an integer in " + range);
-  return value;
+Expected<std::uint64_t> parse_unsigned(const std::string& flag, const std::string& text, const std::string& range,
+                                       base::Hex hex = base::Hex::no) {
+  const auto r = base::parse_unsigned(text, 0, UINT64_MAX, hex);
+  if (!r) return fail(base::number_message(flag, text, r.problem, range));
+  return r.value;
 }
 
 Expected<double> parse_mm(const std::string& flag, const std::string& text) {
@@ -181,18 +176,19 @@ Expected<PathologyParams> pathology_params_from_flags(const PathologyFlags& f) {
     stalk_length = *v;
   }
   if (!f.seed.empty()) {
-    auto s = parse_unsigned("--seed", f.seed, "[0, 18446744073709551615]");
+    auto s = parse_unsigned("--seed", f.seed, "0 to 18446744073709551615, or 0x hex", base::Hex::allowed);
     if (!s) return s.error();
     p.seed = *s;
   }
   if (!f.resolution.empty()) {
     const std::size_t x = f.resolution.find_first_of("xX");
     const std::string form = "[4, 512]x[8, 512] (RINGSxPOINTS, e.g. 48x32)";
-    if (x == std::string::npos) return fail("--resolution '" + f.resolution + "' is out of range: must be " + form);
+    if (x == std::string::npos)
+      return fail(base::number_message("--resolution", f.resolution, base::NumberProblem::not_a_number, form));
     auto rings = parse_unsigned("--resolution", f.resolution.substr(0, x), form);
     auto points = parse_unsigned("--resolution", f.resolution.substr(x + 1), form);
     if (!rings || !points || *rings > 100000 || *points > 100000)
-      return fail("--resolution '" + f.resolution + "' is out of range: must be " + form);
+      return fail(base::number_message("--resolution", f.resolution, base::NumberProblem::out_of_range, form));
     p.rings = static_cast<std::uint32_t>(*rings);
     p.points = static_cast<std::uint32_t>(*points);
   }

@@ -1,5 +1,8 @@
 #include "engine/report.hpp"
 
+#include <optional>
+#include "base/output_files.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -215,22 +218,41 @@ std::string report_html(const ReportInput& in) {
   return h.str();
 }
 
-Status write_report(const std::filesystem::path& dir, const ReportInput& in) {
+std::optional<std::string> report_problem(const std::filesystem::path& dir) {
   std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) return "is a file, not a folder";
+  if (!std::filesystem::is_directory(dir, ec)) {
+    const auto parent = dir.has_parent_path() ? dir.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(parent, ec))
+      return "is in a folder that does not exist ('" + parent.string() + "')";
+    return std::nullopt;
+  }
+  for (const char* name : {"report.json", "report.html"})
+    if (const auto problem = base::output_problem(dir / name))
+      return "holds '" + std::string(name) + "', which " + *problem;
+  return std::nullopt;
+}
+
+Status write_report(const std::filesystem::path& dir, const ReportInput& in) {
+  if (const auto problem = report_problem(dir)) return fail("--report '" + dir.string() + "' " + *problem);
+  std::error_code ec;
+  const bool made = !std::filesystem::exists(dir, ec);
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail("--report " + dir.string() + ": cannot create directory (" + ec.message() + ")");
-  for (const auto& [name, text] :
-       {std::pair{"report.json", report_json(in) + "\n"}, std::pair{"report.html", report_html(in)}}) {
-    const auto path = dir / name;
-    const auto tmp = dir / (std::string(name) + ".tmp");
-    {
-      std::ofstream out(tmp, std::ios::binary);
+  const Status written = [&]() -> Status {
+    base::OutputSet outputs;  // both files or neither
+    for (const auto& [name, text] :
+         {std::pair{"report.json", report_json(in) + "\n"}, std::pair{"report.html", report_html(in)}}) {
+      std::ofstream out(outputs.stage(dir / name), std::ios::binary);
       out << text;
-      if (!out) return fail(tmp.string() + ": cannot write");
+      out.close();
+      if (!out) return fail((dir / name).string() + ": cannot write");
     }
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) return fail(path.string() + ": cannot write (" + ec.message() + ")");
-  }
+    if (const auto error = outputs.commit()) return fail("--report: " + *error);
+    return Status::ok();
+  }();
+  if (!written && made) std::filesystem::remove(dir, ec);
+  if (!written) return written;
   return Status::ok();
 }
 

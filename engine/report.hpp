@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ std::string report_json(const ReportInput& in);
 //! The HTML page as a string.
 std::string report_html(const ReportInput& in);
 //! Writes DIR/report.json and DIR/report.html (creating DIR); error names the path.
+//! Why `dir` cannot take a report, before a session starts (a file in its place, a folder named
+//! report.json inside it, a missing parent); empty if it can.
+std::optional<std::string> report_problem(const std::filesystem::path& dir);
 Status write_report(const std::filesystem::path& dir, const ReportInput& in);
 
 }  // namespace hysim::engine

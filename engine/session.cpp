@@ -11,7 +11,9 @@
 #include <memory>
 #include <thread>
 
+#include "base/output_files.hpp"
 #include "engine/input.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/render_scene.hpp"
 #include "engine/report.hpp"
 #include "engine/scene_setup.hpp"
@@ -26,6 +28,7 @@
 #include "scenarios/case.hpp"
 #include "scenarios/recording.hpp"
 #include "scenarios/recording_writer.hpp"
+#include "scenarios/replay_plan.hpp"
 #include "scenarios/resolve.hpp"
 
 namespace hysim::engine {
@@ -176,8 +179,13 @@ int write_screenshot(const std::string& path, const Simulation& sim, const std::
     err << "--screenshot " << path << ": " << st.error().message << "\n";
     return kExitFailure;
   }
-  if (auto st = render::save_png(r.read_pixels(), path); !st) {
+  base::OutputSet png;
+  if (auto st = render::save_png(r.read_pixels(), png.stage(path).string()); !st) {
     err << "--screenshot " << path << ": " << st.error().message << "\n";
+    return kExitFailure;
+  }
+  if (const auto error = png.commit()) {
+    err << "--screenshot: " << *error << "\n";
     return kExitFailure;
   }
   out << "hysim: screenshot " << path << "\n";
@@ -278,7 +286,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     TickClock clock(period_ns, 5, monotonic_ns());
     Snapshot snap = sim.make_snapshot();
     std::string paused;
-    for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick;) {
+    for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick && !interrupted();) {
       if (realtime) {
         sleep_until_ns(clock.next_deadline_ns());
         if (clock.due(monotonic_ns()) == 0) continue;
@@ -341,7 +349,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
   keys.inflow = 1.0;
   keys.outflow = 0.3;
   auto last_sight = std::chrono::steady_clock::now();
-  while (r.window_open() && !done.load()) {
+  while (r.window_open() && !done.load() && !interrupted()) {
     if (keyboard && glfw_window) {
       keys = keyboard_sample(glfw_window, keys);
       keyboard->publish(keys);
@@ -454,6 +462,33 @@ int finish(Loaded& l, const std::string& case_name, const SightTracker& sight, c
   return rc;
 }
 
+// Every file the session will write is checked before the scene is built: a folder in the way,
+// a missing folder, or a recording over the case file is bad input, found before any work.
+int check_outputs(const RunOptions& o, std::ostream& err) {
+  const std::filesystem::path inputs[] = {o.case_path};
+  for (const auto& [flag, path] : {std::pair{"--record", o.record}, std::pair{"--screenshot", o.screenshot}}) {
+    if (path.empty()) continue;
+    if (const auto problem = base::output_problem(path, inputs)) {
+      err << flag << " '" << path << "' " << *problem << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (!o.report.empty()) {
+    if (const auto problem = report_problem(o.report)) {
+      err << "--report '" << o.report << "' " << *problem << "\n";
+      return kExitBadInput;
+    }
+    const std::filesystem::path report_files[] = {std::filesystem::path(o.report) / "report.json",
+                                                  std::filesystem::path(o.report) / "report.html"};
+    for (const auto& [flag, path] : {std::pair{"--record", o.record}, std::pair{"--screenshot", o.screenshot}})
+      if (!path.empty() && base::output_problem(path, report_files)) {
+        err << flag << " '" << path << "' is one of the report's files (allowed: another file)\n";
+        return kExitBadInput;
+      }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
@@ -476,6 +511,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
     case_name = o.case_path;
     case_text = load.spec->text;
   }
+  if (const int rc = check_outputs(o, err); rc != kExitOk) return rc;
   std::unique_ptr<InputSource> input;
   KeyboardInput* keyboard = nullptr;
   if (const int rc = make_input(o, window, input, keyboard, out, err); rc != kExitOk) return rc;
@@ -529,7 +565,13 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   TickHooks hooks;
   hooks.writer = writer.get();
   SightTracker sight(*l.sim);
+  const InterruptGuard interrupt_guard;
   int rc = drive(l, *input, keyboard, window, o.realtime, ticks, hooks, sight, out, err);
+  if (interrupted()) {
+    out << "hysim: interrupted (signal " << interrupt_signal() << ") after " << l.sim->ticks()
+        << " ticks: closing the session\n";
+    rc = 128 + interrupt_signal();
+  }
   if (writer) {
     if (const auto st = writer->close(); !st) {
       err << "--record " << o.record << ": " << st.error().message << "\n";
@@ -555,41 +597,32 @@ class ReplayInput final : public InputSource {
 };
 
 int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
+  RunOptions outputs;
+  outputs.case_path = o.file;  // a report or screenshot must not overwrite the recording
+  outputs.report = o.report;
+  outputs.screenshot = o.screenshot;
+  if (const int rc = check_outputs(outputs, err); rc != kExitOk) return rc;
   auto rec = scenarios::read_recording(o.file);
   if (!rec) {
     err << rec.error().message << "\n";
     return kExitBadInput;
   }
   const auto& h = rec->header;
-  std::vector<TickInputs> inputs;
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> hashes;
-  std::optional<std::uint64_t> gap_at;
-  for (const auto& record : rec->records) {
-    if (const auto* t = std::get_if<scenarios::TickRecord>(&record)) {
-      if (gap_at) break;
-      if (t->tick != inputs.size()) {
-        err << o.file << ": tick record " << t->tick << " out of sequence (expected " << inputs.size() << ")\n";
-        return kExitBadInput;
-      }
-      TickInputs in;
-      for (std::size_t k = 0; k < t->sample_count && k < scenarios::kMaxRoles; ++k) {
-        if (t->roles[k] == 0)
-          in.endoscope = t->samples[k];
-        else if (t->roles[k] == 1)
-          in.instrument = t->samples[k];
-      }
-      inputs.push_back(in);
-    } else if (const auto* s = std::get_if<scenarios::StateHashRecord>(&record)) {
-      if (!gap_at) hashes.emplace_back(s->tick, s->hash);
-    } else if (const auto* g = std::get_if<scenarios::GapRecord>(&record)) {
-      if (!gap_at) gap_at = inputs.size();
-      (void)g;
-    }
-  }
-  if (!(h.tick_period_ns >= 250000 && h.tick_period_ns <= 2000000)) {
-    err << o.file << ": header tick period " << h.tick_period_ns << " ns out of range (allowed: 250000 to 2000000)\n";
+  auto plan = scenarios::plan_replay(*rec, o.file);
+  if (!plan) {
+    err << plan.error().message << "\n";
     return kExitBadInput;
   }
+  std::vector<TickInputs> inputs;
+  inputs.reserve(plan->inputs.size());
+  for (const auto& [endoscope, instrument] : plan->inputs) {
+    TickInputs in;
+    in.endoscope = endoscope;
+    in.instrument = instrument;
+    inputs.push_back(in);
+  }
+  const auto& hashes = plan->hashes;
+  const auto& gap_at = plan->gap_at;
   SimulationOptions sim_options;
   sim_options.tick_s = static_cast<double>(h.tick_period_ns) * 1e-9;
   sim_options.scope_absolute = !h.roles.empty() && h.roles[0] == "endoscope:absolute";
@@ -604,7 +637,13 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   SightTracker sight(*l.sim);
   const bool window = !o.headless && have_display();
   int rc = drive(l, input, nullptr, window, window, input.size(), hooks, sight, out, err);
-  if (rec->truncated) out << "hysim: the recording was cut off; replayed up to its last whole record\n";
+  if (rec->truncated) {
+    out << "hysim: the recording was cut off; replayed up to its last whole record";
+    if (rec->tail_bytes > 0)
+      out << " (then " << (rec->tail_endless ? "more than " : "") << rec->tail_bytes
+          << " unreadable bytes, as a crash or power loss leaves)";
+    out << "\n";
+  }
   if (gap_at) out << "hysim: the recording lost records after tick " << *gap_at << "; replayed up to there\n";
   if (o.verify) {
     if (hooks.mismatch_tick) {
@@ -614,9 +653,12 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
     } else if (gap_at) {
       err << "hysim replay: cannot verify past the gap after tick " << *gap_at << "\n";
       rc = kExitFailure;
+    } else if (hooks.verified != hashes.size()) {
+      err << "hysim replay: verified " << hooks.verified << " of " << hashes.size() << " state hashes; "
+          << hashes.size() - hooks.verified << " lie past the replayed ticks or between them and were not checked\n";
+      rc = kExitFailure;
     } else {
       out << "hysim: verified " << hooks.verified << " of " << hashes.size() << " state hashes: all match\n";
-      if (hooks.verified != hashes.size()) rc = kExitFailure;
     }
   }
   return std::max(rc, finish(l, h.case_file, sight, o.report, o.screenshot, out, err));

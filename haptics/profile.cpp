@@ -10,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "base/text_file.hpp"
+
 #ifndef HYSIM_HAPTICS_PROFILE_DIR
 #define HYSIM_HAPTICS_PROFILE_DIR "haptics/profiles"
 #endif
@@ -365,15 +367,14 @@ ProfileResult parse_profile(std::string_view toml_text, const std::string& sourc
 }
 
 ProfileResult load_profile_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  auto file = base::read_text_file(path, kMaxProfileBytes);
+  if (file.problem) {
     ProfileResult r;
-    r.error = path + ": cannot open profile file";
+    r.error = path + ": " + *file.problem + " (allowed: a device profile file, .toml, at most " +
+              std::to_string(kMaxProfileBytes) + " bytes)";
     return r;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_profile(text.str(), path);
+  return parse_profile(file.text, path);
 }
 
 ProfileSet load_profile_dir(const std::string& directory) {

@@ -115,6 +115,8 @@ struct ProfileResult {
 };
 
 ProfileResult parse_profile(std::string_view toml_text, const std::string& source_name);
+//! Largest profile file read [bytes]; a larger one (or a pipe that never ends) is refused.
+inline constexpr std::size_t kMaxProfileBytes = 1u << 20;
 ProfileResult load_profile_file(const std::string& path);
 
 //! Every *.toml of a directory; a bad file is reported and skipped, never fatal for the others.

@@ -7,31 +7,23 @@
 #include <sstream>
 #include <thread>
 
+#include "base/number.hpp"
+#include "base/text_file.hpp"
+
 namespace hysim::haptics {
 namespace {
 
+// Numbers as everywhere (base/number.hpp): decimal reals; buttons decimal or 0x hex (documented).
 bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  std::size_t used = 0;
-  try {
-    out = std::stod(s, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == s.size() && std::isfinite(out);
+  const auto r = base::parse_real(s);
+  out = r.value;
+  return static_cast<bool>(r);
 }
 
 bool parse_u32(const std::string& s, std::uint32_t& out) {
-  if (s.empty() || s[0] == '-') return false;
-  std::size_t used = 0;
-  try {
-    const unsigned long long v = std::stoull(s, &used, 0);
-    if (v > 0xffffffffull) return false;
-    out = static_cast<std::uint32_t>(v);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == s.size();
+  const auto r = base::parse_unsigned(s, 0, 0xffffffffull, base::Hex::allowed);
+  out = static_cast<std::uint32_t>(r.value);
+  return static_cast<bool>(r);
 }
 
 constexpr double kMaxPositionMm = 10000.0;  // 10 m: anything larger is a unit mistake
@@ -88,7 +80,8 @@ ScriptResult parse_device_script(const std::string& text, const std::string& sou
       if (!(n > 1e-9)) return error("pose orientation: the quaternion qw qx qy qz must not be zero");
       e.position_m = {v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3};
       e.orientation_wxyz = {v[3] / n, v[4] / n, v[5] / n, v[6] / n};
-      if (!parse_u32(w[9], e.buttons)) return error("buttons '" + w[9] + "': allowed 0 .. 0xffffffffff (bit mask)");
+      if (!parse_u32(w[9], e.buttons))
+        return error("buttons '" + w[9] + "': allowed 0 to 4294967295 or 0x0 to 0xffffffff (bit mask)");
       if (args == 9 && (!parse_double(w[10], e.gripper) || e.gripper < 0.0 || e.gripper > 1.0))
         return error("gripper '" + w[10] + "': allowed [0, 1]");
       e.kind = ScriptEventKind::pose;
@@ -118,15 +111,14 @@ ScriptResult parse_device_script(const std::string& text, const std::string& sou
 }
 
 ScriptResult load_device_script(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  auto file = base::read_text_file(path, kMaxScriptBytes);
+  if (file.problem) {
     ScriptResult r;
-    r.error = path + ": cannot open device script";
+    r.error = path + ": " + *file.problem + " (allowed: a device script file, at most " +
+              std::to_string(kMaxScriptBytes) + " bytes)";
     return r;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_device_script(text.str(), path);
+  return parse_device_script(file.text, path);
 }
 
 void ScriptRecorder::record(const ReceivedForce& f) {

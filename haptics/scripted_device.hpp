@@ -2,6 +2,7 @@
 // and records every force it receives. Format: docs/haptics.md "Scripted device".
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -38,6 +39,8 @@ struct ScriptResult {
 };
 
 ScriptResult parse_device_script(const std::string& text, const std::string& source_name);
+//! Largest device script read [bytes] (about a day of 1 kHz poses is far less than this).
+inline constexpr std::size_t kMaxScriptBytes = 64u << 20;
 ScriptResult load_device_script(const std::string& path);
 
 //! What the scripted hardware received; shared with the test (any thread).

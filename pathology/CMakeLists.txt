@@ -2,4 +2,4 @@
 file(GLOB pathology_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 hysim_add_module(pathology
   SOURCES ${pathology_sources}
-  DEPENDS physics Eigen3::Eigen OpenMeshCore)
+  DEPENDS base physics Eigen3::Eigen OpenMeshCore)

@@ -14,8 +14,13 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <vector>
+
+#include "base/number.hpp"
 
 namespace hysim::pathology {
 
@@ -133,6 +138,70 @@ Status write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
   return Status::ok();
 }
 
+namespace {
+
+// OpenMesh reads an OBJ face with an index of 0, a negative (relative) index or one past the
+// vertices as a missing face, and an OFF file shorter than its header's counts as a smaller
+// mesh: both then fail later as "mesh is open". These checks name the line and the index first.
+Status check_obj_indices(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::uint64_t vertices = 0, number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.size() > 1 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) ++vertices;
+    if (line.size() < 2 || line[0] != 'f' || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream words(line.substr(2));
+    for (std::string word; words >> word;) {
+      const std::string index = word.substr(0, word.find('/'));
+      const auto r = base::parse_signed(index);
+      const std::string where = quoted(path) + ":" + std::to_string(number) + ": face index '" + index + "'";
+      const std::string allowed = " (allowed: 1 to " + std::to_string(vertices) + ", the vertices defined above)";
+      if (!r) return fail(where + " " + std::string(base::describe(r.problem)) + allowed);
+      if (r.value == 0) return fail(where + " is 0: OBJ indices start at 1" + allowed);
+      if (r.value < 0) return fail(where + " is relative (negative), which is not read" + allowed);
+      if (static_cast<std::uint64_t>(r.value) > vertices) return fail(where + " is past the last vertex" + allowed);
+    }
+  }
+  return Status::ok();
+}
+
+Status check_off_counts(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::string> tokens;  // header and counts only: the first non-comment words
+  std::string line;
+  std::uint64_t lines_after = 0, number = 0, counts_line = 0;
+  std::uint64_t nv = 0, nf = 0;
+  bool have_counts = false;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string body = line.substr(0, line.find('#'));
+    if (body.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (!have_counts) {
+      if (body.find("BINARY") != std::string::npos) return Status::ok();  // counts are checked by the reader
+      std::istringstream words(body);
+      for (std::string w; words >> w;) tokens.push_back(w);
+      if (!tokens.empty() && tokens[0].find("OFF") != std::string::npos) tokens.erase(tokens.begin());
+      if (tokens.size() >= 3) {
+        const auto v = base::parse_unsigned(tokens[0]), f = base::parse_unsigned(tokens[1]);
+        if (!v || !f)
+          return fail(quoted(path) + ":" + std::to_string(number) + ": the counts '" + tokens[0] + " " + tokens[1] +
+                      "' are not whole numbers (allowed: VERTICES FACES EDGES after the OFF header)");
+        nv = v.value, nf = f.value, have_counts = true, counts_line = number;
+      }
+      continue;
+    }
+    ++lines_after;
+  }
+  if (have_counts && lines_after < nv + nf)
+    return fail(quoted(path) + ":" + std::to_string(counts_line) + ": the header counts " + std::to_string(nv) +
+                " vertices and " + std::to_string(nf) + " faces, but the file has " + std::to_string(lines_after) +
+                " lines of them (allowed: a complete OFF file)");
+  return Status::ok();
+}
+
+}  // namespace
+
 Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
   silence_openmesh();
   auto format = mesh_format_from_path(path);
@@ -140,7 +209,15 @@ Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fail(quoted(path) + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec)) return fail(quoted(path) + ": not a regular file");
-  if (std::filesystem::file_size(path, ec) == 0) return fail(quoted(path) + ": the file is empty");
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (bytes == 0) return fail(quoted(path) + ": the file is empty");
+  if (bytes > kMaxMeshBytes)
+    return fail(quoted(path) + ": the file is " + std::to_string(bytes) + " bytes (allowed: at most " +
+                std::to_string(kMaxMeshBytes) + ")");
+  if (*format == MeshFormat::obj)
+    if (auto s = check_obj_indices(path); !s) return s.error();
+  if (*format == MeshFormat::off)
+    if (auto s = check_off_counts(path); !s) return s.error();
   OmMesh om;
   OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
   bool read = false;

@@ -4,6 +4,7 @@
 // failed write never leaves a partial file.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 
 #include "pathology/mesh.hpp"
@@ -21,6 +22,8 @@ Status write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
 
 //! Reads a mesh ([mm] -> [m]); polygons are triangulated. Errors name the file and what is wrong
 //! (missing, unknown extension, unparsable, empty, non-finite coordinates, bad tissue label).
+//! Largest mesh file read [bytes].
+inline constexpr std::uintmax_t kMaxMeshBytes = 1ull << 30;
 Expected<TriangleMesh> read_mesh(const std::filesystem::path& path);
 
 }  // namespace hysim::pathology

@@ -600,10 +600,32 @@ Expected<Organ> organ_from_mesh(TriangleMesh mesh, const std::string& name) {
   return organ;
 }
 
+Status check_organ_size(const TriangleMesh& mesh, const std::string& name) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh.vertices_m) box.extend(v);
+  const double across_mm = box.diagonal().norm() * 1e3;
+  if (across_mm >= kOrganAcrossMinMm && across_mm <= kOrganAcrossMaxMm) return Status::ok();
+  std::ostringstream what;
+  what.precision(4);
+  what << name << ": the organ is " << across_mm << " mm across";
+  const auto fits = [](double mm) { return mm >= kOrganAcrossMinMm && mm <= kOrganAcrossMaxMm; };
+  if (fits(across_mm * 1000))
+    what << ", 1000x too small for a uterus: is the file in metres?";
+  else if (fits(across_mm * 10))
+    what << ", 10x too small for a uterus: is the file in centimetres?";
+  else if (fits(across_mm / 1000))
+    what << ", 1000x too large for a uterus: is the file in micrometres?";
+  what << " (allowed: a mesh in millimetres, " << kOrganAcrossMinMm << " to " << kOrganAcrossMaxMm
+       << " mm across its bounding box)";
+  return fail(what.str());
+}
+
 Expected<Organ> load_organ(const std::filesystem::path& path) {
   auto mesh = read_mesh(path);
   if (!mesh) return mesh.error();
-  return organ_from_mesh(std::move(*mesh), "'" + path.string() + "'");
+  const std::string name = "'" + path.string() + "'";
+  if (auto size = check_organ_size(*mesh, name); !size) return size.error();
+  return organ_from_mesh(std::move(*mesh), name);
 }
 
 }  // namespace hysim::pathology

@@ -118,6 +118,12 @@ Expected<Organ> build_organ(const OrganParams& params);
 Expected<Organ> organ_from_mesh(TriangleMesh mesh, const std::string& name);
 
 //! Reads a .ply/.obj/.off/.stl file (millimetres) and builds the organ from it.
+//! The bounding-box diagonal a loaded organ mesh may have [mm]: a uterus with its cervix is about
+//! 70-90 mm long (docs/fusion.md); the wide range still catches a file in metres or micrometres.
+inline constexpr double kOrganAcrossMinMm = 30.0;
+inline constexpr double kOrganAcrossMaxMm = 400.0;
+//! An organ mesh whose size is no uterus in millimetres (a unit mistake) is refused, saying which.
+Status check_organ_size(const TriangleMesh& mesh, const std::string& name);
 Expected<Organ> load_organ(const std::filesystem::path& path);
 
 //! Area-weighted unit vertex normals of a mesh.

@@ -2,4 +2,4 @@
 file(GLOB scenarios_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 hysim_add_module(scenarios
   SOURCES ${scenarios_sources}
-  DEPENDS physics pathology haptics tomlplusplus::tomlplusplus)
+  DEPENDS base physics pathology haptics tomlplusplus::tomlplusplus)

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "base/text_file.hpp"
 #include "scenarios/case_bounds.hpp"
 #include "scenarios/organ_limits.hpp"
 #include "scenarios/placement.hpp"
@@ -202,8 +204,13 @@ class Checker {
     return std::nullopt;
   }
 
-  std::optional<std::string> text(const toml::node& node, const std::string& path, std::size_t max_chars) {
-    const std::string allowed = "a non-empty string of at most " + std::to_string(max_chars) + " characters";
+  // Printable text: a title is one line; a briefing may have line breaks and tabs. Escape
+  // sequences and other control characters never reach the trainee's terminal or window.
+  std::optional<std::string> text(const toml::node& node, const std::string& path, std::size_t max_chars,
+                                  bool multi_line) {
+    const std::string allowed = "a non-empty string of at most " + std::to_string(max_chars) + " characters" +
+                                (multi_line ? ", without control characters but line breaks and tabs"
+                                            : " on one line, without control characters");
     const auto* s = node.as_string();
     if (!s) {
       error(node, path, "expected a string, got " + std::string(type_name(node)), allowed);
@@ -217,6 +224,17 @@ class Checker {
     if (value.size() > max_chars) {
       error(node, path, "is " + std::to_string(value.size()) + " characters long", allowed);
       return std::nullopt;
+    }
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const auto c = static_cast<unsigned char>(value[i]);
+      const bool allowed_break = multi_line && (c == '\n' || c == '\t' || c == '\r');
+      if ((c < 0x20 || c == 0x7f) && !allowed_break) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", c);
+        error(node, path, "has the control character " + std::string(code) + " at character " + std::to_string(i + 1),
+              allowed);
+        return std::nullopt;
+      }
     }
     return value;
   }
@@ -593,12 +611,12 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
     check.missing(root, "", "format", "the case format version", std::to_string(kCaseFormat));
   }
   if (const auto* node = root.get("title")) {
-    if (const auto t = check.text(*node, "title", 200)) spec.title = *t;
+    if (const auto t = check.text(*node, "title", 200, false)) spec.title = *t;
   } else {
     check.missing(root, "", "title", "", "a short string naming the case");
   }
   if (const auto* node = root.get("briefing")) {
-    if (const auto t = check.text(*node, "briefing", 20000)) spec.briefing = *t;
+    if (const auto t = check.text(*node, "briefing", 20000, true)) spec.briefing = *t;
   } else {
     check.missing(root, "", "briefing", "the trainee's briefing", "a string (\"\"\"multi-line\"\"\" allowed)");
   }
@@ -700,22 +718,13 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
 CaseLoad load_case_file(const std::filesystem::path& path) {
   CaseLoad load;
   const std::string name = path.string();
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (ec || !in) {
-    load.diagnostics.push_back({name, 1, 1, "<file>",
-                                "cannot be read" + (ec ? " (" + ec.message() + ")" : std::string()),
-                                "a readable case file"});
+  auto file = base::read_text_file(path, kMaxCaseBytes);
+  if (file.problem) {
+    load.diagnostics.push_back({name, 1, 1, "<file>", *file.problem,
+                                "a readable case file of at most " + std::to_string(kMaxCaseBytes) + " bytes"});
     return load;
   }
-  if (size > kMaxCaseBytes) {
-    load.diagnostics.push_back({name, 1, 1, "<file>", "is " + std::to_string(size) + " bytes",
-                                "at most " + std::to_string(kMaxCaseBytes) + " bytes"});
-    return load;
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_case(text, name);
+  return parse_case(file.text, name);
 }
 
 std::string_view to_string(TaskKind task) {

@@ -177,14 +177,66 @@ Error RecordingReader::damaged(std::uint64_t at, const std::string& what) const 
               " (allowed: an intact hysim recording, format " + std::to_string(kRecordingFormat) + ")");
 }
 
-bool RecordingReader::rest_is_zero() {
-  char c = 0;
-  while (in_->get(c))
-    if (c != 0) return false;
+bool RecordingReader::zero_until_end(std::span<const std::byte> seen) {
+  for (const std::byte b : seen)
+    if (b != std::byte{0}) return false;
+  std::array<char, 1 << 16> chunk{};
+  for (std::size_t looked = seen.size(); looked < kTailScanBytes;) {
+    in_->read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in_->gcount());
+    for (std::size_t i = 0; i < got; ++i)
+      if (chunk[i] != 0) return false;
+    looked += got;
+    if (got == 0 || !*in_) return true;
+  }
   return true;
 }
 
+// A frame that fails its checks is either damage inside the recording or the tail a crash or a
+// power loss leaves after the last synced record: zeros (filesystems zero-fill whole pages) or
+// garbage. It is a tail when no intact frame follows it. The scan is bounded, so a stream that
+// never ends (a pipe of zeros) is given up on, never waited for.
+Expected<std::optional<RecordKind>> RecordingReader::bad_frame(std::uint64_t at, std::vector<std::byte> seen,
+                                                               const std::string& what) {
+  std::vector<std::byte>& tail = seen;
+  bool at_eof = false;
+  std::array<char, 1 << 16> chunk{};
+  while (tail.size() < kTailScanBytes) {
+    in_->read(chunk.data(),
+              static_cast<std::streamsize>(std::min<std::size_t>(chunk.size(), kTailScanBytes - tail.size())));
+    const auto got = static_cast<std::size_t>(in_->gcount());
+    for (std::size_t i = 0; i < got; ++i) tail.push_back(static_cast<std::byte>(chunk[i]));
+    if (got == 0 || !*in_) {
+      at_eof = true;
+      break;
+    }
+  }
+  for (std::size_t o = 1; o + kFrameHeaderBytes <= tail.size(); ++o) {
+    const std::span<const std::byte> fh(tail.data() + o, kFrameHeaderBytes);
+    if (crc32c(fh.first(12)) != get_u32_at(fh.data() + 12)) continue;
+    const std::uint32_t size = get_u32_at(fh.data());
+    const std::uint32_t kind = get_u32_at(fh.data() + 4);
+    if ((kind >> 16) != 0 || size > kMaxRecordPayload || kind < 1 || kind > 5) continue;
+    if (o + kFrameHeaderBytes + size <= tail.size() &&
+        crc32c(std::span<const std::byte>(tail.data() + o + kFrameHeaderBytes, size)) != get_u32_at(fh.data() + 8))
+      continue;
+    return damaged(at, what + "; an intact record follows at byte " + std::to_string(at + o));
+  }
+  bool zeros = true;
+  const std::size_t zero_from = tail.size() > kZeroRunBytes ? tail.size() - kZeroRunBytes : 0;
+  for (std::size_t i = zero_from; i < tail.size(); ++i) zeros = zeros && tail[i] == std::byte{0};
+  if (!at_eof && !zeros)
+    return damaged(at, what + "; no intact record in the next " + std::to_string(tail.size()) + " bytes");
+  truncated_ = true;
+  tail_bytes_ = tail.size();
+  tail_endless_ = !at_eof;
+  return std::optional<RecordKind>{};
+}
+
 Expected<RecordingReader> RecordingReader::open(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    return fail(path.string() + ": is a folder (allowed: a hysim recording file)");
   auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
   if (!*file) return fail(path.string() + ": cannot open recording (allowed: a readable hysim recording file)");
   RecordingReader reader(std::move(file), path.string());
@@ -251,7 +303,11 @@ Expected<std::optional<RecordKind>> RecordingReader::read_frame(bool header_pend
     truncated_ = !complete_;
     return std::optional<RecordKind>{};
   }
-  if (complete_) return damaged(at, "data after the end record");
+  if (complete_) {
+    // Zeros after a closed recording are a crash's zero-filled page, not data.
+    if (!zero_until_end(std::span(fh).first(got))) return damaged(at, "data after the end record");
+    return std::optional<RecordKind>{};
+  }
   if (got < fh.size()) {
     truncated_ = true;
     return std::optional<RecordKind>{};
@@ -259,25 +315,33 @@ Expected<std::optional<RecordKind>> RecordingReader::read_frame(bool header_pend
   const std::uint32_t size = get_u32_at(fh.data());
   const std::uint32_t kind_and_flags = get_u32_at(fh.data() + 4);
   const std::uint32_t payload_crc = get_u32_at(fh.data() + 8);
+  const auto frame_bytes = [&fh] { return std::vector<std::byte>(fh.begin(), fh.end()); };
   if (crc32c(std::span(fh).first(12)) != get_u32_at(fh.data() + 12)) {
-    // A zero-filled tail is what a power loss can leave after the last whole record.
-    bool zero = true;
-    for (const std::byte b : fh) zero = zero && b == std::byte{0};
-    if (zero && !header_pending && rest_is_zero()) {
-      truncated_ = true;
-      return std::optional<RecordKind>{};
-    }
-    return damaged(at, "record frame checksum mismatch");
+    if (header_pending) return damaged(at, "record frame checksum mismatch");
+    return bad_frame(at, frame_bytes(), "record frame checksum mismatch");
   }
-  if ((kind_and_flags >> 16) != 0 || size > kMaxRecordPayload)
-    return damaged(at, "record frame with unknown flags or size " + std::to_string(size));
+  if ((kind_and_flags >> 16) != 0 || size > kMaxRecordPayload) {
+    const std::string what = "record frame with unknown flags or size " + std::to_string(size);
+    if (header_pending) return damaged(at, what);
+    return bad_frame(at, frame_bytes(), what);
+  }
   payload_.resize(size);
   in_->read(reinterpret_cast<char*>(payload_.data()), static_cast<std::streamsize>(size));
-  if (static_cast<std::size_t>(in_->gcount()) < size) {
+  const auto read = static_cast<std::size_t>(in_->gcount());
+  if (read < size) {  // the file ends inside this record
     truncated_ = true;
     return std::optional<RecordKind>{};
   }
-  if (crc32c(payload_) != payload_crc) return damaged(at, "record payload checksum mismatch");
+  if (crc32c(payload_) != payload_crc) {
+    if (header_pending && !payload_.empty() && payload_.back() == std::byte{0} && zero_until_end({}))
+      return fail(name_ +
+                  ": truncated recording: the header record is cut off by zeros (a crash before it was "
+                  "synced; allowed: a recording with a whole header)");
+    if (header_pending) return damaged(at, "record payload checksum mismatch");
+    std::vector<std::byte> seen = frame_bytes();
+    seen.insert(seen.end(), payload_.begin(), payload_.end());
+    return bad_frame(at, std::move(seen), "record payload checksum mismatch");
+  }
   offset_ = at + kFrameHeaderBytes + size;
   return std::optional<RecordKind>{static_cast<RecordKind>(kind_and_flags & 0xFFFFu)};
 }
@@ -317,6 +381,7 @@ Expected<std::optional<Record>> RecordingReader::next() {
       }
       any_tick_ = true;
       last_tick_ = t.tick;
+      ++records_;
       record = t;
       break;
     }
@@ -324,16 +389,36 @@ Expected<std::optional<Record>> RecordingReader::next() {
       StateHashRecord h;
       h.tick = c.u64();
       h.hash = c.u64();
+      // A hash follows the tick it hashes; after a gap the tick itself may have been lost.
+      const bool follows = gap_dropped_ > 0 ? h.tick > last_tick_ || (any_tick_ && h.tick == last_tick_)
+                                            : any_tick_ && h.tick == last_tick_;
+      if (c.ok() && (!follows || (any_hash_ && h.tick <= last_hash_tick_))) {
+        done_ = true;
+        return damaged(at, "state hash of tick " + std::to_string(h.tick) + " does not follow its tick record" +
+                               (any_tick_ ? " (last tick " + std::to_string(last_tick_) + ")" : ""));
+      }
+      any_hash_ = true;
+      last_hash_tick_ = h.tick;
+      ++records_;
       record = h;
       break;
     }
-    case RecordKind::gap:
-      record = GapRecord{c.u64()};
+    case RecordKind::gap: {
+      const std::uint64_t dropped = c.u64();
+      gap_dropped_ += dropped;
+      record = GapRecord{dropped};
       break;
+    }
     case RecordKind::end: {
       EndRecord e;
       e.records = c.u64();
       e.dropped = c.u64();
+      if (c.ok() && (e.records != records_ || e.dropped < gap_dropped_)) {
+        done_ = true;
+        return damaged(at, "the end record counts " + std::to_string(e.records) + " records and " +
+                               std::to_string(e.dropped) + " dropped, but " + std::to_string(records_) +
+                               " were read and " + std::to_string(gap_dropped_) + " reported lost");
+      }
       complete_ = true;
       record = e;
       break;
@@ -353,8 +438,9 @@ Expected<std::optional<Record>> RecordingReader::next() {
   return record;
 }
 
-Expected<Recording> read_recording_bytes(std::string bytes, std::string name) {
-  auto reader = RecordingReader::from_bytes(std::move(bytes), std::move(name));
+namespace {
+
+Expected<Recording> read_all(Expected<RecordingReader> reader) {
   if (!reader) return reader.error();
   Recording out;
   out.header = reader->header();
@@ -366,23 +452,17 @@ Expected<Recording> read_recording_bytes(std::string bytes, std::string name) {
   }
   out.truncated = reader->truncated();
   out.complete = reader->complete();
+  out.tail_bytes = reader->tail_bytes();
+  out.tail_endless = reader->tail_endless();
   return out;
 }
 
-Expected<Recording> read_recording(const std::filesystem::path& path) {
-  auto reader = RecordingReader::open(path);
-  if (!reader) return reader.error();
-  Recording out;
-  out.header = reader->header();
-  for (;;) {
-    auto r = reader->next();
-    if (!r) return r.error();
-    if (!*r) break;
-    out.records.push_back(std::move(**r));
-  }
-  out.truncated = reader->truncated();
-  out.complete = reader->complete();
-  return out;
+}  // namespace
+
+Expected<Recording> read_recording_bytes(std::string bytes, std::string name) {
+  return read_all(RecordingReader::from_bytes(std::move(bytes), std::move(name)));
 }
+
+Expected<Recording> read_recording(const std::filesystem::path& path) { return read_all(RecordingReader::open(path)); }
 
 }  // namespace hysim::scenarios

@@ -25,12 +25,19 @@ namespace hysim::scenarios {
 inline constexpr std::uint32_t kRecordingFormat = 1;
 //! The file's first 8 bytes.
 inline constexpr std::array<char, 8> kRecordingMagic{'H', 'Y', 'S', 'I', 'M', 'R', 'E', 'C'};
+//! Bytes of a record frame before its payload.
+inline constexpr std::size_t kFrameHeaderBytes = 16;
 //! Device roles (scope, instrument, ...) one recording can carry.
 inline constexpr std::size_t kMaxRoles = 4;
 //! Events one tick record can carry.
 inline constexpr std::size_t kMaxEventsPerTick = 8;
 //! Largest payload of one record [bytes] (the header, with the case text, is the largest).
 inline constexpr std::uint32_t kMaxRecordPayload = 2u << 20;
+//! How far past a damaged frame the reader looks for an intact one before judging [bytes]: more
+//! than two of the largest frames, so an intact record after the damage is always found.
+inline constexpr std::size_t kTailScanBytes = 2 * (kFrameHeaderBytes + kMaxRecordPayload) + (1u << 20);
+//! A zero run this long at the end of the scan is a zero-filled tail, even if the stream goes on.
+inline constexpr std::size_t kZeroRunBytes = 1u << 20;
 
 //! What the recording is of; the first record of every recording.
 struct RecordingHeader {
@@ -86,8 +93,6 @@ enum class RecordKind : std::uint16_t { header = 1, tick = 2, state_hash = 3, ga
 
 //! Bytes before the first record: magic, format version, CRC-32C of those 12 bytes.
 inline constexpr std::size_t kPrologueBytes = 16;
-//! Bytes of a record frame before its payload.
-inline constexpr std::size_t kFrameHeaderBytes = 16;
 
 //! Appends the file prologue and the header record to `out`.
 void encode_prologue_and_header(const RecordingHeader& header, std::vector<std::byte>& out);
@@ -111,6 +116,10 @@ class RecordingReader {
   bool complete() const { return complete_; }
   //! Byte offset of the next record.
   std::uint64_t offset() const { return offset_; }
+  //! At a truncated end: bytes of the unreadable tail that were looked at (0 for a clean cut).
+  std::uint64_t tail_bytes() const { return tail_bytes_; }
+  //! At a truncated end: the tail was a zero run that had not ended when the reader gave up.
+  bool tail_endless() const { return tail_endless_; }
 
  private:
   RecordingReader(std::unique_ptr<std::istream> in, std::string name);
@@ -118,7 +127,10 @@ class RecordingReader {
   //! Reads one whole, intact frame into payload_; nothing at a clean or truncated end.
   Expected<std::optional<RecordKind>> read_frame(bool header_pending);
   Error damaged(std::uint64_t at, const std::string& what) const;
-  bool rest_is_zero();
+  //! A frame at `at` failed `what`: damage if an intact frame follows, else a crash tail (nothing).
+  //! `seen` and the rest of the stream (a bounded look) are zeros.
+  bool zero_until_end(std::span<const std::byte> seen);
+  Expected<std::optional<RecordKind>> bad_frame(std::uint64_t at, std::vector<std::byte> seen, const std::string& what);
 
   std::unique_ptr<std::istream> in_;
   std::string name_;
@@ -126,7 +138,13 @@ class RecordingReader {
   std::vector<std::byte> payload_;
   std::uint64_t offset_ = 0;
   std::uint64_t last_tick_ = 0;
+  std::uint64_t tail_bytes_ = 0;
+  std::uint64_t records_ = 0;      // tick and state-hash records read, checked against the end record
+  std::uint64_t gap_dropped_ = 0;  // records the gap records say were lost
+  std::uint64_t last_hash_tick_ = 0;
+  bool any_hash_ = false;
   bool any_tick_ = false;
+  bool tail_endless_ = false;
   bool truncated_ = false;
   bool complete_ = false;
   bool done_ = false;
@@ -138,6 +156,8 @@ struct Recording {
   std::vector<Record> records;
   bool truncated = false;
   bool complete = false;
+  std::uint64_t tail_bytes = 0;  //!< unreadable bytes looked at after the last whole record
+  bool tail_endless = false;     //!< the zero tail had not ended when reading gave up
 };
 Expected<Recording> read_recording(const std::filesystem::path& path);
 Expected<Recording> read_recording_bytes(std::string bytes, std::string name = "<memory>");

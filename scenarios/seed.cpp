@@ -5,23 +5,15 @@
 #include <random>
 #include <string>
 
+#include "base/number.hpp"
 #include "pathology/random.hpp"
 
 namespace hysim::scenarios {
 
-Expected<std::uint64_t> parse_seed(std::string_view text) {
-  const std::string shown(text);
-  int base = 10;
-  if (text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
-    text.remove_prefix(2);
-    base = 16;
-  }
-  std::uint64_t value = 0;
-  const auto* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value, base);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    return fail("seed '" + shown + "': not an unsigned 64-bit integer (allowed: 0 to 18446744073709551615, or 0x hex)");
-  return value;
+Expected<std::uint64_t> parse_seed(std::string_view text, std::string_view name) {
+  const auto r = base::parse_unsigned(text, 0, UINT64_MAX, base::Hex::allowed);
+  if (!r) return fail(base::number_message(name, text, r.problem, kSeedRange));
+  return r.value;
 }
 
 std::uint64_t draw_seed() {

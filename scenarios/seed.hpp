@@ -8,8 +8,10 @@
 
 namespace hysim::scenarios {
 
-//! Parses "12345" or "0x3039"; the error names the text and the allowed range.
-Expected<std::uint64_t> parse_seed(std::string_view text);
+//! How seeds may be written, everywhere (flags, case files, recordings' users).
+inline constexpr std::string_view kSeedRange = "0 to 18446744073709551615, or 0x hex";
+//! Parses "12345" or "0x3039"; the error is base::number_message's, naming `name` (the flag or key).
+Expected<std::uint64_t> parse_seed(std::string_view text, std::string_view name = "seed");
 
 //! A fresh seed for a new random session (from the OS entropy source, not the clock alone).
 std::uint64_t draw_seed();

@@ -22,6 +22,7 @@ function(hysim_add_test_suite module)
                        PROPERTIES LABELS ${module} TIMEOUT 600 ENVIRONMENT "${HYSIM_TEST_ENV}")
 endfunction()
 
+hysim_add_test_suite(base)
 hysim_add_test_suite(physics)
 hysim_add_test_suite(pathology)
 hysim_add_test_suite(haptics)

@@ -125,7 +125,7 @@ TEST(CaseValidation, BinaryGarbageAndEmptyInputAreDiagnosedNotCrashed) {
   ASSERT_EQ(empty.diagnostics.size(), 4u);  // format, title, briefing, task
   const auto missing = load_case_file(kInvalid / "no-such-file.toml");
   ASSERT_EQ(missing.diagnostics.size(), 1u);
-  EXPECT_NE(missing.diagnostics[0].format().find("no-such-file.toml:1:1: <file>: cannot be read"), std::string::npos);
+  EXPECT_NE(missing.diagnostics[0].format().find("no-such-file.toml:1:1: <file>: does not exist"), std::string::npos);
 }
 
 TEST(CaseValidation, OversizedInputIsRejectedBeforeParsing) {

@@ -161,15 +161,111 @@ TEST(Recording, ZeroFilledTailAfterPowerLossReadsAsTruncated) {
 }
 
 // Every single-bit flip anywhere is detected: an error, never a crash and never a changed record.
+// A flip in the last record cannot be told from the garbage a crash leaves at the end of a file,
+// so there it reads as a truncated recording of exactly the records before it.
 TEST(Recording, EveryBitFlipIsDetected) {
   const Small s = small_recording();
+  const std::size_t last_record = s.ends[s.ends.size() - 2];
   for (std::size_t bit = 0; bit < s.bytes.size() * 8; ++bit) {
     std::string bytes = s.bytes;
     bytes[bit / 8] = static_cast<char>(bytes[bit / 8] ^ (1 << (bit % 8)));
     const auto rec = read_recording_bytes(bytes, "flip.rec");
+    if (bit / 8 >= last_record && rec) {
+      EXPECT_TRUE(rec->truncated) << bit;
+      EXPECT_FALSE(rec->complete) << bit;
+      ASSERT_EQ(rec->records.size(), s.records.size() - 1) << bit;
+      continue;
+    }
     ASSERT_FALSE(rec) << "bit " << bit << " undetected";
     EXPECT_EQ(rec.error().message.rfind("flip.rec: ", 0), 0u) << rec.error().message;
   }
+}
+
+// Filesystems zero-fill whole pages after a crash, so the zeros start anywhere, mostly inside a
+// record: every start gives the whole records before it, marked truncated.
+TEST(Recording, ZerosFromAnyByteToTheEndReadAsTruncated) {
+  const Small s = small_recording();
+  for (std::size_t from = s.ends[0]; from < s.bytes.size(); ++from) {
+    const std::string bytes = s.bytes.substr(0, from) + std::string(5000, '\0');
+    const auto rec = read_recording_bytes(bytes, "zeros.rec");
+    ASSERT_TRUE(rec) << from << ": " << rec.error().message;
+    std::size_t same = from;  // the file is unchanged up to here (its own bytes may be zeros)
+    while (same < s.bytes.size() && s.bytes[same] == '\0') ++same;
+    std::size_t whole = 0;
+    while (whole + 1 < s.ends.size() && s.ends[whole + 1] <= same) ++whole;
+    EXPECT_EQ(rec->records.size(), whole) << from;
+    const bool closed = whole == s.records.size();  // the end record was whole: zeros after it are no data
+    EXPECT_EQ(rec->truncated, !closed) << from;
+    EXPECT_EQ(rec->complete, closed) << from;
+  }
+}
+
+TEST(Recording, AGarbageTailReadsAsTruncated) {
+  const Small s = small_recording();
+  std::string garbage;
+  std::uint64_t x = 0x9E3779B97F4A7C15ull;
+  for (int i = 0; i < 3000; ++i) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    garbage += static_cast<char>(x & 0xFF);
+  }
+  const std::string bytes = s.bytes.substr(0, s.ends[3] + 7) + garbage;
+  const auto rec = read_recording_bytes(bytes, "garbage.rec");
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_EQ(rec->records.size(), 3u);
+  EXPECT_TRUE(rec->truncated);
+  EXPECT_EQ(rec->tail_bytes, bytes.size() - s.ends[3]);
+}
+
+TEST(Recording, DamageFollowedByAnIntactRecordIsDamage) {
+  const Small s = small_recording();
+  std::string bytes = s.bytes;
+  bytes[s.ends[1] + 20] ^= 0x40;  // inside tick 2's payload
+  const auto rec = read_recording_bytes(bytes, "damaged.rec");
+  ASSERT_FALSE(rec);
+  EXPECT_EQ(rec.error().message, "damaged.rec: damaged recording at byte " + std::to_string(s.ends[1]) +
+                                     ": record payload checksum mismatch; an intact record follows at byte " +
+                                     std::to_string(s.ends[2]) + " (allowed: an intact hysim recording, format 1)");
+}
+
+// A stream of zeros that never ends (a pipe) is given up on after a bounded look, as a zero tail.
+TEST(Recording, AnEndlessZeroTailIsGivenUpOn) {
+  const Small s = small_recording();
+  const std::string bytes = s.bytes.substr(0, s.ends[2]) + std::string(kTailScanBytes + (1u << 20), '\0');
+  const auto rec = read_recording_bytes(bytes, "endless.rec");
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_EQ(rec->records.size(), 2u);
+  EXPECT_TRUE(rec->tail_endless);
+  EXPECT_EQ(rec->tail_bytes, kTailScanBytes);
+}
+
+std::string with_records(const std::vector<Record>& records) {
+  std::vector<std::byte> out;
+  encode_prologue_and_header(make_header(), out);
+  for (const auto& r : records) encode_record(r, out);
+  return std::string(reinterpret_cast<const char*>(out.data()), out.size());
+}
+
+// Counts stored in the file are checked against what is read, with checksums that match.
+TEST(Recording, StoredCountsAreCheckedAgainstWhatIsRead) {
+  Small s = small_recording();
+  auto records = s.records;
+  records.insert(records.end() - 1, StateHashRecord{5, 0x99});  // a second hash of tick 5
+  auto rec = read_recording_bytes(with_records(records), "extra.rec");
+  ASSERT_FALSE(rec);
+  EXPECT_NE(rec.error().message.find("state hash of tick 5 does not follow its tick record"), std::string::npos);
+
+  records = s.records;
+  records.insert(records.end() - 1, StateHashRecord{99, 0x99});  // a hash of a tick never recorded
+  rec = read_recording_bytes(with_records(records), "ahead.rec");
+  ASSERT_FALSE(rec);
+  EXPECT_NE(rec.error().message.find("state hash of tick 99"), std::string::npos);
+
+  records = s.records;
+  records.back() = EndRecord{7, 0};  // 6 were written
+  rec = read_recording_bytes(with_records(records), "count.rec");
+  ASSERT_FALSE(rec);
+  EXPECT_NE(rec.error().message.find("the end record counts 7 records and 0 dropped, but 6 were read"),
+            std::string::npos);
 }
 
 TEST(Recording, OtherFormatVersionAndOtherFilesGetClearErrors) {
