@@ -11,6 +11,7 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <cmath>
@@ -200,6 +201,63 @@ Status check_off_counts(const std::filesystem::path& path) {
   return Status::ok();
 }
 
+// A binary STL states its triangle count in bytes 80-83 and is exactly 84 + 50 per triangle long;
+// an ASCII one starts with "solid" (some binary writers put "solid" in the header too, so the size
+// decides). An ASCII PLY's header counts its vertices and faces, one line each after end_header.
+Status check_stl_count(const std::filesystem::path& path, std::uintmax_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 84> head{};
+  in.read(reinterpret_cast<char*>(head.data()), head.size());
+  const bool ascii = std::string(reinterpret_cast<const char*>(head.data()), 5) == "solid";
+  if (in.gcount() < 84) {
+    if (ascii) return Status::ok();
+    return fail(quoted(path) + ": a binary STL needs an 84-byte header, the file has " + std::to_string(bytes) +
+                " bytes");
+  }
+  std::uint64_t count = 0;
+  for (int i = 0; i < 4; ++i) count |= static_cast<std::uint64_t>(head[80 + i]) << (8 * i);
+  if (84 + 50 * count == bytes || ascii) return Status::ok();
+  return fail(quoted(path) + ": the binary STL header counts " + std::to_string(count) + " triangles (" +
+              std::to_string(84 + 50 * count) + " bytes), but the file has " + std::to_string(bytes) +
+              " bytes (allowed: a complete STL file)");
+}
+
+Status check_ply_counts(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::uint64_t expected = 0, number = 0, after = 0;
+  bool ascii = false, header = true;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (header) {
+      std::istringstream words(line);
+      std::string w, kind, count;
+      words >> w;
+      if (w == "format") {
+        words >> kind;
+        ascii = kind == "ascii";
+        if (!ascii) return Status::ok();  // binary: OpenMesh reads it by the counts and fails short
+      } else if (w == "element") {
+        words >> kind >> count;
+        const auto n = base::parse_unsigned(count);
+        if (!n)
+          return fail(quoted(path) + ":" + std::to_string(number) + ": element " + kind + " count '" + count + "' " +
+                      std::string(base::describe(n.problem)) + " (allowed: a whole number)");
+        expected += n.value;
+      } else if (w == "end_header") {
+        header = false;
+      }
+      continue;
+    }
+    if (line.find_first_not_of(" \t") != std::string::npos) ++after;
+  }
+  if (ascii && !header && after < expected)
+    return fail(quoted(path) + ": the header counts " + std::to_string(expected) +
+                " vertex and face lines, the file has " + std::to_string(after) + " (allowed: a complete PLY file)");
+  return Status::ok();
+}
+
 }  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
@@ -218,6 +276,10 @@ Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
     if (auto s = check_obj_indices(path); !s) return s.error();
   if (*format == MeshFormat::off)
     if (auto s = check_off_counts(path); !s) return s.error();
+  if (*format == MeshFormat::stl)
+    if (auto s = check_stl_count(path, bytes); !s) return s.error();
+  if (*format == MeshFormat::ply)
+    if (auto s = check_ply_counts(path); !s) return s.error();
   OmMesh om;
   OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
   bool read = false;

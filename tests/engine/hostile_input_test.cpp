@@ -248,6 +248,20 @@ TEST_F(HostileInput, ObjFaceIndicesAreCheckedWithTheirLine) {
   expect_bad_input(run("scene --organ negative.obj --out s.ply"), "is relative (negative)");
 }
 
+TEST_F(HostileInput, MeshCountsAreCheckedAgainstWhatIsRead) {
+  write("short.off", "OFF\n4 4 0\n0 0 0\n80 0 0\n0 50 0\n0 0 50\n3 0 2 1\n");
+  expect_bad_input(run("scene --organ short.off --out s.ply"), "the header counts 4 vertices and 4 faces");
+  write("short.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n80 0 0\n0 50 0\n0 0 50\n"
+        "3 0 2 1\n");
+  expect_bad_input(run("scene --organ short.ply --out s.ply"), "the header counts 8 vertex and face lines");
+  std::string stl(84 + 50 * 3, '\0');  // says 4 triangles, holds 3
+  stl[80] = 4;
+  write("short.stl", stl);
+  expect_bad_input(run("scene --organ short.stl --out s.ply"), "the binary STL header counts 4 triangles");
+}
+
 TEST_F(HostileInput, AFolderGivenAsAFileIsNamedAsAFolder) {
   fs::create_directories(dir_ / "prof");
   const Result r = run("devices --decode prof/ 00");
