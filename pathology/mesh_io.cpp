@@ -144,60 +144,143 @@ namespace {
 // OpenMesh reads an OBJ face with an index of 0, a negative (relative) index or one past the
 // vertices as a missing face, and an OFF file shorter than its header's counts as a smaller
 // mesh: both then fail later as "mesh is open". These checks name the line and the index first.
-Status check_obj_indices(const std::filesystem::path& path) {
+Status read_obj(const std::filesystem::path& path, TriangleMesh& mesh) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  std::uint64_t vertices = 0, number = 0;
+  std::uint64_t counts[3] = {0, 0, 0};  // v, vt, vn lines so far
+  std::uint64_t number = 0;
+  const char* kNames[3] = {"vertex", "texture coordinate", "normal"};
   while (std::getline(in, line)) {
     ++number;
-    if (line.size() > 1 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) ++vertices;
-    if (line.size() < 2 || line[0] != 'f' || (line[1] != ' ' && line[1] != '\t')) continue;
-    std::istringstream words(line.substr(2));
-    for (std::string word; words >> word;) {
-      const std::string index = word.substr(0, word.find('/'));
-      const auto r = base::parse_signed(index);
-      const std::string where = quoted(path) + ":" + std::to_string(number) + ": face index '" + index + "'";
-      const std::string allowed = " (allowed: 1 to " + std::to_string(vertices) + ", the vertices defined above)";
-      if (!r) return fail(where + " " + std::string(base::describe(r.problem)) + allowed);
-      if (r.value == 0) return fail(where + " is 0: OBJ indices start at 1" + allowed);
-      if (r.value < 0) return fail(where + " is relative (negative), which is not read" + allowed);
-      if (static_cast<std::uint64_t>(r.value) > vertices) return fail(where + " is past the last vertex" + allowed);
+    std::istringstream line_words(line.substr(0, line.find('#')));
+    std::vector<std::string> w;
+    for (std::string x; line_words >> x;) w.push_back(x);
+    if (w.empty()) continue;
+    const std::string at = quoted(path) + ":" + std::to_string(number) + ": ";
+    if (w[0] == "v" || w[0] == "vt" || w[0] == "vn") {
+      const std::size_t need = w[0] == "vt" ? 1 : 3;
+      if (w.size() < need + 1) return fail(at + "'" + w[0] + "' needs " + std::to_string(need) + " coordinates");
+      double xyz[3] = {0, 0, 0};
+      for (std::size_t k = 1; k <= need; ++k) {
+        const auto r = base::parse_real(w[k]);
+        if (!r)
+          return fail(at + "coordinate '" + w[k] + "' " + std::string(base::describe(r.problem)) +
+                      " (allowed: a finite decimal number)");
+        xyz[k - 1] = r.value;
+      }
+      if (w[0] == "v") mesh.vertices_m.emplace_back(xyz[0] / kMmPerM, xyz[1] / kMmPerM, xyz[2] / kMmPerM);
+      ++counts[w[0] == "v" ? 0 : w[0] == "vt" ? 1 : 2];
+      continue;
     }
+    if (w[0] != "f") continue;
+    if (w.size() != 4)
+      return fail(at + "face " + std::to_string(mesh.triangles.size()) + " has " + std::to_string(w.size() - 1) +
+                  " vertices: it is not a triangle (allowed: f i j k)");
+    Triangle tri{};
+    for (std::size_t t = 1; t < w.size(); ++t) {
+      // i, i/j, i//k or i/j/k: each part an index into what was defined above.
+      std::size_t start = 0;
+      for (int part = 0; part < 3; ++part) {
+        const std::size_t slash = std::min(w[t].find('/', start), w[t].size());
+        const std::string index = w[t].substr(start, slash - start);
+        const bool last = slash >= w[t].size();
+        if (!(index.empty() && part > 0)) {
+          const auto r = base::parse_signed(index);
+          const std::string where = at + "face index '" + index + "'";
+          const std::string allowed =
+              " (allowed: 1 to " + std::to_string(counts[part]) + ", the " + kNames[part] + "s defined above)";
+          if (!r) return fail(where + " " + std::string(base::describe(r.problem)) + allowed);
+          if (r.value == 0) return fail(where + " is 0: OBJ indices start at 1" + allowed);
+          if (r.value < 0) return fail(where + " is relative (negative), which is not read" + allowed);
+          if (static_cast<std::uint64_t>(r.value) > counts[part])
+            return fail(where + " is past the last " + kNames[part] + allowed);
+          if (part == 0) tri[t - 1] = static_cast<std::uint32_t>(r.value - 1);
+        }
+        if (last) break;
+        if (part == 2) return fail(at + "face vertex '" + w[t] + "' has more than three parts (allowed: i/j/k)");
+        start = slash + 1;
+      }
+    }
+    mesh.triangles.push_back(tri);
   }
   return Status::ok();
 }
 
-Status check_off_counts(const std::filesystem::path& path) {
+// An ASCII OFF file is checked line by line before OpenMesh reads it (OpenMesh trusts a face's
+// vertex count and reserves it, and reads a short file as a smaller mesh): the OFF keyword, the
+// counts "V F E", V vertex lines of three finite reals, F face lines "N i1 .. iN" with
+// 3 <= N <= kMaxOffFaceVertices and every index below V.
+constexpr std::uint64_t kMaxOffFaceVertices = 64;
+
+Status read_off(const std::filesystem::path& path, TriangleMesh& mesh) {
   std::ifstream in(path, std::ios::binary);
-  std::vector<std::string> tokens;  // header and counts only: the first non-comment words
   std::string line;
-  std::uint64_t lines_after = 0, number = 0, counts_line = 0;
-  std::uint64_t nv = 0, nf = 0;
-  bool have_counts = false;
+  std::uint64_t number = 0, counts_line = 0, nv = 0, nf = 0, vertices = 0, faces = 0;
+  bool keyword = false, have_counts = false;
+  const auto bad = [&](const std::string& what) {
+    return fail(quoted(path) + ":" + std::to_string(number) + ": " + what +
+                " (allowed: 'OFF', then 'VERTICES FACES EDGES', a line 'x y z' per vertex and 'N i1 ... iN' per "
+                "face, 3 <= N <= " +
+                std::to_string(kMaxOffFaceVertices) + ", indices from 0)");
+  };
   while (std::getline(in, line)) {
     ++number;
-    const std::string body = line.substr(0, line.find('#'));
-    if (body.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream line_words(line.substr(0, line.find('#')));
+    std::vector<std::string> w;
+    for (std::string x; line_words >> x;) w.push_back(x);
+    if (w.empty()) continue;
+    if (!keyword) {
+      if (w[0] != "OFF") return bad("the file does not start with 'OFF'");
+      if (w.size() > 1 && w[1] == "BINARY") return bad("binary OFF is not read");
+      keyword = true;
+      w.erase(w.begin());
+      if (w.empty()) continue;
+    }
     if (!have_counts) {
-      if (body.find("BINARY") != std::string::npos) return Status::ok();  // counts are checked by the reader
-      std::istringstream words(body);
-      for (std::string w; words >> w;) tokens.push_back(w);
-      if (!tokens.empty() && tokens[0].find("OFF") != std::string::npos) tokens.erase(tokens.begin());
-      if (tokens.size() >= 3) {
-        const auto v = base::parse_unsigned(tokens[0]), f = base::parse_unsigned(tokens[1]);
-        if (!v || !f)
-          return fail(quoted(path) + ":" + std::to_string(number) + ": the counts '" + tokens[0] + " " + tokens[1] +
-                      "' are not whole numbers (allowed: VERTICES FACES EDGES after the OFF header)");
-        nv = v.value, nf = f.value, have_counts = true, counts_line = number;
-      }
+      if (w.size() != 3) return bad("the counts line has " + std::to_string(w.size()) + " values");
+      const auto v = base::parse_unsigned(w[0]), f = base::parse_unsigned(w[1]), e = base::parse_unsigned(w[2]);
+      if (!v || !f || !e) return bad("the counts '" + w[0] + " " + w[1] + " " + w[2] + "' are not whole numbers");
+      nv = v.value, nf = f.value, have_counts = true, counts_line = number;
       continue;
     }
-    ++lines_after;
+    if (vertices < nv) {
+      if (w.size() < 3) return bad("vertex " + std::to_string(vertices) + " has fewer than 3 coordinates");
+      double xyz[3] = {0, 0, 0};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto r = base::parse_real(w[k]);
+        if (!r) return bad("vertex coordinate '" + w[k] + "' " + std::string(base::describe(r.problem)));
+        xyz[k] = r.value;
+      }
+      mesh.vertices_m.emplace_back(xyz[0] / kMmPerM, xyz[1] / kMmPerM, xyz[2] / kMmPerM);
+      ++vertices;
+      continue;
+    }
+    if (faces < nf) {
+      const auto n = base::parse_unsigned(w[0], 3, kMaxOffFaceVertices);
+      if (!n || w.size() < n.value + 1)
+        return bad("face " + std::to_string(faces) + " vertex count '" + w[0] + "' is not 3 to " +
+                   std::to_string(kMaxOffFaceVertices) + " followed by that many indices");
+      if (n.value != 3)
+        return bad("face " + std::to_string(faces) + " has " + w[0] + " vertices: it is not a triangle");
+      Triangle tri{};
+      for (std::uint64_t k = 1; k <= n.value; ++k) {
+        const auto i = base::parse_unsigned(w[k], 0, nv == 0 ? 0 : nv - 1);
+        if (!i || nv == 0)
+          return bad("face " + std::to_string(faces) + " index '" + w[k] + "' is not a vertex 0 to " +
+                     std::to_string(nv == 0 ? 0 : nv - 1));
+        tri[k - 1] = static_cast<std::uint32_t>(i.value);
+      }
+      mesh.triangles.push_back(tri);
+      ++faces;
+      continue;
+    }
   }
-  if (have_counts && lines_after < nv + nf)
-    return fail(quoted(path) + ":" + std::to_string(counts_line) + ": the header counts " + std::to_string(nv) +
-                " vertices and " + std::to_string(nf) + " faces, but the file has " + std::to_string(lines_after) +
-                " lines of them (allowed: a complete OFF file)");
+  if (!have_counts) return bad("the file has no counts line");
+  if (vertices < nv || faces < nf) {
+    number = counts_line;
+    return bad("the header counts " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+               " faces, but the file has " + std::to_string(vertices) + " and " + std::to_string(faces));
+  }
   return Status::ok();
 }
 
@@ -222,37 +305,75 @@ Status check_stl_count(const std::filesystem::path& path, std::uintmax_t bytes) 
               " bytes (allowed: a complete STL file)");
 }
 
-Status check_ply_counts(const std::filesystem::path& path) {
+// The PLY header is checked line by line before OpenMesh sees it: OpenMesh 9's header parser
+// loops forever on a header whose end_header is damaged. A header is "ply", a format line, then
+// element / property / comment / obj_info lines, and end_header, within kMaxPlyHeaderBytes.
+// An ASCII PLY's element counts are then checked against the lines after end_header.
+constexpr std::size_t kMaxPlyHeaderBytes = 64 * 1024;
+
+bool is_ply_type(const std::string& t) {
+  static const char* kTypes[] = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+                                 "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes);
+}
+
+Status check_ply_header_and_counts(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::uint64_t expected = 0, number = 0, after = 0;
-  bool ascii = false, header = true;
-  while (std::getline(in, line)) {
+  std::size_t header_bytes = 0;
+  bool ascii = false, have_format = false, header = true;
+  std::vector<std::string> elements;
+  const auto bad = [&](const std::string& what) {
+    return fail(quoted(path) + ":" + std::to_string(number) + ": " + what +
+                " (allowed: a PLY header of 'ply', 'format ascii|binary_little_endian|binary_big_endian 1.0', "
+                "element, property, comment and obj_info lines, then 'end_header')");
+  };
+  while (header && std::getline(in, line)) {
     ++number;
+    header_bytes += line.size() + 1;
+    if (header_bytes > kMaxPlyHeaderBytes)
+      return bad("no end_header in the first " + std::to_string(kMaxPlyHeaderBytes) + " bytes");
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (header) {
-      std::istringstream words(line);
-      std::string w, kind, count;
-      words >> w;
-      if (w == "format") {
-        words >> kind;
-        ascii = kind == "ascii";
-        if (!ascii) return Status::ok();  // binary: OpenMesh reads it by the counts and fails short
-      } else if (w == "element") {
-        words >> kind >> count;
-        const auto n = base::parse_unsigned(count);
-        if (!n)
-          return fail(quoted(path) + ":" + std::to_string(number) + ": element " + kind + " count '" + count + "' " +
-                      std::string(base::describe(n.problem)) + " (allowed: a whole number)");
-        expected += n.value;
-      } else if (w == "end_header") {
-        header = false;
-      }
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') return bad("a control character in the header");
+    std::istringstream line_words(line);
+    std::vector<std::string> words;
+    for (std::string w; line_words >> w;) words.push_back(w);
+    const std::string w = words.empty() ? std::string() : words[0];
+    if (number == 1) {
+      if (words.size() != 1 || w != "ply") return bad("the file does not start with 'ply'");
       continue;
     }
-    if (line.find_first_not_of(" \t") != std::string::npos) ++after;
+    if (w == "format") {
+      if (have_format || words.size() != 3 || words[2] != "1.0" ||
+          (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian"))
+        return bad("format line '" + line.substr(0, 60) + "'");
+      ascii = words[1] == "ascii";
+      have_format = true;
+    } else if (w == "element") {
+      const auto n = base::parse_unsigned(words.size() == 3 ? words[2] : std::string());
+      if (!have_format || words.size() != 3 || !n) return bad("element line '" + line.substr(0, 60) + "'");
+      expected += n.value;
+      elements.push_back(words[1]);
+    } else if (w == "property") {
+      const bool scalar = words.size() == 3 && is_ply_type(words[1]);
+      const bool list = words.size() == 5 && words[1] == "list" && is_ply_type(words[2]) && is_ply_type(words[3]);
+      if (elements.empty() || (!scalar && !list)) return bad("property line '" + line.substr(0, 60) + "'");
+    } else if (w == "end_header") {
+      if (words.size() != 1 || !have_format) return bad("end_header before any format line");
+      const auto has = [&](const char* e) { return std::find(elements.begin(), elements.end(), e) != elements.end(); };
+      if (!has("vertex") || !has("face")) return bad("the header has no 'element vertex' or no 'element face'");
+      header = false;
+    } else if (w != "comment" && w != "obj_info") {
+      return bad("unknown header line '" + line.substr(0, 40) + "'");
+    }
   }
-  if (ascii && !header && after < expected)
+  if (header) return bad("the header has no end_header");
+  if (!ascii) return Status::ok();  // binary: OpenMesh reads by the counts and fails short
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) ++after;
+  if (after < expected)
     return fail(quoted(path) + ": the header counts " + std::to_string(expected) +
                 " vertex and face lines, the file has " + std::to_string(after) + " (allowed: a complete PLY file)");
   return Status::ok();
@@ -272,14 +393,19 @@ Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
   if (bytes > kMaxMeshBytes)
     return fail(quoted(path) + ": the file is " + std::to_string(bytes) + " bytes (allowed: at most " +
                 std::to_string(kMaxMeshBytes) + ")");
-  if (*format == MeshFormat::obj)
-    if (auto s = check_obj_indices(path); !s) return s.error();
-  if (*format == MeshFormat::off)
-    if (auto s = check_off_counts(path); !s) return s.error();
+  // OBJ and OFF are read here, every line checked; OpenMesh 9's readers of them hang, assert or
+  // reserve unchecked counts on hostile files. PLY (header checked first) and STL go to OpenMesh.
+  if (*format == MeshFormat::obj || *format == MeshFormat::off) {
+    TriangleMesh mesh;
+    if (auto s = *format == MeshFormat::obj ? read_obj(path, mesh) : read_off(path, mesh); !s) return s.error();
+    if (mesh.vertices_m.empty()) return fail(quoted(path) + ": the mesh has no vertices");
+    if (mesh.triangles.empty()) return fail(quoted(path) + ": the mesh has no faces");
+    return mesh;
+  }
   if (*format == MeshFormat::stl)
     if (auto s = check_stl_count(path, bytes); !s) return s.error();
   if (*format == MeshFormat::ply)
-    if (auto s = check_ply_counts(path); !s) return s.error();
+    if (auto s = check_ply_header_and_counts(path); !s) return s.error();
   OmMesh om;
   OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
   bool read = false;
