@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/bench_cases.hpp"
+#include "engine/bench_realtime.hpp"
 #include "engine/commands.hpp"
 #include "engine/probe_site.hpp"
 #include "engine/scene_setup.hpp"
@@ -235,6 +236,7 @@ void add_bench_command(CLI::App& root, Commands& commands) {
       ->check(CLI::Range(0.0, 200.0));
   physics->add_flag("--quick", opt->quick, "Smaller lattices and shorter runs (for smoke tests)");
   commands.push_back({physics, [opt] { return run_bench(*opt); }});
+  add_bench_realtime_command(*bench, commands);
 }
 
 }  // namespace hysim::engine

@@ -15,8 +15,10 @@
 #include "engine/render_scene.hpp"
 #include "engine/report.hpp"
 #include "engine/scene_setup.hpp"
+#include "engine/sight.hpp"
 #include "engine/simulation.hpp"
 #include "engine/tick_clock.hpp"
+#include "engine/tick_protection.hpp"
 #include "engine/triple_buffer.hpp"
 #include "engine/visibility.hpp"
 #include "haptics/device_handler.hpp"
@@ -33,8 +35,7 @@ namespace hysim::engine {
 namespace {
 
 constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
-constexpr std::uint64_t kHashInterval = 100;    // ticks between state hashes in a recording
-constexpr std::uint64_t kVisibilityEvery = 50;  // ticks between visibility passes (20 Hz)
+constexpr std::uint64_t kHashInterval = 100;  // ticks between state hashes in a recording
 
 std::string build_version() { return std::string("hysim ") + kVersion + " (git " + kGitHash + ")"; }
 
@@ -73,45 +74,6 @@ int load_session(const std::string& file, const std::string& text, std::optional
   loaded.sim = std::make_unique<Simulation>(std::move(*setup.scene), sim_options);
   return kExitOk;
 }
-
-// Tracks what the scope has seen (main thread in window mode, tick thread headless).
-class SightTracker {
- public:
-  explicit SightTracker(const Simulation& sim)
-      : positions_(3 * sim.scene().mesh.vertex_count()),
-        targets_seen_at_(sim.scene().targets.size(), -1.0),
-        map_(
-            [&] {
-              std::vector<double> p(3 * sim.scene().mesh.vertex_count());
-              for (std::size_t i = 0; i < sim.scene().mesh.vertex_count(); ++i)
-                for (int k = 0; k < 3; ++k) p[3 * i + k] = sim.scene().mesh.vertices_m[i][k];
-              return p;
-            }(),
-            triangle_indices(sim.scene().mesh), sim.scene().cavity_triangle) {}
-
-  void observe(const Snapshot& s, const SessionScene& scene) {
-    for (std::size_t i = 0; i < positions_.size(); ++i) positions_[i] = s.positions_m[i];
-    const ViewCone cone{
-        .tip_m = s.pose.tip_m, .dir = s.pose.view_dir, .half_fov_rad = 50.0 * M_PI / 180.0, .max_range_m = 0.045};
-    map_.observe(cone, positions_);
-    for (std::size_t t = 0; t < scene.targets.size(); ++t)
-      if (targets_seen_at_[t] < 0 && map_.point_visible(cone, scene.targets[t].position_m, positions_))
-        targets_seen_at_[t] = s.time_s;
-  }
-
-  // Folds what was seen into the metrics (at the end of the session).
-  void apply(SessionMetrics& m) const {
-    m.surface_seen_fraction = map_.seen_fraction();
-    for (std::size_t t = 0; t < targets_seen_at_.size() && t < m.targets.size(); ++t)
-      if (targets_seen_at_[t] >= 0) m.targets[t].seen = true, m.targets[t].first_seen_s = targets_seen_at_[t];
-  }
-  const VisibilityMap& map() const { return map_; }
-
- private:
-  std::vector<double> positions_;
-  std::vector<double> targets_seen_at_;
-  VisibilityMap map_;
-};
 
 // The renderer's view of a snapshot: the scene's topology, labels and ostia, the snapshot's positions.
 struct RenderMesh {
@@ -268,15 +230,41 @@ constexpr const char* kKeyHelp =
     "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument, Space grip, I/K inflow, L/J outflow, O outside "
     "view, Esc end";
 
-// Runs the loop. Headless: on this thread (paced when realtime). Window: ticks on their own thread
-// against absolute deadlines, the view on this one from a lock-free triple buffer.
-int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, bool realtime, std::uint64_t ticks,
-          TickHooks& hooks, SightTracker& sight, std::ostream& out, std::ostream& err) {
+// The end line of a paced loop: late fraction, dropped ticks, p99 and worst wake-up lateness.
+void print_timing(const TickStats& st, std::ostream& out) {
+  out << "hysim: real time: " << st.ticks << " ticks, late fraction " << 100.0 * st.late_fraction() << " % ("
+      << st.late_wakeups << " wake-ups a period or more late), " << st.dropped_ticks
+      << " ticks dropped, lateness p99 " << st.lateness.percentile_ns(0.99) / 1000 << " us, max "
+      << st.lateness.max_ns() / 1000 << " us\n";
+}
+
+void print_sight(const SightWorker& worker, std::ostream& out) {
+  if (worker.skipped() > 0)
+    out << "hysim: visibility: " << worker.skipped() << " of " << worker.skipped() + worker.observed()
+        << " passes skipped (the worker fell behind): cavity seen is not the replay's\n";
+}
+
+// Runs the loop; nothing but the tick runs on the tick thread. Headless: the tick on this thread
+// (paced when realtime). Window: the tick on its own thread against absolute deadlines, the view on
+// this one from a lock-free triple buffer. Visibility runs on the sight worker in both. In the
+// paced modes the tick thread is protected (docs/session.md, "Real-time privileges") and pinned to
+// tick_cpu (>= 0 when there are two cores or more), which the caller already keeps itself off.
+int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, bool realtime, int tick_cpu,
+          std::uint64_t ticks, TickHooks& hooks, SightTracker& sight, std::ostream& out, std::ostream& err) {
   Simulation& sim = *l.sim;
   const auto period_ns = static_cast<std::int64_t>(std::llround(sim.options().tick_s * 1e9));
+  // Unpaced, the tick may wait for the worker (nothing is real time); paced, it never blocks and a
+  // full queue skips a pass (reported).
+  const bool paced = window || realtime;
+  SightWorker worker(sight, sim, paced ? SightWorker::WhenFull::skip : SightWorker::WhenFull::wait, tick_cpu);
   if (!window) {
+    std::optional<TickThreadProtection> guard;
+    if (realtime) {
+      guard.emplace(TickProtectionOptions{.cpu = tick_cpu});
+      out << guard->summary() << "\n";
+    }
+    const auto t0 = std::chrono::steady_clock::now();
     TickClock clock(period_ns, 5, monotonic_ns());
-    Snapshot snap = sim.make_snapshot();
     std::string paused;
     for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick;) {
       if (realtime) {
@@ -293,20 +281,23 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
       }
       if (!paused.empty()) out << "hysim: resumed\n", paused.clear();
       run_tick(sim, input, hooks);
+      worker.after_tick(sim);
       ++i;
-      if (sim.ticks() % kVisibilityEvery == 0) {
-        sim.fill_snapshot(snap);
-        sight.observe(snap, sim.scene());
-      }
     }
+    guard.reset();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    worker.finish();
     if (realtime) {
-      const auto& st = clock.stats();
-      out << "hysim: real time: " << st.late_wakeups << " late wake-ups, " << st.dropped_ticks
-          << " ticks dropped, worst lateness " << st.max_lateness_ns / 1000 << " us\n";
+      print_timing(clock.stats(), out);
+    } else {
+      out << "hysim: not paced (--realtime paces the ticks): " << (wall_s > 0 ? sim.time_s() / wall_s : 0.0)
+          << "x real time, no lateness figures\n";
     }
+    print_sight(worker, out);
     return kExitOk;
   }
 
+  if (tick_cpu >= 0) limit_llvmpipe_threads();  // before GL: llvmpipe leaves the tick its core
   auto renderer = render::Renderer::create(
       {.width = 1024, .height = 768, .window = true, .title = std::string("hysim — ") + kKeyHelp});
   if (!renderer) {
@@ -317,10 +308,13 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
   render::Renderer& r = *renderer.value();
   GLFWwindow* glfw_window = glfwGetCurrentContext();
   TripleBuffer<Snapshot> buffer(sim.make_snapshot());
-  std::atomic<bool> stop{false}, done{false};
-  std::atomic<std::uint64_t> late{0}, dropped{0};
+  std::atomic<bool> stop{false}, done{false}, started{false};
+  std::string protection;  // written by the tick thread before `started`
+  TickStats timing;        // written by the tick thread before `done`
   std::thread tick_thread([&] {
-    try_realtime_priority(80);
+    TickThreadProtection guard(TickProtectionOptions{.cpu = tick_cpu});
+    protection = guard.summary();
+    started.store(true, std::memory_order_release);
     TickClock clock(period_ns, 5, monotonic_ns());
     while (!stop.load(std::memory_order_relaxed) && sim.ticks() < ticks && !hooks.mismatch_tick) {
       sleep_until_ns(clock.next_deadline_ns());
@@ -328,20 +322,21 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
       for (int k = 0; k < due && sim.ticks() < ticks; ++k) {
         if (!input.pause_reason().empty()) break;
         run_tick(sim, input, hooks);
+        worker.after_tick(sim);
       }
       sim.fill_snapshot(buffer.write_slot());
       buffer.publish();
-      late.store(clock.stats().late_wakeups, std::memory_order_relaxed);
-      dropped.store(clock.stats().dropped_ticks, std::memory_order_relaxed);
     }
-    done.store(true);
+    timing = clock.stats();
+    done.store(true, std::memory_order_release);
   });
+  while (!started.load(std::memory_order_acquire)) std::this_thread::yield();
+  out << protection << "\n";
   const RenderMesh mesh(sim.scene());
   haptics::DeviceSample keys;
   keys.inflow = 1.0;
   keys.outflow = 0.3;
-  auto last_sight = std::chrono::steady_clock::now();
-  while (r.window_open() && !done.load()) {
+  while (r.window_open() && !done.load(std::memory_order_acquire)) {
     if (keyboard && glfw_window) {
       keys = keyboard_sample(glfw_window, keys);
       keyboard->publish(keys);
@@ -352,17 +347,15 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), {}, overlay_of(s, l.session.briefing)); !st)
       err << "hysim: " << st.error().message << "\n";
     r.present();
-    if (std::chrono::steady_clock::now() - last_sight > std::chrono::milliseconds(100)) {
-      sight.observe(s, sim.scene());
-      last_sight = std::chrono::steady_clock::now();
-    }
     const std::string reason = input.pause_reason();
     if (!reason.empty()) glfwSetWindowTitle(glfw_window, ("hysim — paused: " + reason).c_str());
   }
   stop.store(true);
   tick_thread.join();
-  out << "hysim: window closed after " << sim.ticks() << " ticks (" << late.load() << " late wake-ups, "
-      << dropped.load() << " ticks dropped)\n";
+  worker.finish();
+  out << "hysim: window closed after " << sim.ticks() << " ticks\n";
+  print_timing(timing, out);
+  print_sight(worker, out);
   return kExitOk;
 }
 
@@ -503,6 +496,9 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
     out << "hysim: no display: running a short headless session into " << dir << "/\n";
   }
 
+  // A paced session keeps this thread and every thread it starts from here on (recording writer,
+  // sight worker, renderer) off the core the tick will take.
+  const KeepOffCpu off_tick_core(window || o.realtime ? choose_tick_cpu() : -1);
   std::unique_ptr<scenarios::RecordingWriter> writer;
   if (!o.record.empty()) {
     scenarios::RecordingHeader header;
@@ -529,7 +525,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   TickHooks hooks;
   hooks.writer = writer.get();
   SightTracker sight(*l.sim);
-  int rc = drive(l, *input, keyboard, window, o.realtime, ticks, hooks, sight, out, err);
+  int rc = drive(l, *input, keyboard, window, o.realtime, off_tick_core.cpu(), ticks, hooks, sight, out, err);
   if (writer) {
     if (const auto st = writer->close(); !st) {
       err << "--record " << o.record << ": " << st.error().message << "\n";
@@ -603,7 +599,8 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   hooks.expected_hashes = o.verify ? &hashes : nullptr;
   SightTracker sight(*l.sim);
   const bool window = !o.headless && have_display();
-  int rc = drive(l, input, nullptr, window, window, input.size(), hooks, sight, out, err);
+  const KeepOffCpu off_tick_core(window ? choose_tick_cpu() : -1);
+  int rc = drive(l, input, nullptr, window, window, off_tick_core.cpu(), input.size(), hooks, sight, out, err);
   if (rec->truncated) out << "hysim: the recording was cut off; replayed up to its last whole record\n";
   if (gap_at) out << "hysim: the recording lost records after tick " << *gap_at << "; replayed up to there\n";
   if (o.verify) {

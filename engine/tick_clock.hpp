@@ -2,9 +2,32 @@
 // ticks per wake-up (no spiral of death), overruns and missed deadlines counted, never accumulated.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace hysim::engine {
+
+//! Wake-up lateness [ns] in fixed bins, sized at construction (adding never allocates): 1 us bins
+//! below 1 ms, 100 us bins from 1 ms to 101 ms, one bin above. Percentiles are nearest-rank and
+//! report the upper edge of the bin they fall in (never below the true value; at most one bin width
+//! above it), capped at the largest value added.
+class LatenessHistogram {
+ public:
+  static constexpr std::int64_t kFineNs = 1'000, kCoarseNs = 100'000;
+  static constexpr int kFineBins = 1'000, kCoarseBins = 1'000;
+
+  //! lateness [ns]; negative counts as 0.
+  void add(std::int64_t lateness_ns);
+  //! The p-quantile [ns], p in (0, 1]; 0 when empty.
+  std::int64_t percentile_ns(double p) const;
+  std::uint64_t count() const { return count_; }
+  std::int64_t max_ns() const { return max_ns_; }
+
+ private:
+  std::array<std::uint64_t, kFineBins + kCoarseBins + 1> bins_{};
+  std::uint64_t count_ = 0;
+  std::int64_t max_ns_ = 0;
+};
 
 struct TickStats {
   std::uint64_t ticks = 0;           //!< ticks run so far
@@ -12,6 +35,12 @@ struct TickStats {
   std::uint64_t late_wakeups = 0;    //!< wake-ups after the next tick's deadline had passed
   std::uint64_t dropped_ticks = 0;   //!< ticks skipped because catch-up was capped
   std::int64_t max_lateness_ns = 0;  //!< worst wake-up lateness [ns]
+  LatenessHistogram lateness;        //!< lateness of every wake-up that had a tick due
+
+  //! late_wakeups / wakeups that had a tick due (0 when none).
+  double late_fraction() const {
+    return lateness.count() ? static_cast<double>(late_wakeups) / static_cast<double>(lateness.count()) : 0.0;
+  }
 };
 
 //! Decides, at each wake-up, how many ticks to run. Pure accounting: the caller supplies the time,
@@ -42,7 +71,8 @@ class TickClock {
 std::int64_t monotonic_ns();
 //! Sleeps until the absolute monotonic time t [ns] (clock_nanosleep, TIMER_ABSTIME; retries on EINTR).
 void sleep_until_ns(std::int64_t t_ns);
-//! Asks for SCHED_FIFO for the calling thread; false (and nothing changed) when not permitted.
-bool try_realtime_priority(int priority);
+//! Asks for SCHED_FIFO for the calling thread; false (and nothing changed) when not permitted, with
+//! the reason (an errno value, EPERM when the privilege is missing) in *error_code if given.
+bool try_realtime_priority(int priority, int* error_code = nullptr);
 
 }  // namespace hysim::engine
