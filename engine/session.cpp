@@ -230,12 +230,22 @@ constexpr const char* kKeyHelp =
     "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument, Space grip, I/K inflow, L/J outflow, O outside "
     "view, Esc end";
 
-// The end line of a paced loop: late fraction, dropped ticks, p99 and worst wake-up lateness.
-void print_timing(const TickStats& st, std::ostream& out) {
-  out << "hysim: real time: " << st.ticks << " ticks, late fraction " << 100.0 * st.late_fraction() << " % ("
+// What one tick cost on the tick thread, its hand-offs included [ns].
+struct TickCost {
+  std::int64_t total_ns = 0, max_ns = 0;
+  std::uint64_t ticks = 0;
+  void add(std::int64_t ns) { total_ns += ns, max_ns = std::max(max_ns, ns), ++ticks; }
+};
+
+// The end line of a paced loop: late fraction, dropped ticks, p99 and worst wake-up lateness, and
+// what the ticks themselves cost.
+void print_timing(const TickStats& st, const TickCost& cost, std::ostream& out) {
+  out << "hysim: real time: " << cost.ticks << " ticks, late fraction " << 100.0 * st.late_fraction() << " % ("
       << st.late_wakeups << " wake-ups a period or more late), " << st.dropped_ticks
       << " ticks dropped, lateness p99 " << st.lateness.percentile_ns(0.99) / 1000 << " us, max "
-      << st.lateness.max_ns() / 1000 << " us\n";
+      << st.lateness.max_ns() / 1000 << " us; tick mean "
+      << (cost.ticks ? cost.total_ns / static_cast<std::int64_t>(cost.ticks) / 1000 : 0) << " us, max "
+      << cost.max_ns / 1000 << " us\n";
 }
 
 void print_sight(const SightWorker& worker, std::ostream& out) {
@@ -265,11 +275,14 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     }
     const auto t0 = std::chrono::steady_clock::now();
     TickClock clock(period_ns, 5, monotonic_ns());
+    TickCost cost;
     std::string paused;
     for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick;) {
+      int due = 1;
       if (realtime) {
         sleep_until_ns(clock.next_deadline_ns());
-        if (clock.due(monotonic_ns()) == 0) continue;
+        due = clock.due(monotonic_ns());
+        if (due == 0) continue;
       }
       const std::string reason = input.pause_reason();
       if (!reason.empty()) {
@@ -280,15 +293,18 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
         continue;
       }
       if (!paused.empty()) out << "hysim: resumed\n", paused.clear();
-      run_tick(sim, input, hooks);
-      worker.after_tick(sim);
-      ++i;
+      for (int k = 0; k < due && i < ticks && !hooks.mismatch_tick; ++k, ++i) {  // catch-up after a late wake-up
+        const std::int64_t t_start = realtime ? monotonic_ns() : 0;
+        run_tick(sim, input, hooks);
+        worker.after_tick(sim);
+        if (realtime) cost.add(monotonic_ns() - t_start);
+      }
     }
     guard.reset();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     worker.finish();
     if (realtime) {
-      print_timing(clock.stats(), out);
+      print_timing(clock.stats(), cost, out);
     } else {
       out << "hysim: not paced (--realtime paces the ticks): " << (wall_s > 0 ? sim.time_s() / wall_s : 0.0)
           << "x real time, no lateness figures\n";
@@ -297,7 +313,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     return kExitOk;
   }
 
-  if (tick_cpu >= 0) limit_llvmpipe_threads();  // before GL: llvmpipe leaves the tick its core
+  if (tick_cpu >= 0) limit_llvmpipe_threads(tick_cpu);  // before GL: llvmpipe leaves the tick its core
   auto renderer = render::Renderer::create(
       {.width = 1024, .height = 768, .window = true, .title = std::string("hysim — ") + kKeyHelp});
   if (!renderer) {
@@ -311,6 +327,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
   std::atomic<bool> stop{false}, done{false}, started{false};
   std::string protection;  // written by the tick thread before `started`
   TickStats timing;        // written by the tick thread before `done`
+  TickCost cost;           // likewise
   std::thread tick_thread([&] {
     TickThreadProtection guard(TickProtectionOptions{.cpu = tick_cpu});
     protection = guard.summary();
@@ -321,8 +338,10 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
       const int due = clock.due(monotonic_ns());
       for (int k = 0; k < due && sim.ticks() < ticks; ++k) {
         if (!input.pause_reason().empty()) break;
+        const std::int64_t t_start = monotonic_ns();
         run_tick(sim, input, hooks);
         worker.after_tick(sim);
+        cost.add(monotonic_ns() - t_start);
       }
       sim.fill_snapshot(buffer.write_slot());
       buffer.publish();
@@ -354,7 +373,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
   tick_thread.join();
   worker.finish();
   out << "hysim: window closed after " << sim.ticks() << " ticks\n";
-  print_timing(timing, out);
+  print_timing(timing, cost, out);
   print_sight(worker, out);
   return kExitOk;
 }

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <thread>
 
 #include "engine/tick_clock.hpp"
 
@@ -73,12 +72,14 @@ KeepOffCpu::~KeepOffCpu() {
   if (changed_) pthread_setaffinity_np(pthread_self(), sizeof old_affinity_, &old_affinity_);
 }
 
-std::string limit_llvmpipe_threads() {
+std::string limit_llvmpipe_threads(int tick_cpu) {
   if (const char* set = std::getenv("LP_NUM_THREADS"); set && *set) return set;
   cpu_set_t cpus;
-  const int n = process_affinity(cpus) ? allowed_cpu_count(cpus) : static_cast<int>(std::thread::hardware_concurrency());
-  if (n < 2) return "";
-  const std::string value = std::to_string(n - 1);
+  if (pthread_getaffinity_np(pthread_self(), sizeof cpus, &cpus) != 0) return "";
+  if (tick_cpu >= 0 && tick_cpu < CPU_SETSIZE) CPU_CLR(tick_cpu, &cpus);
+  const int n = allowed_cpu_count(cpus);
+  if (n < 1) return "";
+  const std::string value = std::to_string(n);
   setenv("LP_NUM_THREADS", value.c_str(), 0);
   return value;
 }

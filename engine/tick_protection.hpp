@@ -15,8 +15,8 @@ namespace hysim::engine {
 //! (50) and below the kernel's own watchdogs (99).
 inline constexpr int kTickPriority = 80;
 
-//! The core the tick thread takes: the highest-numbered CPU the process may run on when it may run
-//! on two or more; -1 otherwise (nothing is pinned on one core).
+//! The core the tick thread takes: the highest-numbered CPU the calling thread may run on when it
+//! may run on two or more; -1 otherwise (nothing is pinned on one core).
 int choose_tick_cpu();
 
 //! Keeps the calling thread off `cpu`: true when set (false when cpu < 0, nothing else is allowed,
@@ -40,9 +40,10 @@ class KeepOffCpu {
   cpu_set_t old_affinity_{};
 };
 
-//! Sets LP_NUM_THREADS (Mesa llvmpipe's rasteriser threads) to the CPU count - 1 unless the user
-//! set it or there is a single CPU; call before GL is initialised. Returns the value in force ("" if none).
-std::string limit_llvmpipe_threads();
+//! Sets LP_NUM_THREADS (Mesa llvmpipe's rasteriser threads) to the number of CPUs the calling
+//! thread may use other than tick_cpu, unless the user set it or that number is 0; call before GL
+//! is initialised. Returns the value in force ("" if none).
+std::string limit_llvmpipe_threads(int tick_cpu);
 
 struct TickProtectionOptions {
   int priority = kTickPriority;  //!< SCHED_FIFO priority; <= 0: keep the normal scheduler
