@@ -60,6 +60,27 @@ std::string vec_mm(const Vec3& v) {
   return o.str();
 }
 
+// A pathology's parameters under the keys of its flags (--diameter-mm: "diameter_mm"), in mm.
+std::string params_json(const PathologyParams& p) {
+  std::ostringstream j;
+  j.precision(10);
+  j << "{\"type\": \"" << to_string(p.type) << "\"";
+  if (p.type == PathologyType::myoma) {
+    j << ", \"diameter_mm\": " << p.myoma.diameter_m * 1e3 << ", \"figo\": " << figo_type(p.myoma)
+      << ", \"intramural_fraction\": " << p.myoma.intramural_fraction;
+    if (p.myoma.stalk_width_m) j << ", \"stalk_width_mm\": " << *p.myoma.stalk_width_m * 1e3;
+    if (p.myoma.stalk_length_m) j << ", \"stalk_length_mm\": " << *p.myoma.stalk_length_m * 1e3;
+  } else {
+    j << ", \"length_mm\": " << p.polyp.length_m * 1e3 << ", \"width_mm\": [" << p.polyp.width1_m * 1e3 << ", "
+      << p.polyp.width2_m * 1e3 << "], \"base\": \"" << to_string(p.polyp.base) << "\"";
+    if (p.polyp.stalk_width_m) j << ", \"stalk_width_mm\": " << *p.polyp.stalk_width_m * 1e3;
+    if (p.polyp.stalk_length_m) j << ", \"stalk_length_mm\": " << *p.polyp.stalk_length_m * 1e3;
+    j << ", \"split_tip\": " << p.polyp.split_tip;
+  }
+  j << "}";
+  return j.str();
+}
+
 int bad_input(const std::string& message) {
   std::cerr << "hysim scene: " << message << "\n";
   return kBadInput;
@@ -84,8 +105,8 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   if (!o.pathologies.empty()) {
     std::istringstream in(o.pathologies);
     unsigned n = 0;
-    if (!(in >> n) || !in.eof() || n < 1 || n > 8 || o.pathologies[0] == '-')
-      return bad_input("--pathologies '" + o.pathologies + "' is out of range: must be an integer in [1, 8]");
+    if (!(in >> n) || !in.eof() || n > 8 || o.pathologies[0] == '-')
+      return bad_input("--pathologies '" + o.pathologies + "' is out of range: must be an integer in [0, 8]");
     request.count = n;
   }
   // Group the pathology flags: each --type starts a pathology; flags before the first --type are an error.
@@ -119,9 +140,10 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   // A case the seed drew (no pathology flags) that cannot be built is redrawn, as sessions do
   // (engine::draw_session_scene): same seed, same attempts. The first failure is still reported.
   int redraws = 0;
+  std::string first;  // why the first draw could not be built
   const std::uint64_t seed = request.seed;
-  if (request.pathologies.empty() && !result.scene) {
-    const std::string first = result.error->message;
+  if (request.pathologies.empty() && !result.scene && result.error->kind == ErrorKind::does_not_fit) {
+    first = result.error->message;
     for (int k = 1; k < 16 && !result.scene; ++k) {
       request.seed = derive_seed(seed, "redraw/" + std::to_string(k));
       result = build_scene(request);
@@ -133,11 +155,11 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
                 << redraws << " time" << (redraws > 1 ? "s" : "") << "\n";
   }
   if (!result.scene) {
-    if (result.error->bad_input) return bad_input(result.error->message);
     std::cerr << "hysim scene: " << result.error->message << "\n";
-    return kFailure;
+    return exit_code(result.error->kind);
   }
   const Scene& scene = *result.scene;
+  for (const std::string& note : outcome_notes(scene)) std::cerr << "hysim scene: " << note << "\n";
   // Outputs: the mesh (atomic), the labels JSON, the stages.
   auto tw = std::chrono::steady_clock::now();
   const std::filesystem::path out(o.out);
@@ -188,11 +210,25 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   if (o.json) {
     std::ostringstream j;
     j.precision(10);
-    j << "{\"seed\": " << request.seed << ", \"redraws\": " << redraws << ", \"organ\": {\"source\": \""
-      << json_escape(scene.organ.source) << "\"";
+    j << "{\"seed\": " << request.seed << ", \"redraws\": " << redraws;
+    if (redraws > 0) j << ", \"first_draw_error\": \"" << json_escape(first) << "\"";
+    j << ", \"notes\": [";
+    const auto notes = outcome_notes(scene);
+    for (std::size_t k = 0; k < notes.size(); ++k) j << (k ? ", " : "") << "\"" << json_escape(notes[k]) << "\"";
+    j << "], \"dropped\": [";
+    bool any_dropped = false;
+    for (const auto& outcome : scene.outcomes) {
+      if (outcome.built) continue;
+      j << (any_dropped ? ", " : "") << "{\"requested\": " << params_json(outcome.requested)
+        << ", \"attempts\": " << outcome.attempts << ", \"reason\": \"" << json_escape(outcome.first_failure) << "\"}";
+      any_dropped = true;
+    }
+    j << "], \"organ\": {\"source\": \"" << json_escape(scene.organ.source) << "\"";
     if (!scene.organ.from_file)
       for (const auto& row : organ_param_table())
         j << ", \"" << row.name << "\": " << organ_param_value(scene.organ.params, row);
+    j << ", \"wall_thickness_mm\": " << scene.organ.wall_thickness_m * 1e3
+      << ", \"free_depth_mm\": " << scene.organ.free_depth_m * 1e3;
     j << ", \"cavity_volume_ml\": " << scene.organ.cavity_volume_m3 * 1e6
       << ", \"left_ostium_mm\": " << vec_mm(scene.organ.left_ostium.position_m)
       << ", \"right_ostium_mm\": " << vec_mm(scene.organ.right_ostium.position_m) << "}, \"pathologies\": [";
@@ -205,13 +241,20 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
         << p.axis.z() << "], \"height_mm\": " << p.height_m * 1e3
         << ", \"socket_depth_mm\": " << p.socket_depth_m * 1e3;
       if (p.type == PathologyType::myoma) {
-        j << ", \"diameter_mm\": " << p.params.myoma.diameter_m * 1e3 << ", \"figo\": " << p.params.myoma.figo
+        j << ", \"diameter_mm\": " << p.params.myoma.diameter_m * 1e3 << ", \"figo\": " << figo_type(p.params.myoma)
           << ", \"intramural_fraction\": " << p.params.myoma.intramural_fraction;
       } else {
         j << ", \"length_mm\": " << p.params.polyp.length_m * 1e3 << ", \"width_mm\": ["
           << p.params.polyp.width1_m * 1e3 << ", " << p.params.polyp.width2_m * 1e3 << "], \"base\": \""
           << to_string(p.params.polyp.base) << "\"";
       }
+      const PathologyOutcome* outcome = nullptr;
+      for (const auto& o2 : scene.outcomes)
+        if (o2.built == k) outcome = &o2;
+      j << ", \"requested\": " << params_json(outcome ? outcome->requested : p.params)
+        << ", \"built\": " << params_json(p.params) << ", \"drawn\": " << (outcome && outcome->drawn ? "true" : "false")
+        << ", \"placement_attempts\": " << (outcome ? outcome->attempts : 1)
+        << ", \"shrinks\": " << (outcome ? outcome->shrinks : 0);
       j << ", \"seed\": " << p.params.seed << ", \"organ_rim\": " << p.organ_rim.size()
         << ", \"pathology_rim\": " << p.pathology_rim.size() << ", \"strip_triangles\": " << p.strip.size()
         << ", \"relaxation_iterations\": " << p.relax_iterations
@@ -251,7 +294,7 @@ void add_scene_command(CLI::App& root, Commands& commands) {
                   "Region for pathologies: fundus, left-cornu, right-cornu, anterior, posterior, left-wall, "
                   "right-wall, isthmus, cervical-canal (default: drawn with clinical weights)");
   app->add_option("--pathologies", options->pathologies,
-                  "Number of pathologies, 1-8 (missing ones drawn from the seed)");
+                  "Number of pathologies, 0-8 (missing ones drawn from the seed; 0: the healthy organ)");
   app->add_option("--seed", options->seed, "Scene seed, unsigned 64-bit (default 1)");
   app->add_option("--organ", options->organ,
                   "Organ mesh file (.ply/.obj/.off/.stl, mm) instead of the parametric uterus");

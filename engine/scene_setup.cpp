@@ -180,12 +180,18 @@ DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t see
     d.session = std::move(*session);
     d.setup = build_session_scene(d.session, options);
     d.redraws = attempt;
-    if (d.setup.scene) return d;
+    if (d.setup.scene) {
+      // The redraw is part of the case the trainee meets: the printout and the report state it.
+      if (attempt > 0)
+        d.setup.scene->summary += "case drawn again " + std::to_string(attempt) + " time" + (attempt > 1 ? "s" : "") +
+                                  ": the first draw cannot be built (" + d.first_error + ")\n";
+      return d;
+    }
     if (d.first_error.empty()) d.first_error = d.setup.error->message;
-    if (!d.setup.error->bad_input) break;  // an internal failure, not an impossible draw
+    if (d.setup.error->kind == ErrorKind::internal) break;  // the program's failure, not the draw's
   }
   if (d.first_error.empty()) d.first_error = "no session could be drawn";
-  if (!d.setup.error) d.setup.error = SceneSetupError{d.first_error, true};
+  if (!d.setup.error) d.setup.error = SceneSetupError{d.first_error, ErrorKind::does_not_fit};
   return d;
 }
 
@@ -195,7 +201,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   pathology::OrganParams organ;
   for (const auto& [name, value] : session.organ) {
     const Status set = pathology::set_organ_param(organ, name, value);
-    if (!set) return {std::nullopt, SceneSetupError{"organ." + name + ": " + set.error().message, true}};
+    if (!set) return {std::nullopt, SceneSetupError{"organ." + name + ": " + set.error().message, set.error().kind}};
   }
   request.organ_params = organ;
   for (const auto& p : session.pathologies) {
@@ -203,7 +209,8 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     r.params = scenarios::to_designer(p);
     r.params->seed = pathology::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
     const auto region = pathology::region_from_string(p.region);
-    if (!region) return {std::nullopt, SceneSetupError{"pathology location: " + region.error().message, true}};
+    if (!region)
+      return {std::nullopt, SceneSetupError{"pathology location: " + region.error().message, ErrorKind::bad_input}};
     r.region = *region;
     request.pathologies.push_back(r);
   }
@@ -211,7 +218,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   request.count = static_cast<std::uint32_t>(session.pathologies.size());
   request.verify = false;  // the fused mesh is checked by the scene tests; not per session load
   auto built = pathology::build_scene(request);
-  if (!built.scene) return {std::nullopt, SceneSetupError{built.error->message, built.error->bad_input}};
+  if (!built.scene) return {std::nullopt, SceneSetupError{built.error->message, built.error->kind}};
   pathology::Scene& scene = *built.scene;
 
   SessionScene out;
@@ -221,7 +228,8 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   for (std::size_t v = 0; v < canal_vertex.size() && v < scene.region.size(); ++v)
     canal_vertex[v] = scene.region[v] == pathology::Region::cervical_canal ? 1 : 0;
   auto model = session_model(scene.mesh, scene.model, surfaces, options, canal_vertex);
-  if (!model) return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, false}};
+  if (!model)
+    return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, ErrorKind::internal}};
   out.model = std::move(*model);
   out.mesh = std::move(scene.mesh);
   // Coverage counts the cavity lining and the pathologies (not the outer wall or the canal).
@@ -251,8 +259,8 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     char line[256];
     if (p.type == pathology::PathologyType::myoma)
       std::snprintf(line, sizeof line, "%s: diameter %.1f mm, FIGO %d, at (%.1f, %.1f, %.1f) mm\n", name.c_str(),
-                    p.params.myoma.diameter_m * 1e3, p.params.myoma.figo, p.origin_m.x() * 1e3, p.origin_m.y() * 1e3,
-                    p.origin_m.z() * 1e3);
+                    p.params.myoma.diameter_m * 1e3, pathology::figo_type(p.params.myoma), p.origin_m.x() * 1e3,
+                    p.origin_m.y() * 1e3, p.origin_m.z() * 1e3);
     else
       std::snprintf(line, sizeof line, "%s: length %.1f mm, widths %.1f x %.1f mm, %s, at (%.1f, %.1f, %.1f) mm\n",
                     name.c_str(), p.params.polyp.length_m * 1e3, p.params.polyp.width1_m * 1e3,
@@ -261,6 +269,9 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     out.summary += line;
   }
   if (scene.pathologies.empty()) out.summary = "normal cavity (no pathology)\n";
+  // What the scene could not build as drawn (a shrunk or dropped drawn pathology): the printout and
+  // the report state it.
+  for (const std::string& note : pathology::outcome_notes(scene)) out.summary += note + "\n";
   // The scope pivots at the external os (organ frame origin) and enters along the cervical canal:
   // the organ's axis, which the version angle tilts about x through the os (it entered along +z,
   // so at 20 degrees of anteversion the tip started 11 mm off the canal, inside the wall).

@@ -16,7 +16,8 @@ namespace hysim::engine {
 
 struct SceneSetupError {
   std::string message;
-  bool bad_input = true;  //!< the case is impossible (exit 2), not an internal failure (exit 1)
+  //! bad_input or does_not_fit: the case or this draw of it is impossible (exit 2); internal (exit 1)
+  ErrorKind kind = ErrorKind::bad_input;
 };
 
 struct SceneSetup {
@@ -42,6 +43,8 @@ struct DrawnScene {
 //! such a draw is redrawn from derive_seed(seed, "redraw/k"). The same seed always gives the same
 //! attempts, so replays rebuild the same patient. A case with fixed pathology values still gets a
 //! new organ and surface perturbation per draw; an impossible case fails with the first reason.
+//! Every error but an internal one is redrawn: a draw of the case's ranges can be inconsistent
+//! (bad input, e.g. an organ) as well as too large for its organ (does not fit).
 DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options);
 
 //! A pathology's surface in the scene mesh: vertices [first, first + count), laid out as the

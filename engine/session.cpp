@@ -60,11 +60,8 @@ int load_session(const std::string& file, const std::string& text, std::optional
   auto drawn = draw_session_scene(loaded.spec, chosen, sim_options);
   if (!drawn.setup.scene) {
     err << file << " (seed " << chosen << "): " << drawn.first_error << "\n";
-    return drawn.setup.error && !drawn.setup.error->bad_input ? kExitFailure : kExitBadInput;
+    return drawn.setup.error ? exit_code(drawn.setup.error->kind) : kExitBadInput;
   }
-  if (drawn.redraws > 0)
-    out << "hysim: the first draw cannot be built (" << drawn.first_error << "); redrawn " << drawn.redraws << " time"
-        << (drawn.redraws > 1 ? "s" : "") << "\n";
   loaded.session = std::move(drawn.session);
   SceneSetup& setup = drawn.setup;
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -102,6 +102,11 @@ SpringFactors spring_factors(Material material) {
 const char* to_string(PathologyType type) { return type == PathologyType::myoma ? "myoma" : "polyp"; }
 const char* to_string(PolypBase base) { return base == PolypBase::sessile ? "sessile" : "pedunculated"; }
 
+int figo_type(const MyomaParams& m) {
+  if (m.figo >= 0) return m.figo;
+  return m.intramural_fraction < 0.5 ? 1 : 2;
+}
+
 std::vector<PerturbationOctave> default_octaves(PathologyType type) {
   // Myomas: a few broad, gentle bumps on the sphere; polyps: a lumpier, finer surface.
   if (type == PathologyType::myoma) return {{0.04, 0.25}, {0.015, 0.08}};

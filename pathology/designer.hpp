@@ -37,6 +37,10 @@ struct MyomaParams {
   std::optional<double> stalk_length_m;  //!< FIGO 0: peduncle length [m], [0.0005, diameter]; default 0.25·diameter
 };
 
+//! The clinical FIGO type 0, 1 or 2 of a myoma, also when `figo` is -1 and the intramural fraction
+//! decides: FIGO 1 below half the diameter in the wall, FIGO 2 from half on (FIGO 2 is >= 50 %).
+int figo_type(const MyomaParams& m);
+
 //! Endometrial polyp: elongated along +z, elliptical cross-section of widths w1 (x) and w2 (y).
 struct PolypParams {
   double length_m = 0.012;  //!< axial length including the stalk [m], [0.001, 0.060]

@@ -209,8 +209,12 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
   for (int round = 0; round < 32; ++round) {
     for (std::size_t v = 0; v < nv; ++v) {
       if (!hole.removed_v[v]) continue;
-      if (w.locked[v]) return fail(what + " overlaps an earlier pathology's base: choose another location or size");
-      if (!w.cavity[v]) return fail(what + " reaches the outer wall: the base does not fit the cavity surface here");
+      if (w.locked[v])
+        return fail(ErrorKind::does_not_fit,
+                    what + " overlaps an earlier pathology's base: choose another location or size");
+      if (!w.cavity[v])
+        return fail(ErrorKind::does_not_fit,
+                    what + " reaches the outer wall: the base does not fit the cavity surface here");
     }
     hole.removed.assign(m.triangle_count(), 0);
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
@@ -244,14 +248,15 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
       if (outs.size() > 1) hole.removed_v[v] = 1, grown = true;  // pinched: the loop touches itself
     }
     if (grown) continue;
-    if (boundary_edges < 3) return fail(what + ": the hole for the base is degenerate at this location");
+    if (boundary_edges < 3)
+      return fail(ErrorKind::does_not_fit, what + ": the hole for the base is degenerate at this location");
     // Chain from the boundary vertex with the smallest index.
     std::uint32_t start = std::numeric_limits<std::uint32_t>::max();
     for (const auto& [v, outs] : next) start = std::min(start, v);
     std::vector<std::uint32_t> loop{start};
     for (std::uint32_t v = next[start][0]; v != start && loop.size() <= boundary_edges; v = next[v][0]) {
       loop.push_back(v);
-      if (!next.count(v)) return fail(what + ": the hole boundary is broken at this location");
+      if (!next.count(v)) return fail(ErrorKind::does_not_fit, what + ": the hole boundary is broken at this location");
     }
     if (loop.size() != boundary_edges) {
       // Islands of kept triangles inside the hole: remove every boundary vertex off the main loop.
@@ -280,7 +285,8 @@ Expected<Hole> cut_hole(const WorkMesh& w, const Placement& place, const Eigen::
     hole.rim = std::move(loop);
     return hole;
   }
-  return fail(what + ": could not cut a simple hole for the base at this location (surface too curved)");
+  return fail(ErrorKind::does_not_fit,
+              what + ": could not cut a simple hole for the base at this location (surface too curved)");
 }
 
 double mean_stiffness(const physics::Model& model, physics::SpringKind kind) {
@@ -320,7 +326,7 @@ WorkMesh WorkMesh::from_organ(const Organ& organ) {
   w.cavity = organ.cavity;
   w.locked.assign(organ.mesh.vertex_count(), 0);
   w.wall_partner = organ.wall_partner;
-  w.wall_thickness_m = organ.from_file ? 0.006 : organ.params.wall_thickness_m;
+  w.wall_thickness_m = organ.wall_thickness_m > 0.0 ? organ.wall_thickness_m : organ.params.wall_thickness_m;
   return w;
 }
 
@@ -355,7 +361,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
                                         FusionStages* stages) {
   const std::string what = describe(path) + " at " + to_string(place.region);
   if (place.vertex >= w.mesh.vertex_count() || !w.cavity[place.vertex] || w.locked[place.vertex]) {
-    return fail(what + ": the origin point is not a free point of the cavity surface");
+    return fail(ErrorKind::internal, what + ": the origin point is not a free point of the cavity surface");
   }
   const Eigen::Matrix3d R = frame(place);
   const double a = path.socket_semi_axis_x_m, b = path.socket_semi_axis_y_m;
@@ -377,8 +383,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   // The height must fit the free cavity depth in front of the origin.
   const double depth = free_depth(w, place);
   if (path.height_m > 0.9 * depth) {
-    return fail(what + " is larger than the cavity here: height " + mm(path.height_m) + " exceeds 90 % of the free " +
-                "depth " + mm(depth) + " in front of the wall" + kRoomHint);
+    return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: height " + mm(path.height_m) +
+                                             " exceeds 90 % of the free " + "depth " + mm(depth) +
+                                             " in front of the wall" + kRoomHint);
   }
   // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
   const std::vector<Triangle> before_triangles =
@@ -420,8 +427,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   sigma /= static_cast<double>(rim.size());
   // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
   if (sigma + path.height_m > 0.9 * depth) {
-    return fail(what + " is larger than the cavity here: its top at " + mm(sigma + path.height_m) +
-                " from the wall exceeds 90 % of the free depth " + mm(depth) + kRoomHint);
+    return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: its top at " +
+                                             mm(sigma + path.height_m) +
+                                             " from the wall exceeds 90 % of the free depth " + mm(depth) + kRoomHint);
   }
   const Vec3 origin = place.origin_m + sigma * R.col(2);
   auto to_local = [&](const Vec3& x) { return Vec3(R.transpose() * (x - origin)); };
@@ -660,8 +668,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     fused.collision_corrected = corrected;
     fused.collision_max_move_m = largest;
     if (largest > 0.5 * w.wall_thickness_m) {
-      return fail(what + " pushes the cavity wall by " + mm(largest) + ", more than half the wall thickness " +
-                  mm(w.wall_thickness_m) + ": the cavity is too small for it here");
+      return fail(ErrorKind::does_not_fit, what + " pushes the cavity wall by " + mm(largest) +
+                                               ", more than half the wall thickness " + mm(w.wall_thickness_m) +
+                                               ": the cavity is too small for it here");
     }
   } else {
     // Polyp: the organ stays; only the polyp's springs relax around the points pushed back.
@@ -750,8 +759,9 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
       if (close) near.triangles.push_back(t);
     }
     if (auto hits = self_intersections(near, 1); hits.any()) {
-      return fail(what + " collides with the cavity wall here (" + std::to_string(hits.pair_count) +
-                  " intersecting triangle pairs after fusion)");
+      return fail(ErrorKind::does_not_fit, what + " collides with the cavity wall here (" +
+                                               std::to_string(hits.pair_count) +
+                                               " intersecting triangle pairs after fusion)");
     }
   }
   fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, lap()};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -26,13 +27,6 @@ std::vector<std::uint32_t> region_vertices(const WorkMesh& w, Region region) {
   for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v)
     if (w.cavity[v] && !w.locked[v] && w.region[v] == region) out.push_back(v);
   return out;
-}
-
-bool is_fit_error(const std::string& message) {
-  return message.find("larger than the cavity") != std::string::npos ||
-         message.find("does not fit") != std::string::npos || message.find("overlaps") != std::string::npos ||
-         message.find("pushes the cavity wall") != std::string::npos || message.find("hole") != std::string::npos ||
-         message.find("collides") != std::string::npos || message.find("curved") != std::string::npos;
 }
 
 // Per-vertex lumped area [m^2] (a third of each incident triangle).
@@ -78,7 +72,7 @@ PathologyParams random_pathology_params(Rng& rng, const Organ& organ) {
   PathologyParams p;
   p.seed = rng.next();
   // The cavity's smaller size bounds what fits (ap_depth is the tightest at most places).
-  const double room = organ.from_file ? 0.010 : organ.params.ap_depth_m;
+  const double room = organ.free_depth_m > 0.0 ? organ.free_depth_m : organ.params.ap_depth_m;
   if (rng.uniform01() < 0.45) {
     p.type = PathologyType::myoma;
     // FIGO 0 : 1 : 2 = 86 : 298 : 81 (Lasmar et al. 2011).
@@ -99,10 +93,37 @@ PathologyParams random_pathology_params(Rng& rng, const Organ& organ) {
   return with_defaults(p);
 }
 
+std::string size_text(const PathologyParams& p) {
+  char text[64];
+  if (p.type == PathologyType::myoma)
+    std::snprintf(text, sizeof text, "diameter %.1f mm", p.myoma.diameter_m * 1e3);
+  else
+    std::snprintf(text, sizeof text, "length %.1f mm", p.polyp.length_m * 1e3);
+  return text;
+}
+
+std::vector<std::string> outcome_notes(const Scene& scene) {
+  std::vector<std::string> notes;
+  for (std::size_t k = 0; k < scene.outcomes.size(); ++k) {
+    const PathologyOutcome& o = scene.outcomes[k];
+    const std::string name = "pathology " + std::to_string(k + 1) + ": the drawn " + to_string(o.requested.type) +
+                             " of " + size_text(o.requested);
+    const std::string why = o.first_failure.empty() ? "" : " (first try: " + o.first_failure + ")";
+    if (!o.built) {
+      notes.push_back(name + " was dropped: no place in the cavity held it in " + std::to_string(o.attempts) +
+                      " tries" + why);
+    } else if (o.shrinks > 0) {
+      notes.push_back(name + " was shrunk to " + size_text(scene.pathologies[*o.built].params) + " to fit, after " +
+                      std::to_string(o.attempts - 1) + " failed places" + why);
+    }
+  }
+  return notes;
+}
+
 SceneResult build_scene(const SceneRequest& request) {
   SceneResult result;
-  auto bad = [&](std::string message, bool bad_input = true) {
-    result.error = SceneError{std::move(message), bad_input};
+  auto bad = [&](ErrorKind kind, std::string message) {
+    result.error = Error{std::move(message), kind};
     return result;
   };
   Scene scene;
@@ -114,7 +135,7 @@ SceneResult build_scene(const SceneRequest& request) {
     Rng organ_rng = root.stream("organ");
     const OrganParams params = request.organ_params ? *request.organ_params : random_organ_params(organ_rng);
     auto organ = build_organ(params);
-    if (!organ) return bad(organ.error().message);
+    if (!organ) return bad(organ.error().kind, organ.error().message);
     scene.organ = std::move(*organ);
   }
   scene.timings.organ_ms = since_ms(t0);
@@ -125,8 +146,8 @@ SceneResult build_scene(const SceneRequest& request) {
   std::size_t total = wanted.size();
   if (request.count) {
     if (*request.count < wanted.size())
-      return bad("--pathologies " + std::to_string(*request.count) + " is smaller than the " +
-                 std::to_string(wanted.size()) + " pathologies given");
+      return bad(ErrorKind::bad_input, "--pathologies " + std::to_string(*request.count) + " is smaller than the " +
+                                           std::to_string(wanted.size()) + " pathologies given");
     total = *request.count;
   } else if (wanted.empty()) {
     total = 1;
@@ -147,6 +168,9 @@ SceneResult build_scene(const SceneRequest& request) {
       const std::size_t extra = 1 + count_rng.below(2);
       for (std::size_t e = 0; e < extra; ++e) wanted.push_back({});
     }
+    PathologyOutcome outcome;
+    outcome.drawn = drawn;
+    outcome.requested = params;
     std::string last_error;
     bool placed = false;
     const int attempts = 12;
@@ -160,24 +184,28 @@ SceneResult build_scene(const SceneRequest& request) {
     for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
       auto td = Clock::now();
       if (drawn && attempt > 0 && attempt % 3 == 0) {
-        // Sized to fit: shrink a drawn pathology that keeps failing.
-        params.myoma.diameter_m = std::max(0.003, 0.75 * params.myoma.diameter_m);
-        params.polyp.length_m = std::max(0.002, 0.75 * params.polyp.length_m);
-        params.polyp.width1_m *= 0.75;
-        params.polyp.width2_m *= 0.75;
+        // Sized to fit: shrink a drawn pathology that keeps failing (stated in the outcome).
+        params.myoma.diameter_m = std::max(0.003, kShrinkFactor * params.myoma.diameter_m);
+        params.polyp.length_m = std::max(0.002, kShrinkFactor * params.polyp.length_m);
+        params.polyp.width1_m *= kShrinkFactor;
+        params.polyp.width2_m *= kShrinkFactor;
+        ++outcome.shrinks;
         params.myoma.stalk_width_m.reset();
         params.myoma.stalk_length_m.reset();
         params.polyp.stalk_width_m.reset();
         params.polyp.stalk_length_m.reset();
         params = with_defaults(params);
       }
+      outcome.attempts = attempt + 1;
       auto designed = generate(params);
       scene.timings.design_ms += since_ms(td);
-      if (!designed) return bad(designed.error().message);
+      if (!designed) return bad(designed.error().kind, designed.error().message);
       const Region region = wanted[k].region ? *wanted[k].region : random_region(place_rng, params.type);
       auto candidates = region_vertices(work, region);
       if (candidates.empty()) {
-        if (wanted[k].region) return bad(std::string("no free cavity surface left in region ") + to_string(region));
+        if (wanted[k].region)
+          return bad(ErrorKind::does_not_fit,
+                     std::string("no free cavity surface left in region ") + to_string(region));
         continue;
       }
       if (attempt > 0) {
@@ -210,16 +238,21 @@ SceneResult build_scene(const SceneRequest& request) {
       scene.timings.fusion_ms += since_ms(tf);
       if (!fused) {
         last_error = fused.error().message;
-        if (!is_fit_error(last_error)) return bad(last_error, false);
+        if (outcome.first_failure.empty()) outcome.first_failure = last_error;
+        if (fused.error().kind != ErrorKind::does_not_fit) return bad(fused.error().kind, last_error);
         continue;
       }
       work = std::move(trial);
+      outcome.built = scene.pathologies.size();
       scene.pathologies.push_back(std::move(*fused));
       placed = true;
     }
+    if (!placed && outcome.first_failure.empty()) outcome.first_failure = last_error;
+    scene.outcomes.push_back(outcome);
     if (!placed && drawn && k > 0 && !request.count && request.pathologies.empty()) continue;  // a sibling polyp
     if (!placed) {
-      return bad(last_error.empty()
+      return bad(ErrorKind::does_not_fit,
+                 last_error.empty()
                      ? std::string("pathology ") + std::to_string(k + 1) + " found no place in the cavity"
                      : "pathology " + std::to_string(k + 1) + ": " + last_error);
     }
@@ -385,7 +418,7 @@ SceneResult build_scene(const SceneRequest& request) {
       add_foundation(scene.skeleton_first[p], f.skeleton_m.front(), e_wall * hole_area(f) / hole_depth[p], 0.0);
   }
   auto model = std::move(builder).build(physics::SolverOptions{});
-  if (!model) return bad("scene physics model: " + model.error().message, false);
+  if (!model) return bad(ErrorKind::internal, "scene physics model: " + model.error().message);
   scene.model = std::move(*model);
   scene.timings.model_ms = since_ms(tm);
 
@@ -395,16 +428,16 @@ SceneResult build_scene(const SceneRequest& request) {
     auto tv = Clock::now();
     const MeshReport report = check_mesh(scene.mesh);
     if (!report.closed_oriented_manifold() || !report.degenerate_triangles.empty()) {
-      return bad("fused scene is not a valid closed mesh: " + report.summary(), false);
+      return bad(ErrorKind::internal, "fused scene is not a valid closed mesh: " + report.summary());
     }
     const IntersectionReport hits = self_intersections(scene.mesh, 1);
     if (hits.any()) {
       const bool several = scene.pathologies.size() > 1;
-      return bad(std::string(several ? "the pathologies collide with each other or the cavity: "
+      return bad(several ? ErrorKind::does_not_fit : ErrorKind::internal,
+                 std::string(several ? "the pathologies collide with each other or the cavity: "
                                      : "the fused scene intersects itself: ") +
                      std::to_string(hits.pair_count) + " triangle pairs" +
-                     (several ? " (use fewer, smaller or farther apart pathologies)" : ""),
-                 several);
+                     (several ? " (use fewer, smaller or farther apart pathologies)" : ""));
     }
     scene.timings.verify_ms = since_ms(tv);
   }

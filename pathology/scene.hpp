@@ -40,6 +40,21 @@ struct SceneTimings {
   double total_ms() const { return organ_ms + design_ms + fusion_ms + model_ms + verify_ms; }
 };
 
+//! How one requested pathology became what was built. A given (fixed) pathology is built as given or
+//! the scene is refused; a drawn one may be shrunk after failed places, and a drawn sibling polyp
+//! may be dropped: both are recorded here so that every report can state them.
+struct PathologyOutcome {
+  bool drawn = false;                //!< type and size drawn from the seed
+  PathologyParams requested;         //!< as given, or as first drawn
+  std::optional<std::size_t> built;  //!< index into Scene::pathologies; empty: dropped
+  int attempts = 0;                  //!< placement tries (1: the first place held it)
+  int shrinks = 0;                   //!< times the drawn size was scaled by kShrinkFactor
+  std::string first_failure;         //!< why the first try failed (empty if it did not)
+};
+
+//! A drawn pathology that failed three places is scaled by this (its every size) before the next.
+inline constexpr double kShrinkFactor = 0.75;
+
 struct Scene {
   Organ organ;                                //!< the healthy organ before fusion
   TriangleMesh mesh;                          //!< fused, closed, outward; tissue label per vertex
@@ -48,19 +63,24 @@ struct Scene {
   physics::Model model;                       //!< nodes: mesh vertices, then skeleton nodes
   std::vector<std::uint32_t> skeleton_first;  //!< first model node of each pathology's skeleton
   FusionStages stages;                        //!< when requested: the first pathology's Figure 2
+  std::vector<PathologyOutcome> outcomes;     //!< one per requested pathology, in request order
   SceneTimings timings;
 };
 
-//! Builds the scene. Errors of the input (impossible cases) start with "invalid:"-free text naming
-//! why; `bad_input` tells them from internal failures.
-struct SceneError {
-  std::string message;
-  bool bad_input = true;
-};
+//! One line for every change between request and scene (a drawn pathology shrunk or dropped), e.g.
+//! "pathology 1: the drawn myoma of 24.0 mm was shrunk to 18.0 mm to fit (first try: ...)"; empty
+//! when everything was built as requested.
+std::vector<std::string> outcome_notes(const Scene& scene);
 
+//! The pathology's main size as the flags name it: "diameter 24.0 mm" or "length 12.0 mm".
+std::string size_text(const PathologyParams& params);
+
+//! Builds the scene. An error names why; its kind tells an invalid request (bad_input), a valid one
+//! that this seed's organ and places cannot hold (does_not_fit: another draw may) and a failure of
+//! the program (internal).
 struct SceneResult {
   std::optional<Scene> scene;
-  std::optional<SceneError> error;
+  std::optional<Error> error;
 };
 
 SceneResult build_scene(const SceneRequest& request);

@@ -436,6 +436,8 @@ Expected<Organ> build_organ(const OrganParams& params) {
   const std::vector<Vec3> normals = vertex_normals(m);
   organ.left_ostium = {m.vertices_m[left_vertex], normals[left_vertex], left_vertex};
   organ.right_ostium = {m.vertices_m[right_vertex], normals[right_vertex], right_vertex};
+  organ.wall_thickness_m = params.wall_thickness_m;
+  organ.free_depth_m = params.ap_depth_m;
   return organ;
 }
 
@@ -590,6 +592,24 @@ Expected<Organ> organ_from_mesh(TriangleMesh mesh, const std::string& name) {
       organ.region[o] = wall_region(x.x() - centroid.x(), x.y() - centroid.y(), half_width, half_depth);
     }
   }
+  // The wall and the free depth, measured (a file has no parameters): medians, so a few vertices
+  // near the os or a horn do not decide them.
+  std::vector<double> walls, depths;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!organ.cavity[v] || organ.wall_partner[v] < 0) continue;
+    walls.push_back((mesh.vertices_m[v] - mesh.vertices_m[static_cast<std::size_t>(organ.wall_partner[v])]).norm());
+    if (organ.region[v] == Region::cervical_canal || normals[v].squaredNorm() == 0) continue;
+    const Vec3 n = normals[v].normalized();
+    if (const auto hit = query.ray(mesh.vertices_m[v] + eps * n, n, 0.0, std::numeric_limits<double>::infinity()))
+      depths.push_back(hit->t);
+  }
+  const auto median = [](std::vector<double>& x, double fallback) {
+    if (x.empty()) return fallback;
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+    return x[x.size() / 2];
+  };
+  organ.wall_thickness_m = median(walls, OrganParams{}.wall_thickness_m);
+  organ.free_depth_m = median(depths, OrganParams{}.ap_depth_m);
   organ.axis = Vec3::UnitZ();
   double six_volume = 0.0;
   for (const Triangle& tri : mesh.triangles)

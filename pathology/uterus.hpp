@@ -106,6 +106,12 @@ struct Organ {
   Landmark right_ostium;
   Vec3 axis = Vec3::UnitZ();      //!< unit uterine axis, external os -> fundus, after version
   double cavity_volume_m3 = 0.0;  //!< volume enclosed by the cavity surface closed at the external os
+  //! [m] the wall fusion bounds its corrections by: the parameter, or for a file the median distance
+  //! from a cavity vertex to the nearest outer-wall vertex
+  double wall_thickness_m = 0.0;
+  //! [m] the typical free depth in front of the body's wall that drawn sizes are fitted to: ap_depth,
+  //! or for a file the median along the normal of the body's (not the canal's) cavity vertices
+  double free_depth_m = 0.0;
 };
 
 //! Builds the parametric organ; deterministic. The error names the first invalid parameter.

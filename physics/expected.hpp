@@ -9,13 +9,39 @@
 
 namespace hysim {
 
-//! A user-facing error: one line that names the input, the field and the allowed range.
+//! What an error means for the caller: retry-or-fail decisions read this, never the message text.
+enum class ErrorKind {
+  bad_input,     //!< the input is invalid or impossible as given (exit 2)
+  does_not_fit,  //!< a valid request that this place or draw cannot hold: another draw may (exit 2)
+  internal,      //!< a failure of the program, not of the input (exit 1)
+};
+
+//! The process exit code of an error of this kind: 2 for the input's fault, 1 for the program's.
+constexpr int exit_code(ErrorKind kind) noexcept { return kind == ErrorKind::internal ? 1 : 2; }
+
+constexpr const char* to_string(ErrorKind kind) noexcept {
+  switch (kind) {
+    case ErrorKind::bad_input:
+      return "bad input";
+    case ErrorKind::does_not_fit:
+      return "does not fit";
+    case ErrorKind::internal:
+      return "internal";
+  }
+  return "internal";
+}
+
+//! A user-facing error: one line that names the input, the field and the allowed range, and its kind.
 struct Error {
   std::string message;
+  ErrorKind kind = ErrorKind::bad_input;
 };
 
 //! Makes an Error; `return fail("...")` converts to any Expected<T>.
-inline Error fail(std::string message) { return Error{std::move(message)}; }
+inline Error fail(std::string message) { return Error{std::move(message), ErrorKind::bad_input}; }
+inline Error fail(ErrorKind kind, std::string message) { return Error{std::move(message), kind}; }
+//! The same error with context in front of its message, its kind kept.
+inline Error prefixed(const std::string& context, Error error) { return Error{context + error.message, error.kind}; }
 
 template <class T>
 class [[nodiscard]] Expected {

@@ -46,5 +46,52 @@ TEST(CliScene, AnUnbuildableFirstDrawIsRedrawnDeterministically) {
   EXPECT_EQ(slurp(a), slurp(b));
 }
 
+TEST(CliScene, ZeroPathologiesGiveTheHealthyOrgan) {
+  const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
+  fs::create_directories(dir);
+  const std::string out = (dir / "healthy.ply").string();
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  ASSERT_EQ(run({"scene", "--seed", "5", "--pathologies", "0", "--out", out.c_str(), "--json"}), kOk);
+  const std::string json = testing::internal::GetCapturedStdout();
+  testing::internal::GetCapturedStderr();
+  EXPECT_NE(json.find("\"pathologies\": []"), std::string::npos) << json.substr(0, 400);
+  EXPECT_EQ(json.find("\"springs_by_kind\": {\"fusion\": 1"), std::string::npos);
+}
+
+TEST(CliScene, JsonStatesTheRequestedAndTheBuiltSizeUnderTheFlagsKeys) {
+  const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
+  fs::create_directories(dir);
+  const std::string out = (dir / "given.ply").string();
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  ASSERT_EQ(run({"scene", "--seed", "2", "--type", "myoma", "--diameter-mm", "8", "--intramural-fraction", "0.3",
+                 "--location", "posterior", "--out", out.c_str(), "--json"}),
+            kOk);
+  const std::string json = testing::internal::GetCapturedStdout();
+  testing::internal::GetCapturedStderr();
+  // A given size is built as given: requested and built agree, and the FIGO type is the clinical one.
+  const std::string same = "{\"type\": \"myoma\", \"diameter_mm\": 8, \"figo\": 1, \"intramural_fraction\": 0.3}";
+  EXPECT_NE(json.find("\"requested\": " + same), std::string::npos) << json.substr(0, 1200);
+  EXPECT_NE(json.find("\"built\": " + same), std::string::npos) << json.substr(0, 1200);
+  EXPECT_NE(json.find("\"shrinks\": 0"), std::string::npos);
+  EXPECT_EQ(json.find("\"figo\": -1"), std::string::npos);
+}
+
+TEST(CliScene, AnImpossibleGivenSizeIsRefusedWithExitTwoAndTheReason) {
+  const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
+  fs::create_directories(dir);
+  const std::string out = (dir / "refused.ply").string();
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(run({"scene", "--seed", "2", "--type", "polyp", "--length-mm", "60", "--width-mm", "40", "--location",
+                 "left-cornu", "--out", out.c_str()}),
+            kBadInput);
+  testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("pathology 1: polyp"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace hysim::engine

@@ -76,6 +76,17 @@ TEST(LibraryCaseSeeds, TheSeedsThatOnceFoundNoPlaceNowBuild) {
   }
 }
 
+TEST(SessionSceneSummary, NamesTheClinicalFigoTypeOfAMyomaDrawnByItsFraction) {
+  // The case draws FIGO 1 through an intramural fraction of 0.2-0.45 (the designer's figo -1).
+  auto load = scenarios::load_case_file(kCases + "myoma-figo1.toml");
+  ASSERT_TRUE(load.ok());
+  const DrawnScene d = draw_session_scene(*load.spec, 3, SimulationOptions{});
+  ASSERT_TRUE(d.setup.scene) << d.first_error;
+  const std::string& summary = d.setup.scene->summary;
+  EXPECT_NE(summary.find("FIGO 1,"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("FIGO -"), std::string::npos) << summary;
+}
+
 TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
   for (const auto type : {pathology::PathologyType::myoma, pathology::PathologyType::polyp}) {
     pathology::SceneRequest r;
@@ -170,6 +181,9 @@ TEST(DrawSessionScene, AnImpossibleFirstDrawIsRedrawnTheSameWayEveryTime) {
   ASSERT_TRUE(a.setup.scene) << a.first_error;
   EXPECT_GT(a.redraws, 0);
   EXPECT_FALSE(a.first_error.empty());
+  // The redraw is stated in the case summary (the printout and the report's case section).
+  EXPECT_NE(a.setup.scene->summary.find("case drawn again " + std::to_string(a.redraws) + " time"), std::string::npos)
+      << a.setup.scene->summary;
   const DrawnScene b = draw_session_scene(*load.spec, 1, options);
   ASSERT_TRUE(b.setup.scene);
   EXPECT_EQ(a.redraws, b.redraws);

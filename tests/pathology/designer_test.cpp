@@ -521,3 +521,24 @@ TEST(Designer, ValidationNamesFlagValueAndRange) {
 
 }  // namespace
 }  // namespace hysim::pathology
+
+namespace hysim::pathology {
+namespace {
+
+TEST(Designer, FigoTypeIsClinicalAlsoWhenTheFractionDecides) {
+  MyomaParams m;
+  for (int figo : {0, 1, 2}) {
+    m.figo = figo;
+    EXPECT_EQ(figo_type(m), figo);
+  }
+  // figo -1 is the designer's "use the fraction"; a reader is told the FIGO type it stands for.
+  m.figo = -1;
+  for (const auto& [fraction, figo] :
+       {std::pair{0.0, 1}, std::pair{0.3, 1}, std::pair{0.4999, 1}, std::pair{0.5, 2}, std::pair{0.9, 2}}) {
+    m.intramural_fraction = fraction;
+    EXPECT_EQ(figo_type(m), figo) << fraction;
+  }
+}
+
+}  // namespace
+}  // namespace hysim::pathology

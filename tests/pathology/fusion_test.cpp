@@ -97,7 +97,7 @@ void expect_valid_scene(const Scene& s, const std::string& what) {
   // organ's wall than half its thickness (a FIGO 1-2 myoma's base legitimately sits in the wall),
   // and its tip in the cavity.
   const MeshQuery organ(s.organ.mesh);
-  const double wall = s.organ.from_file ? 0.006 : s.organ.params.wall_thickness_m;
+  const double wall = s.organ.wall_thickness_m;
   for (const auto& p : s.pathologies) {
     double deepest = 0;
     for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
@@ -195,8 +195,108 @@ TEST(Fusion, ImpossibleCasesAreInputErrors) {
   r.pathologies.push_back({with_defaults(p), Region::anterior});
   SceneResult res = build_scene(r);
   ASSERT_FALSE(res.scene);
-  EXPECT_TRUE(res.error->bad_input);
+  EXPECT_EQ(res.error->kind, ErrorKind::does_not_fit);
+  EXPECT_EQ(exit_code(res.error->kind), 2);
   EXPECT_NE(res.error->message.find("larger than the cavity"), std::string::npos) << res.error->message;
+}
+
+TEST(Scene, ZeroPathologiesIsTheHealthyOrgan) {
+  SceneRequest r = small_request(3);
+  r.count = 0;
+  SceneResult res = build_scene(r);
+  ASSERT_TRUE(res.scene) << res.error->message;
+  EXPECT_TRUE(res.scene->pathologies.empty());
+  EXPECT_TRUE(res.scene->outcomes.empty());
+  EXPECT_EQ(res.scene->mesh.triangles, res.scene->organ.mesh.triangles);
+  EXPECT_EQ(res.scene->mesh.vertices_m, res.scene->organ.mesh.vertices_m);
+  EXPECT_EQ(res.scene->model.count_springs(physics::SpringKind::fusion), 0u);
+  EXPECT_TRUE(outcome_notes(*res.scene).empty());
+}
+
+TEST(Scene, AGivenSizeIsBuiltAsGivenOrRefused) {
+  // A 9 mm polyp in the narrow cornu of a shallow cavity: seed 2 has no place for it (refused),
+  // seed 4 fails one place first; it is built at 9 mm or refused, never shrunk.
+  int retried = 0;
+  for (const std::uint64_t seed : {2u, 4u}) {
+    SceneRequest r = small_request(seed);
+    PathologyParams p;
+    p.type = PathologyType::polyp;
+    p.polyp.length_m = 0.009;
+    p.polyp.width1_m = p.polyp.width2_m = 0.006;
+    r.pathologies.push_back({with_defaults(p), Region::left_cornu});
+    SceneResult res = build_scene(r);
+    if (!res.scene) {
+      EXPECT_EQ(res.error->kind, ErrorKind::does_not_fit) << res.error->message;
+      continue;
+    }
+    ASSERT_EQ(res.scene->outcomes.size(), 1u);
+    const PathologyOutcome& o = res.scene->outcomes[0];
+    EXPECT_FALSE(o.drawn);
+    EXPECT_EQ(o.shrinks, 0);
+    retried += o.attempts > 1;
+    ASSERT_TRUE(o.built);
+    EXPECT_EQ(res.scene->pathologies[*o.built].params.polyp.length_m, 0.009);
+    EXPECT_TRUE(outcome_notes(*res.scene).empty());
+  }
+  EXPECT_EQ(retried, 1);
+}
+
+TEST(Scene, EveryShrinkOrDropOfADrawnPathologyIsStated) {
+  // Drawn pathologies in the narrow left cornu (seed 2's is shrunk once, seed 1's fits as drawn):
+  // whatever was shrunk is in the notes with both sizes, whatever was not is built as drawn.
+  int shrunk = 0;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    SceneRequest r = small_request(seed);
+    r.location = Region::left_cornu;
+    SceneResult res = build_scene(r);
+    if (!res.scene) continue;
+    const auto notes = outcome_notes(*res.scene);
+    std::string all;
+    for (const auto& n : notes) all += n + "\n";
+    for (std::size_t k = 0; k < res.scene->outcomes.size(); ++k) {
+      const PathologyOutcome& o = res.scene->outcomes[k];
+      EXPECT_TRUE(o.drawn);
+      const std::string name = "pathology " + std::to_string(k + 1) + ": the drawn ";
+      if (!o.built) {
+        EXPECT_NE(all.find(name), std::string::npos) << all;
+        EXPECT_NE(all.find("dropped"), std::string::npos) << all;
+        continue;
+      }
+      const PathologyParams& built = res.scene->pathologies[*o.built].params;
+      if (o.shrinks == 0) {
+        EXPECT_EQ(size_text(built), size_text(o.requested));
+        EXPECT_EQ(all.find(name), std::string::npos) << all;
+      } else {
+        ++shrunk;
+        EXPECT_NE(size_text(built), size_text(o.requested));
+        EXPECT_NE(all.find(name + to_string(o.requested.type) + " of " + size_text(o.requested) + " was shrunk to " +
+                           size_text(built)),
+                  std::string::npos)
+            << all;
+      }
+    }
+  }
+  EXPECT_EQ(shrunk, 1);
+}
+
+TEST(Fusion, AFailureOfTheCallerIsInternalNotAMisfit) {
+  // An origin that is no free cavity point is the caller's bug: no retry elsewhere can mend it.
+  auto organ = build_organ(OrganParams{});
+  ASSERT_TRUE(organ);
+  WorkMesh work = WorkMesh::from_organ(*organ);
+  PathologyParams p;
+  p.type = PathologyType::myoma;
+  p.myoma.diameter_m = 0.008;
+  auto designed = generate(with_defaults(p));
+  ASSERT_TRUE(designed);
+  Placement place;
+  place.vertex = static_cast<std::uint32_t>(work.mesh.vertex_count());
+  place.normal = Vec3::UnitZ();
+  place.reference = Vec3::UnitX();
+  const auto fused = fuse_pathology(work, *designed, place, nullptr);
+  ASSERT_FALSE(fused);
+  EXPECT_EQ(fused.error().kind, ErrorKind::internal);
+  EXPECT_EQ(exit_code(fused.error().kind), 1);
 }
 
 }  // namespace
@@ -225,6 +325,78 @@ TEST_P(SeedSweep, DefaultScenesAreClosedOrientedFreeAndProtrude) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Blocks, SeedSweep, testing::Range(0, 8));
+
+}  // namespace
+}  // namespace hysim::pathology
+
+namespace hysim::pathology {
+namespace {
+
+// Myomas of the sizes clinics resect (FIGO 0 and 1 of 10-40 mm, FIGO 2 of 10-30 mm) at the cavity's
+// regions, each on organs drawn by the seed: the share of seeds whose scene builds as one closed,
+// oriented, self-intersection-free mesh. HYSIM_MYOMA_SWEEP=full with HYSIM_MYOMA_SWEEP_SEEDS=20
+// runs the whole table and asks for 19 of 20 seeds in every row: that target is not met yet
+// (docs/fusion.md has the table). CI runs the 10 mm rows that build, one seed each.
+struct MyomaCase {
+  int figo;
+  double diameter_mm;
+  Region region;
+};
+
+std::vector<MyomaCase> myoma_sweep_cases(bool full) {
+  if (!full) return {{0, 10, Region::fundus}, {1, 10, Region::anterior}, {2, 10, Region::posterior}};
+  std::vector<MyomaCase> out;
+  const Region regions[] = {Region::fundus,    Region::left_cornu, Region::right_cornu, Region::anterior,
+                            Region::posterior, Region::left_wall,  Region::right_wall,  Region::isthmus};
+  for (const int figo : {0, 1, 2})
+    for (const double d : {10.0, 20.0, 30.0, 40.0})
+      for (const Region r : regions)
+        if (figo < 2 || d <= 30.0) out.push_back({figo, d, r});
+  return out;
+}
+
+TEST(MyomaSweep, ClinicalSizesBuildClosedOrientedAndFree) {
+  const char* mode = std::getenv("HYSIM_MYOMA_SWEEP");
+  const bool full = mode && std::string(mode) == "full";
+  const char* env_seeds = std::getenv("HYSIM_MYOMA_SWEEP_SEEDS");
+  const int seeds = env_seeds ? std::max(1, std::atoi(env_seeds)) : 1;
+  int worst_built = seeds;
+  for (const MyomaCase& c : myoma_sweep_cases(full)) {
+    int built = 0;
+    std::string first_error;
+    for (int s = 1; s <= seeds; ++s) {
+      SceneRequest r;
+      r.seed = static_cast<std::uint64_t>(s);
+      PathologyParams p;
+      p.type = PathologyType::myoma;
+      p.myoma.figo = c.figo;
+      p.myoma.diameter_m = c.diameter_mm * 1e-3;
+      p.seed = static_cast<std::uint64_t>(100 + s);
+      r.pathologies.push_back({with_defaults(p), c.region});
+      const SceneResult res = build_scene(r);  // verify: closed, oriented, no self-intersection
+      if (res.scene) {
+        const MeshReport report = check_mesh(res.scene->mesh);
+        if (report.closed_oriented_manifold() && report.euler_characteristic() == 2 &&
+            !self_intersections(res.scene->mesh, 1).any())
+          ++built;
+        else if (first_error.empty())
+          first_error = "invalid mesh: " + report.summary();
+      } else if (first_error.empty()) {
+        first_error = res.error->message;
+      }
+    }
+    std::printf("FIGO %d %4.0f mm %-12s %2d / %d built%s%s\n", c.figo, c.diameter_mm, to_string(c.region), built, seeds,
+                first_error.empty() ? "" : "  first failure: ", first_error.c_str());
+    worst_built = std::min(worst_built, built);
+    if (!full) {
+      EXPECT_EQ(built, seeds) << "FIGO " << c.figo << " " << c.diameter_mm << " mm " << to_string(c.region) << ": "
+                              << first_error;
+    }
+  }
+  if (full) {
+    EXPECT_GE(20 * worst_built, 19 * seeds);
+  }
+}
 
 }  // namespace
 }  // namespace hysim::pathology

@@ -218,6 +218,34 @@ TEST(Uterus, LoadedOrganKeepsCavityAndRegions) {
   std::filesystem::remove(path);
 }
 
+TEST(Uterus, ALoadedOrganMeasuresItsOwnWallAndFreeDepth) {
+  // Two organs of another wall and depth, written and read back as files: the measured wall follows
+  // the wall parameter (the nearest outer vertex is at most the wall's offset away, and no nearer
+  // than most of it) and the measured free depth grows with the distended depth.
+  double depth[2] = {0, 0};
+  const double walls[2] = {0.008, 0.018}, aps[2] = {0.008, 0.018};
+  for (int k = 0; k < 2; ++k) {
+    OrganParams p;
+    p.points_per_ring = 32;
+    p.wall_thickness_m = walls[k];
+    p.ap_depth_m = aps[k];
+    auto organ = build_organ(p);
+    ASSERT_TRUE(organ);
+    EXPECT_EQ(organ->wall_thickness_m, walls[k]);
+    EXPECT_EQ(organ->free_depth_m, aps[k]);
+    const auto path = std::filesystem::temp_directory_path() / "hysim_uterus_test_wall.ply";
+    ASSERT_TRUE(write_mesh(path, organ->mesh));
+    auto loaded = load_organ(path);
+    std::filesystem::remove(path);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    EXPECT_GT(loaded->wall_thickness_m, 0.7 * walls[k]);
+    EXPECT_LT(loaded->wall_thickness_m, 1.05 * walls[k]);
+    EXPECT_GT(loaded->free_depth_m, 0.5 * aps[k]);
+    depth[k] = loaded->free_depth_m;
+  }
+  EXPECT_GT(depth[1], depth[0] + 0.004);
+}
+
 TEST(Uterus, LoadingRejectsMeshesThatAreNotClosedOrientedManifolds) {
   auto open = organ_from_mesh(testing::open_cylinder(0.01, 0.02, 16, 4), "open.ply");
   ASSERT_FALSE(open);
