@@ -1,5 +1,6 @@
 // Bounding-volume hierarchy over the collision triangles: topology built once from the rest shape
-// (Model::bvh), boxes refitted bottom-up from the current positions every tick (State::bvh_boxes).
+// (Model::bvh), boxes refitted bottom-up from the current positions once a node leaves their margin
+// (StepWork::bvh_boxes).
 #pragma once
 
 #include <array>

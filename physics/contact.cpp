@@ -57,140 +57,127 @@ void coupling_force(const Model& m, State& s) {
   s.tissue_force_n = -force;
 }
 
-}  // namespace
+// ---- The phases of update_tool_contact, in the order it runs them. ----
 
-double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
-  const double b = std::max(0.0, h.device_damping_n_s_per_m);
-  const double virtual_b = std::clamp(h.coupling_damping_n_s_per_m, 0.0, b);
-  const double margin = std::clamp(h.passivity_margin, 0.0, 1.0);
-  const double passive = margin * 2.0 * (b - virtual_b) / tick_s;
-  const double k = std::min({std::max(0.0, h.coupling_stiffness_n_per_m), passive, planned});
-  return std::isfinite(k) ? k : 0.0;
+// Whether the tool takes part this tick: active, with shapes, a finite pose, and a surface to touch.
+bool tool_usable(const Model& m, const ToolInput& tool) {
+  return tool.active && tool.shape_count > 0 && !m.bvh.empty() && tool.device_position_m.allFinite() &&
+         tool.device_rotation.allFinite();
 }
 
-void maintain_bvh(const Model& m, State& s) {
-  if (m.bvh.empty()) return;
-  // One pass over the free collision nodes (fixed ones never move): has one left the margin the boxes
-  // were refit with, or drifted past kPairDrift since the pair epoch began? (NaN counts as moved.)
-  // Positions set by hand (set_position clears bvh_fresh) begin a new epoch too.
-  bool stale = !s.bvh_fresh, new_epoch = stale || s.pair_epoch == 0;
-  const float limit2 = kBvhMargin * kBvhMargin, drift2 = kPairDrift * kPairDrift;
-  const float* x = s.x.data();
-  const float* r = s.bvh_ref_x.data();
-  const float* p = s.pair_ref_x.data();
-  for (const std::uint32_t v : m.moving_collide_nodes) {
-    const std::size_t j = 4 * std::size_t{v};
-    const float dx = x[j] - r[j], dy = x[j + 1] - r[j + 1], dz = x[j + 2] - r[j + 2];
-    const float ex = x[j] - p[j], ey = x[j + 1] - p[j + 1], ez = x[j + 2] - p[j + 2];
-    stale |= !(dx * dx + dy * dy + dz * dz <= limit2);
-    new_epoch |= !(ex * ex + ey * ey + ez * ez <= drift2);
-  }
-  if (new_epoch) {
-    remember_rows(m.moving_collide_nodes, x, s.pair_ref_x);
-    ++s.pair_epoch;
-  }
-  if (!stale) return;
-  refit_bvh(m, x, kBvhMargin, s.bvh_boxes);
-  remember_rows(m.collide_nodes, x, s.bvh_ref_x);
-  s.bvh_fresh = true;
-  ++s.bvh_refits;
-}
+// The tool of this tick in world orientation: shape k spans at + a[k] to at + b[k] for the tool frame
+// origin at `at` (the device, the previous proxy or the proxy being placed).
+struct ToolFrame {
+  std::size_t shapes = 0;                         // used entries below, <= kMaxToolShapes
+  std::array<Vec3, kMaxToolShapes> a, b, ab;      // shape ends and b - a, world orientation [m]
+  std::array<double, kMaxToolShapes> radius_m{};  // shape radii [m]
+  Vec3 device_m = Vec3::Zero();                   // device position [m]
+  Vec3 previous_proxy_m = Vec3::Zero();           // last tick's proxy, or the device if there was none [m]
+};
 
-void update_tool_contact(const Model& m, State& s, double tick_s) {
+ToolFrame tool_frame(const State& s) {
   const ToolInput& tool = s.tool;
-  if (!tool.active || tool.shape_count == 0 || m.bvh.empty() || !tool.device_position_m.allFinite() ||
-      !tool.device_rotation.allFinite()) {
-    clear_tool(s);
-    s.proxy_valid = false;
-    return;
+  ToolFrame f;
+  f.shapes = std::min(tool.shape_count, kMaxToolShapes);
+  for (std::size_t k = 0; k < f.shapes; ++k) {
+    f.a[k] = tool.device_rotation * tool.shapes[k].a_m;
+    f.b[k] = tool.device_rotation * tool.shapes[k].b_m;
+    f.ab[k] = f.b[k] - f.a[k];
+    f.radius_m[k] = tool.shapes[k].radius_m;
   }
-  const std::size_t shapes = std::min(tool.shape_count, kMaxToolShapes);
-  // Each shape in world orientation, once per tick: ends at p + shape_a[k] and p + shape_b[k].
-  std::array<Vec3, kMaxToolShapes> shape_a, shape_b, shape_ab;
-  for (std::size_t k = 0; k < shapes; ++k) {
-    shape_a[k] = tool.device_rotation * tool.shapes[k].a_m;
-    shape_b[k] = tool.device_rotation * tool.shapes[k].b_m;
-    shape_ab[k] = shape_b[k] - shape_a[k];
-  }
-  const Vec3 xd = tool.device_position_m;
-  const Vec3 prev = s.proxy_valid ? s.proxy_position_m : xd;
+  f.device_m = tool.device_position_m;
+  f.previous_proxy_m = s.proxy_valid ? s.proxy_position_m : f.device_m;
+  return f;
+}
 
-  // Broad phase: each shape cut into pieces about one reach long (a 4 cm shaft's own box would hold
-  // the whole cavity), each piece's box covering it at the device and at the previous proxy, grown
-  // by radius + skin; a triangle found by several pieces is kept once (stamps).
-  if (++s.stamp == 0) {
-    std::fill(s.triangle_stamp.begin(), s.triangle_stamp.end(), 0u);
-    s.stamp = 1;
+// Broad phase: each shape cut into pieces about one reach long (a 4 cm shaft's own box would hold
+// the whole cavity), each piece's box covering it at the device and at the previous proxy, grown
+// by radius + skin; a triangle found by several pieces is kept once (stamps). Returns the number of
+// candidates written to scratch.candidates.
+std::size_t collect_candidates(const Model& m, State& s, const ToolFrame& tool) {
+  ContactScratch& sc = s.scratch;
+  if (++sc.stamp == 0) {
+    std::fill(sc.triangle_stamp.begin(), sc.triangle_stamp.end(), 0u);
+    sc.stamp = 1;
   }
   std::size_t cand = 0;
-  for (std::size_t k = 0; k < shapes; ++k) {
-    const Capsule& c = tool.shapes[k];
-    const double r = c.radius_m + tool_skin(c.radius_m);
-    const Vec3 &a = shape_a[k], &ab = shape_ab[k];
+  for (std::size_t k = 0; k < tool.shapes; ++k) {
+    const double r = tool.radius_m[k] + tool_skin(tool.radius_m[k]);
+    const Vec3 &a = tool.a[k], &ab = tool.ab[k];
     const int pieces = std::clamp(static_cast<int>(std::ceil(ab.norm() / (2.0 * r))), 1, 64);
     for (int i = 0; i < pieces; ++i) {
       Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
-      for (const Vec3* origin : {&xd, &prev}) {
+      for (const Vec3* origin : {&tool.device_m, &tool.previous_proxy_m}) {
         grow(q, *origin + a + ab * (static_cast<double>(i) / pieces), r);
         grow(q, *origin + a + ab * (static_cast<double>(i + 1) / pieces), r);
       }
-      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.query_scratch);
+      const std::size_t found = query_bvh(m, s.work.bvh_boxes, q, sc.query);
       const std::size_t kept = std::min(found, kMaxToolContacts);
       s.dropped_contacts += found - kept;
       for (std::size_t j = 0; j < kept; ++j) {
-        const std::uint32_t t = s.query_scratch[j];
-        if (s.triangle_stamp[t] == s.stamp) continue;
-        s.triangle_stamp[t] = s.stamp;
+        const std::uint32_t t = sc.query[j];
+        if (sc.triangle_stamp[t] == sc.stamp) continue;
+        sc.triangle_stamp[t] = sc.stamp;
         if (cand == kMaxToolContacts) {
           ++s.dropped_contacts;
           continue;
         }
-        s.candidates[cand++] = t;
+        sc.candidates[cand++] = t;
       }
     }
   }
+  return cand;
+}
 
-  s.tool_candidate_count = cand;
-  // Per candidate: bounding sphere (cheap reject) and, per shape, which side the tool belongs on: the
-  // previous proxy's side of the triangle's plane (so a thin surface is never crossed).
-  std::array<Vec3, kMaxToolContacts> centre;
-  std::array<Vec3, kMaxToolContacts> normal;  // the tissue does not move while the proxy is placed
-  std::array<double, kMaxToolContacts> reach;
-  std::array<std::uint32_t, kMaxToolContacts> fluid_mask;
-  // True when shape k at proxy position `at` is certainly farther than radius + margin from candidate i.
-  const auto far = [&](std::size_t i, std::size_t k, const Vec3& at, double margin) {
-    const Capsule& cap = tool.shapes[k];
-    const Vec3 a = at + shape_a[k];
-    const Vec3& ab = shape_ab[k];
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((centre[i] - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return (centre[i] - (a + t * ab)).norm() - reach[i] > cap.radius_m + margin;
-  };
+// True when shape k with the tool frame at `at` is certainly farther than radius + margin from
+// candidate i (its bounding sphere, from classify_sides).
+bool far(const ContactScratch& sc, const ToolFrame& tool, std::size_t i, std::size_t k, const Vec3& at, double margin) {
+  const Vec3 a = at + tool.a[k];
+  const Vec3& ab = tool.ab[k];
+  const Vec3& centre = sc.centre_m[i];
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((centre - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (centre - (a + t * ab)).norm() - sc.reach_m[i] > tool.radius_m[k] + margin;
+}
+
+// Per candidate: bounding sphere (cheap reject), normal (the tissue does not move while the proxy is
+// placed) and, per shape, which side the tool belongs on: the previous proxy's side of the
+// triangle's plane (so a thin surface is never crossed).
+void classify_sides(const Model& m, State& s, const ToolFrame& tool, std::size_t cand) {
+  ContactScratch& sc = s.scratch;
+  const Vec3& prev = tool.previous_proxy_m;
   for (std::size_t i = 0; i < cand; ++i) {
-    const auto& tri = m.triangles[s.candidates[i]];
+    const auto& tri = m.triangles[sc.candidates[i]];
     const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
-    centre[i] = (a + b + c) / 3.0;
-    reach[i] = std::sqrt(
-        std::max({(a - centre[i]).squaredNorm(), (b - centre[i]).squaredNorm(), (c - centre[i]).squaredNorm()}));
+    const Vec3 centre = (a + b + c) / 3.0;
+    sc.centre_m[i] = centre;
+    sc.reach_m[i] =
+        std::sqrt(std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
     const Vec3 n = unit_normal(a, b, c);
-    normal[i] = n;
-    fluid_mask[i] = 0;
-    for (std::size_t k = 0; k < shapes; ++k) {
-      const Capsule& cap = tool.shapes[k];
-      const Vec3 qa = prev + shape_a[k], qb = prev + shape_b[k];
+    sc.normal[i] = n;
+    sc.fluid_mask[i] = 0;
+    for (std::size_t k = 0; k < tool.shapes; ++k) {
+      const Vec3 qa = prev + tool.a[k], qb = prev + tool.b[k];
       // Near the previous proxy: the side of the closest features; far from it, the side of the
       // shape's middle (the closest-feature test costs a segment-triangle distance).
-      const bool fluid = far(i, k, prev, tool_skin(cap.radius_m)) ? (0.5 * (qa + qb) - a).dot(n) <= 0.0 : [&] {
+      bool fluid;
+      if (far(sc, tool, i, k, prev, tool_skin(tool.radius_m[k]))) {
+        fluid = (0.5 * (qa + qb) - a).dot(n) <= 0.0;
+      } else {
         const SegmentTriangle ref = closest_segment_triangle(qa, qb, a, b, c);
-        return (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
-      }();
-      if (fluid) fluid_mask[i] |= 1u << k;
+        fluid = (ref.on_segment - ref.on_triangle.point).dot(n) <= 0.0;
+      }
+      if (fluid) sc.fluid_mask[i] |= 1u << k;
     }
   }
+}
 
-  // God-object: start at the device and push the tool out of every triangle it sinks into, on its
-  // own side. Gauss-Seidel sweeps.
-  Vec3 p = xd;
+// God-object: start at the device and push the tool out of every triangle it sinks into, on its
+// own side, in Gauss-Seidel sweeps. Returns the proxy (tool frame origin) [m].
+Vec3 place_proxy(const Model& m, State& s, const ToolFrame& tool, std::size_t cand) {
+  const ContactScratch& sc = s.scratch;
+  const Vec3& prev = tool.previous_proxy_m;
+  Vec3 p = tool.device_m;
   s.proxy_sweeps = 0;
   bool converged = false;
   for (int sweep = 0; sweep < kProxySweeps; ++sweep) {
@@ -198,30 +185,29 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     double largest_push2 = 0.0;
     ++s.proxy_sweeps;
     for (std::size_t i = 0; i < cand; ++i) {
-      const auto& tri = m.triangles[s.candidates[i]];
+      const auto& tri = m.triangles[sc.candidates[i]];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
-      const Vec3& n = normal[i];
-      for (std::size_t k = 0; k < shapes; ++k) {
-        if (!(fluid_mask[i] & (1u << k))) continue;
-        const Capsule& cap = tool.shapes[k];
-        const Vec3 pa = p + shape_a[k], pb = p + shape_b[k];
+      const Vec3& n = sc.normal[i];
+      for (std::size_t k = 0; k < tool.shapes; ++k) {
+        if (!(sc.fluid_mask[i] & (1u << k))) continue;
+        const double radius = tool.radius_m[k];
+        const Vec3 pa = p + tool.a[k], pb = p + tool.b[k];
         // Far away and wholly on the fluid side of the plane: nothing to do.
-        if (far(i, k, p, 0.0) && (pa - a).dot(n) <= 0.0 && (pb - a).dot(n) <= 0.0) continue;
+        if (far(sc, tool, i, k, p, 0.0) && (pa - a).dot(n) <= 0.0 && (pb - a).dot(n) <= 0.0) continue;
         const SegmentTriangle st = closest_segment_triangle(pa, pb, a, b, c);
         const Vec3 gap = st.on_segment - st.on_triangle.point;  // triangle -> tool
         const double side = gap.dot(n);
         Vec3 push = Vec3::Zero();
-        if (side <= 0.0 && st.distance_m < cap.radius_m) {
-          push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (cap.radius_m - st.distance_m))
-                                      : Vec3(-n * cap.radius_m);
+        if (side <= 0.0 && st.distance_m < radius) {
+          push = st.distance_m > 1e-9 ? Vec3(gap / st.distance_m * (radius - st.distance_m)) : Vec3(-n * radius);
         } else if (side > 0.0) {
           // Behind the plane: if the path from the previous proxy passed through this face, the tool
           // went through the surface; back out along the face normal (god-object).
-          const Vec3 qa = prev + shape_a[k], qb = prev + shape_b[k];
+          const Vec3 qa = prev + tool.a[k], qb = prev + tool.b[k];
           const bool crossed = closest_segment_triangle(qa, pa, a, b, c).distance_m <= 1e-12 ||
                                closest_segment_triangle(qb, pb, a, b, c).distance_m <= 1e-12 ||
-                               (gap - side * n).norm() <= 1e-9 + 1e-6 * cap.radius_m;
-          if (crossed) push = -n * (side + cap.radius_m);
+                               (gap - side * n).norm() <= 1e-9 + 1e-6 * radius;
+          if (crossed) push = -n * (side + radius);
         }
         if (push.squaredNorm() > 1e-24) {
           p += push;
@@ -245,77 +231,156 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
     p = prev;
     ++s.proxy_unsettled;
   }
+  return p;
+}
 
-  // Contacts: triangles within radius + skin of a shape share the tissue force by closeness.
+// The contact triangles of weigh_contacts: s.tool_contacts[0, count), weights summing to total.
+struct ContactSet {
   std::size_t count = 0;
-  double total = 0.0;
+  double total = 0.0;  // sum of the unnormalised weights [-]
+};
+
+// Contacts: triangles within radius + skin of a shape at the proxy p share the tissue force by
+// closeness, (radius + skin - distance) / skin of the closest shape, spread over the vertices by the
+// closest point's barycentric weights (normalised later by couple()).
+ContactSet weigh_contacts(const Model& m, State& s, const ToolFrame& tool, std::size_t cand, const Vec3& p) {
+  const ContactScratch& sc = s.scratch;
+  ContactSet set;
   for (std::size_t i = 0; i < cand; ++i) {
-    const std::uint32_t t = s.candidates[i];
+    const std::uint32_t t = sc.candidates[i];
     const auto& tri = m.triangles[t];
     const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]);
     double best = 0.0;
     TrianglePoint where{};
-    for (std::size_t k = 0; k < shapes; ++k) {
-      const Capsule& cap = tool.shapes[k];
-      if (far(i, k, p, tool_skin(cap.radius_m))) continue;
-      const SegmentTriangle st = closest_segment_triangle(p + shape_a[k], p + shape_b[k], a, b, c);
-      const double skin = tool_skin(cap.radius_m);
-      const double w = std::clamp((cap.radius_m + skin - st.distance_m) / skin, 0.0, 1.0);
+    for (std::size_t k = 0; k < tool.shapes; ++k) {
+      const double radius = tool.radius_m[k];
+      if (far(sc, tool, i, k, p, tool_skin(radius))) continue;
+      const SegmentTriangle st = closest_segment_triangle(p + tool.a[k], p + tool.b[k], a, b, c);
+      const double skin = tool_skin(radius);
+      const double w = std::clamp((radius + skin - st.distance_m) / skin, 0.0, 1.0);
       if (w > best) {
         best = w;
         where = st.on_triangle;
       }
     }
     if (best <= 0.0) continue;
-    ToolContact& tc = s.tool_contacts[count++];
+    ToolContact& tc = s.tool_contacts[set.count++];
     tc.triangle = t;
     tc.w[0] = static_cast<float>(best * where.wa);
     tc.w[1] = static_cast<float>(best * where.wb);
     tc.w[2] = static_cast<float>(best * where.wc);
-    total += best;
+    set.total += best;
   }
+  return set;
+}
 
-  // Virtual coupling, limited by passivity and the model's planned K; the force itself is evaluated
-  // every substep (accumulate_contact_forces) with the proxy riding on its contact points.
+// Normalises the contact weights to sum to one and returns the weighted contact point [m].
+Vec3 normalise_contacts(const Model& m, State& s, const ContactSet& set) {
+  const float inv_total = static_cast<float>(1.0 / set.total);
+  Vec3 origin = Vec3::Zero();
+  for (std::size_t i = 0; i < set.count; ++i) {
+    ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) {
+      tc.w[j] *= inv_total;
+      origin += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
+    }
+  }
+  return origin;
+}
+
+// The coupling on node j is K w_j (w summed over its triangles); rows were planned for K * share, so
+// a small patch gets a softer K rather than an unstable one. Returns that patch limit [N/m], or
+// `otherwise` when no node carries weight. Leaves scratch.node_weight zero.
+double patch_stiffness_limit(const Model& m, State& s, std::size_t count, double otherwise) {
+  std::vector<float>& weight = s.scratch.node_weight;
+  for (std::size_t i = 0; i < count; ++i) {
+    const ToolContact& tc = s.tool_contacts[i];
+    for (std::size_t j = 0; j < 3; ++j) weight[m.triangles[tc.triangle][j]] += tc.w[j];
+  }
+  float w_max = 0.0f;
+  for (std::size_t i = 0; i < count; ++i)
+    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) w_max = std::max(w_max, weight[v]);
+  for (std::size_t i = 0; i < count; ++i)
+    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) weight[v] = 0.0f;
+  return w_max > 0.0f ? m.options.coupling_stiffness_n_per_m * m.options.coupling_node_share / w_max : otherwise;
+}
+
+// Virtual coupling, limited by passivity, the model's planned K and the contact patch; the force
+// itself is evaluated every substep (accumulate_contact_forces) with the proxy riding on its
+// contact points. Places the proxy at p and sets the tick's coupling (or clears it without contact).
+void couple(const Model& m, State& s, const ToolFrame& tool, const Vec3& p, const ContactSet& set, double tick_s) {
   const double k = coupling_stiffness_limit(s.haptic, tick_s, m.options.coupling_stiffness_n_per_m);
   const Vec3 proxy_velocity = s.proxy_valid ? Vec3((p - s.proxy_tick_m) / tick_s) : Vec3::Zero();
   s.proxy_tick_m = p;
   s.proxy_position_m = p;
   s.proxy_valid = true;
-  if (count == 0 || total <= 0.0 || (p - xd).squaredNorm() == 0.0) {
+  if (set.count == 0 || set.total <= 0.0 || (p - tool.device_m).squaredNorm() == 0.0) {
     clear_tool(s);
     return;
   }
   const double b =
       std::clamp(s.haptic.coupling_damping_n_s_per_m, 0.0, std::max(0.0, s.haptic.device_damping_n_s_per_m));
-  s.coupling_damping_force_n = b * (proxy_velocity - tool.device_velocity_m_s);
+  s.coupling_damping_force_n = b * (proxy_velocity - s.tool.device_velocity_m_s);
   if (!s.coupling_damping_force_n.allFinite()) s.coupling_damping_force_n.setZero();
   s.in_contact = true;
-  s.tool_contact_count = count;
-  const float inv_total = static_cast<float>(1.0 / total);
-  Vec3 origin = Vec3::Zero();
-  for (std::size_t i = 0; i < count; ++i) {
-    ToolContact& tc = s.tool_contacts[i];
-    for (std::size_t j = 0; j < 3; ++j) {
-      tc.w[j] *= inv_total;
-      origin += static_cast<double>(tc.w[j]) * node(s, m.triangles[tc.triangle][j]);
-      s.node_weight[m.triangles[tc.triangle][j]] += tc.w[j];
-    }
-  }
-  s.contact_origin_m = origin;
-  // The coupling on node j is K w_j (w summed over its triangles); rows were planned for K * share,
-  // so a small patch gets a softer K rather than an unstable one.
-  float w_max = 0.0f;
-  for (std::size_t i = 0; i < count; ++i)
-    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) {
-      w_max = std::max(w_max, s.node_weight[v]);
-    }
-  for (std::size_t i = 0; i < count; ++i)
-    for (const std::uint32_t v : m.triangles[s.tool_contacts[i].triangle]) s.node_weight[v] = 0.0f;
-  const double k_patch =
-      w_max > 0.0f ? m.options.coupling_stiffness_n_per_m * m.options.coupling_node_share / w_max : k;
-  s.coupling_stiffness_used_n_per_m = std::min(k, k_patch);
+  s.tool_contact_count = set.count;
+  s.contact_origin_m = normalise_contacts(m, s, set);
+  s.coupling_stiffness_used_n_per_m = std::min(k, patch_stiffness_limit(m, s, set.count, k));
   coupling_force(m, s);
+}
+
+}  // namespace
+
+double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
+  const double b = std::max(0.0, h.device_damping_n_s_per_m);
+  const double virtual_b = std::clamp(h.coupling_damping_n_s_per_m, 0.0, b);
+  const double margin = std::clamp(h.passivity_margin, 0.0, 1.0);
+  const double passive = margin * 2.0 * (b - virtual_b) / tick_s;
+  const double k = std::min({std::max(0.0, h.coupling_stiffness_n_per_m), passive, planned});
+  return std::isfinite(k) ? k : 0.0;
+}
+
+void maintain_bvh(const Model& m, State& s) {
+  if (m.bvh.empty()) return;
+  // One pass over the free collision nodes (fixed ones never move): has one left the margin the boxes
+  // were refit with, or drifted past kPairDrift since the pair epoch began? (NaN counts as moved.)
+  // Positions set by hand (set_position clears bvh_fresh) begin a new epoch too.
+  bool stale = !s.work.bvh_fresh, new_epoch = stale || s.work.pair_epoch == 0;
+  const float limit2 = kBvhMargin * kBvhMargin, drift2 = kPairDrift * kPairDrift;
+  const float* x = s.x.data();
+  const float* r = s.work.bvh_ref_x.data();
+  const float* p = s.work.pair_ref_x.data();
+  for (const std::uint32_t v : m.moving_collide_nodes) {
+    const std::size_t j = 4 * std::size_t{v};
+    const float dx = x[j] - r[j], dy = x[j + 1] - r[j + 1], dz = x[j + 2] - r[j + 2];
+    const float ex = x[j] - p[j], ey = x[j + 1] - p[j + 1], ez = x[j + 2] - p[j + 2];
+    stale |= !(dx * dx + dy * dy + dz * dz <= limit2);
+    new_epoch |= !(ex * ex + ey * ey + ez * ez <= drift2);
+  }
+  if (new_epoch) {
+    remember_rows(m.moving_collide_nodes, x, s.work.pair_ref_x);
+    ++s.work.pair_epoch;
+  }
+  if (!stale) return;
+  refit_bvh(m, x, kBvhMargin, s.work.bvh_boxes);
+  remember_rows(m.collide_nodes, x, s.work.bvh_ref_x);
+  s.work.bvh_fresh = true;
+  ++s.bvh_refits;
+}
+
+void update_tool_contact(const Model& m, State& s, double tick_s) {
+  if (!tool_usable(m, s.tool)) {
+    clear_tool(s);
+    s.proxy_valid = false;
+    return;
+  }
+  const ToolFrame tool = tool_frame(s);
+  const std::size_t cand = collect_candidates(m, s, tool);
+  s.tool_candidate_count = cand;
+  classify_sides(m, s, tool, cand);
+  const Vec3 p = place_proxy(m, s, tool, cand);
+  const ContactSet set = weigh_contacts(m, s, tool, cand, p);
+  couple(m, s, tool, p, set, tick_s);
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
@@ -323,10 +388,10 @@ void update_pathology_pairs(const Model& m, State& s) {
   // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
   const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);
   // Paired in this epoch: nothing has moved more than kPairDrift since, so the pairs still hold.
-  if (s.slice_epoch[slice] == s.pair_epoch) return;
-  s.slice_epoch[slice] = s.pair_epoch;
+  if (s.work.slice_epoch[slice] == s.work.pair_epoch) return;
+  s.work.slice_epoch[slice] = s.work.pair_epoch;
   ++s.pair_slice_updates;
-  PathologyPair* pairs = s.pathology_pairs.data() + slice * kPairsPerSlice;
+  PathologyPair* pairs = s.work.pathology_pairs.data() + slice * kPairsPerSlice;
   std::size_t count = 0;
   if (m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty()) {
     const double clearance = m.options.pathology_clearance_m;
@@ -338,7 +403,7 @@ void update_pathology_pairs(const Model& m, State& s) {
       Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
       const Vec3 x = node(s, v);
       grow(q, x, kPathologyReach);
-      const std::size_t found = query_bvh(m, s.bvh_boxes, q, s.query_scratch, true);
+      const std::size_t found = query_bvh(m, s.work.bvh_boxes, q, s.scratch.query, true);
       const std::size_t cand = std::min(found, kMaxToolContacts);
       s.dropped_contacts += found - cand;
       const Vec3 rest_v = m.rest_position(v);
@@ -352,7 +417,7 @@ void update_pathology_pairs(const Model& m, State& s) {
       std::array<Near, kPairsPerNode> nearest;
       std::size_t kept = 0;
       for (std::size_t c = 0; c < cand; ++c) {
-        const std::uint32_t t = s.query_scratch[c];
+        const std::uint32_t t = s.scratch.query[c];
         const auto& tri = m.triangles[t];
         if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
         const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
@@ -381,9 +446,9 @@ void update_pathology_pairs(const Model& m, State& s) {
       }
     }
   }
-  s.slice_pair_count[slice] = count;
+  s.work.slice_pair_count[slice] = count;
   s.pathology_pair_count = 0;
-  for (const std::size_t c : s.slice_pair_count) s.pathology_pair_count += c;
+  for (const std::size_t c : s.work.slice_pair_count) s.pathology_pair_count += c;
 }
 
 void accumulate_contact_forces(const Model& m, State& s) {
@@ -405,9 +470,9 @@ void accumulate_contact_forces(const Model& m, State& s) {
   const double kp = m.options.pathology_contact_n_per_m * s.contact_load_scale;
   std::size_t active = 0;
   for (std::size_t slice = 0; slice < kPathologySlices; ++slice)
-    for (std::size_t i = 0; i < s.slice_pair_count[slice]; ++i) {
+    for (std::size_t i = 0; i < s.work.slice_pair_count[slice]; ++i) {
       const std::size_t index = slice * kPairsPerSlice + i;
-      const PathologyPair& pp = s.pathology_pairs[index];
+      const PathologyPair& pp = s.work.pathology_pairs[index];
       const auto& tri = m.triangles[pp.triangle];
       const Vec3 a = node(s, tri[0]), b = node(s, tri[1]), c = node(s, tri[2]), x = node(s, pp.node);
       const TrianglePoint cp = closest_on_triangle(x, a, b, c);
@@ -415,22 +480,22 @@ void accumulate_contact_forces(const Model& m, State& s) {
       const Vec3 n = unit_normal(a, b, c);
       const double depth = (x - cp.point).dot(n);
       if (!(depth > 0.0 && depth < kPathologyMaxDepth)) continue;
-      PairContact& pc = s.pair_contacts[active++];
+      PairContact& pc = s.scratch.pair_contacts[active++];
       pc = {static_cast<std::uint32_t>(index),
             static_cast<float>(depth),
             {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())},
             {static_cast<float>(cp.wa), static_cast<float>(cp.wb), static_cast<float>(cp.wc)}};
-      s.node_weight[pp.node] += 1.0f;
-      for (std::size_t j = 0; j < 3; ++j) s.node_weight[tri[j]] += pc.w[j];
+      s.scratch.node_weight[pp.node] += 1.0f;
+      for (std::size_t j = 0; j < 3; ++j) s.scratch.node_weight[tri[j]] += pc.w[j];
     }
   // Each pair's force is divided by the largest summed weight among its nodes: equal and opposite
   // within the pair, and no node takes more than the one k its stable step was planned for.
   for (std::size_t i = 0; i < active; ++i) {
-    const PairContact& pc = s.pair_contacts[i];
-    const PathologyPair& pp = s.pathology_pairs[pc.pair];
+    const PairContact& pc = s.scratch.pair_contacts[i];
+    const PathologyPair& pp = s.work.pathology_pairs[pc.pair];
     const auto& tri = m.triangles[pp.triangle];
-    const float share =
-        std::max({1.0f, s.node_weight[pp.node], s.node_weight[tri[0]], s.node_weight[tri[1]], s.node_weight[tri[2]]});
+    const float share = std::max({1.0f, s.scratch.node_weight[pp.node], s.scratch.node_weight[tri[0]],
+                                  s.scratch.node_weight[tri[1]], s.scratch.node_weight[tri[2]]});
     const float push = static_cast<float>(kp) * pc.depth_m / share;  // the triangle into the wall, the vertex out
     for (std::size_t k = 0; k < 3; ++k) {
       f[4 * std::size_t{pp.node} + k] -= push * pc.n[k];
@@ -438,9 +503,9 @@ void accumulate_contact_forces(const Model& m, State& s) {
     }
   }
   for (std::size_t i = 0; i < active; ++i) {
-    const PathologyPair& pp = s.pathology_pairs[s.pair_contacts[i].pair];
-    s.node_weight[pp.node] = 0.0f;
-    for (const std::uint32_t v : m.triangles[pp.triangle]) s.node_weight[v] = 0.0f;
+    const PathologyPair& pp = s.work.pathology_pairs[s.scratch.pair_contacts[i].pair];
+    s.scratch.node_weight[pp.node] = 0.0f;
+    for (const std::uint32_t v : m.triangles[pp.triangle]) s.scratch.node_weight[v] = 0.0f;
   }
 }
 

@@ -35,9 +35,12 @@ double coupling_stiffness_limit(const HapticParams& haptic, double tick_s, doubl
 void maintain_bvh(const Model& model, State& state);
 
 //! Once per tick, after maintain_bvh: moves the proxy onto the surface (god-object) and picks the
-//! contact triangles. Every substep the proxy then rides on its contact points and the coupling
-//! force K (proxy - device) + B (proxy velocity - device velocity), clamped to max force, goes to the
-//! device and, negated, into the tissue.
+//! contact triangles, in five phases: broad phase (candidate triangles near the tool's path), side
+//! classification (which side of each candidate the tool belongs on), god-object sweeps (the
+//! proxy), contact weighting (triangles within the skin share the force) and coupling (K limited by
+//! passivity, the plan and the patch). Per-tick scratch lives in State::scratch. Every substep the
+//! proxy then rides on its contact points and the coupling force K (proxy - device) + B (proxy
+//! velocity - device velocity), clamped to max force, goes to the device and, negated, into the tissue.
 void update_tool_contact(const Model& model, State& state, double tick_s);
 
 //! Every tick, after maintain_bvh, one slice of the pathology vertices: their pairs with cavity triangles within

@@ -128,18 +128,18 @@ bool substep(const Model& m, State& s, float h, StepProfile* prof, Clock::time_p
     if (prof) prof->collisions_s += seconds_since(t);
   };
   if (m.options.integrator == Integrator::velocity_verlet) {
-    if (!s.forces_valid) forces();
+    if (!s.work.forces_valid) forces();
     ok &= kick(m, s, 0.5f * h);
     drift(m, s, h);
     if (prof) prof->integration_s += seconds_since(t);
     forces();
     ok &= kick(m, s, 0.5f * h);
-    s.forces_valid = true;
+    s.work.forces_valid = true;
   } else {
     forces();
     ok &= kick(m, s, h);
     drift(m, s, h);
-    s.forces_valid = false;
+    s.work.forces_valid = false;
   }
   if (prof) {
     prof->integration_s += seconds_since(t);
@@ -174,24 +174,24 @@ bool at_rest(const Model& m, const State& s, double dt) {
 
 // The pressure has left the band of wake_pressure_pa around where the rest began (NaN counts as moved).
 bool pressure_moved(const Model& m, const State& s) {
-  return !(std::abs(s.cavity_pressure_pa - s.rest_pressure_ref_pa) <= m.options.wake_pressure_pa);
+  return !(std::abs(s.cavity_pressure_pa - s.work.rest_pressure_ref_pa) <= m.options.wake_pressure_pa);
 }
 
 // After an awake tick: count it at rest or not; after kSleepTicks at rest under a steady pressure,
 // stop the free nodes and sleep (the boxes refit to where they stopped).
 void update_sleep(const Model& m, State& s, double dt) {
   if (!(m.options.sleep_speed_m_s > 0.0) || s.in_contact || !at_rest(m, s, dt)) {
-    s.rest_ticks = 0;
+    s.work.rest_ticks = 0;
     return;
   }
-  if (s.rest_ticks == 0) s.rest_pressure_ref_pa = s.cavity_pressure_pa;
+  if (s.work.rest_ticks == 0) s.work.rest_pressure_ref_pa = s.cavity_pressure_pa;
   if (pressure_moved(m, s)) {
-    s.rest_ticks = 0;
+    s.work.rest_ticks = 0;
     return;
   }
-  if (++s.rest_ticks < kSleepTicks) return;
+  if (++s.work.rest_ticks < kSleepTicks) return;
   std::fill(s.v.begin(), s.v.end(), 0.0f);
-  s.forces_valid = false;  // the dashpots' share of f changed with v
+  s.work.forces_valid = false;  // the dashpots' share of f changed with v
   s.asleep = true;
   ++s.sleeps;
   maintain_bvh(m, s);
@@ -219,7 +219,7 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dt / m.substep_s - 1e-9)));
   const float h = static_cast<float>(dt / static_cast<double>(n));
   // Asleep, the pressure moved or a node was set by hand (set_position clears bvh_fresh).
-  if (s.asleep && (!s.bvh_fresh || pressure_moved(m, s))) s.wake();
+  if (s.asleep && (!s.work.bvh_fresh || pressure_moved(m, s))) s.wake();
   // Asleep, nothing has moved since the boxes were refit: only the tool is placed, and a touch wakes.
   bool tool_placed = false;
   if (s.asleep) {
@@ -236,8 +236,8 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
     s.wake();
   }
   // Last good state: the start of this tick (only free nodes change within a tick).
-  copy_free(m, s.x.data(), s.good_x.data());
-  copy_free(m, s.v.data(), s.good_v.data());
+  copy_free(m, s.x.data(), s.work.good_x.data());
+  copy_free(m, s.v.data(), s.work.good_v.data());
   if (prof) prof->integration_s += seconds_since(t);
   maintain_bvh(m, s);  // once: both contact searches query the same boxes
   // Woken by a touch above: the tool is already placed (nothing has moved since).
@@ -250,15 +250,15 @@ StepStatus step(const Model& m, State& s, double dt, StepProfile* prof) {
   if (prof) ++prof->ticks;
   if (!ok) {
     // Undo the tick: nothing of it reaches the device.
-    copy_free(m, s.good_x.data(), s.x.data());
+    copy_free(m, s.work.good_x.data(), s.x.data());
     // At rest: a tick that failed from this state with these velocities would fail again.
     std::fill(s.v.begin(), s.v.end(), 0.0f);
-    s.forces_valid = false;
+    s.work.forces_valid = false;
     s.device_force_n.setZero();
     s.tissue_force_n.setZero();
     s.tool_contact_count = 0;
     s.proxy_valid = false;
-    s.rest_ticks = 0;
+    s.work.rest_ticks = 0;
     s.contact_load_scale = std::max(kMinLoadScale, 0.25 * s.contact_load_scale);
     ++s.blowups;
     return StepStatus::restored;

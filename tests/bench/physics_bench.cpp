@@ -86,7 +86,8 @@ void fused_tick(benchmark::State& st, const char* text) {
     candidates += static_cast<double>(s.tool_candidate_count);
     sweeps += s.proxy_sweeps;
     contacts += static_cast<double>(s.tool_contact_count);
-    for (std::size_t i = 0; i < s.tool_candidate_count; ++i) in_pathology += m.triangle_group[s.candidates[i]] != 0;
+    for (std::size_t i = 0; i < s.tool_candidate_count; ++i)
+      in_pathology += m.triangle_group[s.scratch.candidates[i]] != 0;
   }
   st.counters["cand_pathology"] = in_pathology / std::max<double>(1.0, static_cast<double>(tick));
   const double ticks = std::max<double>(1.0, static_cast<double>(tick));

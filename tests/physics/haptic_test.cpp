@@ -175,7 +175,7 @@ TEST(Coupling, ASmallPatchGetsAtMostItsPlannedShareOfK) {
   EXPECT_LT(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 / 0.5);  // the node holds > half the weight
   EXPECT_GE(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 - 1e-9);
   // The scratch weights are clean for the next tick.
-  for (const float w : t.node_weight) ASSERT_EQ(w, 0.0f);
+  for (const float w : t.scratch.node_weight) ASSERT_EQ(w, 0.0f);
 }
 
 }  // namespace

@@ -98,14 +98,14 @@ TEST(Bvh, RefittedQueryFindsEveryOverlappingTriangle) {
   const Model m = small_cavity(Pathology::polyp);
   State s = make_state(m);
   deform(m, s);
-  refit_bvh(m, s.x.data(), 0.0f, s.bvh_boxes);
+  refit_bvh(m, s.x.data(), 0.0f, s.work.bvh_boxes);
   std::vector<std::uint32_t> out(m.triangle_count());
   for (int q = 0; q < 20; ++q) {
     const Vec3 c = s.position(static_cast<std::size_t>(q * 37) % m.node_count());
     const float r = 2e-3f + 1e-4f * static_cast<float>(q);
     Box box{{static_cast<float>(c.x()) - r, static_cast<float>(c.y()) - r, static_cast<float>(c.z()) - r},
             {static_cast<float>(c.x()) + r, static_cast<float>(c.y()) + r, static_cast<float>(c.z()) + r}};
-    const std::size_t n = query_bvh(m, s.bvh_boxes, box, out);
+    const std::size_t n = query_bvh(m, s.work.bvh_boxes, box, out);
     std::vector<std::uint32_t> got(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n)), want;
     for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
       bool overlap = true;
@@ -148,8 +148,8 @@ TEST(Bvh, LazyRefitKeepsEveryTriangleInsideItsLeafBox) {
       for (std::uint32_t k = node.first; node.count > 0 && k < node.first + node.count; ++k)
         for (const std::uint32_t v : m.triangles[m.bvh_triangles[k]])
           for (int c = 0; c < 3; ++c) {
-            ASSERT_GE(s.x[4 * v + static_cast<std::size_t>(c)], s.bvh_boxes[i].lo[c]) << "tick " << t;
-            ASSERT_LE(s.x[4 * v + static_cast<std::size_t>(c)], s.bvh_boxes[i].hi[c]) << "tick " << t;
+            ASSERT_GE(s.x[4 * v + static_cast<std::size_t>(c)], s.work.bvh_boxes[i].lo[c]) << "tick " << t;
+            ASSERT_LE(s.x[4 * v + static_cast<std::size_t>(c)], s.work.bvh_boxes[i].hi[c]) << "tick " << t;
           }
     }
   }
@@ -221,8 +221,8 @@ TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
   std::size_t of_v = 0;
   bool has_face = false;
   for (std::size_t sl = 0; sl < kPathologySlices; ++sl)
-    for (std::size_t i = 0; i < s.slice_pair_count[sl]; ++i) {
-      const PathologyPair& pp = s.pathology_pairs[sl * kPairsPerSlice + i];
+    for (std::size_t i = 0; i < s.work.slice_pair_count[sl]; ++i) {
+      const PathologyPair& pp = s.work.pathology_pairs[sl * kPairsPerSlice + i];
       if (pp.node != v) continue;
       ++of_v;
       has_face = has_face || pp.triangle == face;
@@ -230,7 +230,7 @@ TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
   EXPECT_LE(of_v, kPairsPerNode);
   EXPECT_TRUE(has_face);
   State unpaired = s;
-  unpaired.slice_pair_count.fill(0);
+  unpaired.work.slice_pair_count.fill(0);
   compute_forces(m, s);
   compute_forces(m, unpaired);
   const Vec3 push(s.f[4 * v] - unpaired.f[4 * v], s.f[4 * v + 1] - unpaired.f[4 * v + 1],
@@ -260,11 +260,11 @@ TEST(PathologyContact, AWallFaceUnderManyVerticesTakesNoMoreThanOneK) {
   const double depth = 0.3e-3;
   for (const std::uint32_t v : verts) s.set_position(v, (a + b + c) / 3.0 + depth * n);
   // Only these six pairs: the vertices against this face.
-  s.slice_pair_count.fill(0);
-  for (std::size_t i = 0; i < verts.size(); ++i) s.pathology_pairs[i] = {verts[i], face};
-  s.slice_pair_count[0] = verts.size();
+  s.work.slice_pair_count.fill(0);
+  for (std::size_t i = 0; i < verts.size(); ++i) s.work.pathology_pairs[i] = {verts[i], face};
+  s.work.slice_pair_count[0] = verts.size();
   State unpaired = s;
-  unpaired.slice_pair_count.fill(0);
+  unpaired.work.slice_pair_count.fill(0);
   compute_forces(m, s);
   compute_forces(m, unpaired);
   const auto extra = [&](std::uint32_t v) {

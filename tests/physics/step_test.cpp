@@ -75,7 +75,7 @@ TEST(Recovery, NaNIsDetectedCountedAndUndone) {
   for (int t = 0; t < 10; ++t) ASSERT_EQ(step(model, s), StepStatus::ok);
   const std::vector<float> before = s.x;
   s.v[4 * 3 + 1] = std::numeric_limits<float>::quiet_NaN();
-  s.good_x.assign(s.good_x.size(), 0.0f);  // step() must refresh the good copy itself
+  s.work.good_x.assign(s.work.good_x.size(), 0.0f);  // step() must refresh the good copy itself
   EXPECT_EQ(step(model, s), StepStatus::restored);
   EXPECT_EQ(s.blowups, 1u);
   EXPECT_EQ(s.x, before);
