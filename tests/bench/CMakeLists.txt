@@ -10,3 +10,7 @@ foreach(source IN LISTS bench_sources)
   hysim_target_options(hysim_bench_${area})
   set_target_properties(hysim_bench_${area} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 endforeach()
+
+# The physics benchmark also times the tests' stand-in cavity (test support, not in the library).
+target_sources(hysim_bench_physics PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../physics/support/cavity.cpp")
+target_include_directories(hysim_bench_physics PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/..")

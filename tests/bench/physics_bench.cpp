@@ -8,9 +8,9 @@
 #include "engine/bench_cases.hpp"
 #include "engine/scene_setup.hpp"
 #include "physics/bench.hpp"
-#include "physics/scene.hpp"
 #include "physics/springs.hpp"
 #include "physics/step.hpp"
+#include "physics/support/cavity.hpp"
 #include "scenarios/case.hpp"
 #include "scenarios/resolve.hpp"
 

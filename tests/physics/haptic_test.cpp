@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "physics/contact.hpp"
+#include "physics/lattice.hpp"
 #include "physics/material.hpp"
 #include "physics/probe.hpp"
-#include "physics/scene.hpp"
 #include "physics/step.hpp"
 
 namespace hysim::physics {

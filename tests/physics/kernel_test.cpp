@@ -10,9 +10,9 @@
 
 #include "physics/bvh.hpp"
 #include "physics/contact.hpp"
-#include "physics/scene.hpp"
 #include "physics/springs.hpp"
 #include "physics/step.hpp"
+#include "physics/support/cavity.hpp"
 
 namespace hysim::physics {
 namespace {

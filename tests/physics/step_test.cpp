@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include "physics/scene.hpp"
 #include "physics/stability.hpp"
 #include "physics/step.hpp"
 #include "physics/support/allocation_counter.hpp"
+#include "physics/support/cavity.hpp"
 
 namespace hysim::physics {
 namespace {
