@@ -11,7 +11,7 @@ add_executable(hysim main.cpp)
 target_link_libraries(hysim PRIVATE hysim::engine)
 hysim_target_options(hysim)
 
-# The include check over the whole tree, now that every module has declared its DEPENDS.
+# The include check over the whole tree, after every module has declared its DEPENDS.
 hysim_check_module_dag()
 
 # The built-in case of `hysim run` without --case is the library's random.toml, compiled in.

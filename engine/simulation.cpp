@@ -79,8 +79,8 @@ void Simulation::tick(const TickInputs& in) {
   physics::step(scene_.model, state_, dt);
 
   // The camera rides on the god-object proxy: where the tissue stops the scope's tip, the view stops
-  // too (the commanded pose may be inside the wall, which shows black backfaces). With the shaft's
-  // wall contact gone, a 10 s tour's proxy path equals the commanded one (0.19 m; it was 3.5 m).
+  // too (the commanded pose may be inside the wall, which shows black backfaces). Where nothing
+  // stops the tip, the proxy follows the commanded pose (docs/session.md, Design decisions).
   pose_ = commanded;
   if (state_.proxy_valid && state_.proxy_position_m.allFinite()) pose_.tip_m = state_.proxy_position_m;
 

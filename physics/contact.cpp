@@ -408,7 +408,7 @@ void update_pathology_pairs(const Model& m, State& s) {
       s.dropped_contacts += found - cand;
       const Vec3 rest_v = m.rest_position(v);
       // The vertex's nearest few wall faces only: it can cross no other before the next re-pairing
-      // (a polyp's base has dozens of fine wall faces within reach; pairing them all filled the
+      // (a polyp's base has dozens of fine wall faces within reach; pairing them all would fill the
       // pair buffer and cost most of the tick).
       struct Near {
         double distance;
@@ -465,8 +465,9 @@ void accumulate_contact_forces(const Model& m, State& s) {
     }
   }
   // Pathology vertex behind a cavity triangle (tissue side, face region): penalty k * depth. First
-  // the active pairs and each node's summed weight in them (a wall node under a polyp's base can sit
-  // in dozens of pairs; planned for one k, summing them all blew the wall up, tested).
+  // the active pairs and each node's summed weight in them: a wall node under a polyp's base can sit
+  // in dozens of pairs, and its stable step was planned for one k, not their sum (docs/physics.md,
+  // Design decisions).
   const double kp = m.options.pathology_contact_n_per_m * s.contact_load_scale;
   std::size_t active = 0;
   for (std::size_t slice = 0; slice < kPathologySlices; ++slice)

@@ -50,7 +50,7 @@ struct Limit {
   bool contains(double v) const { return v >= lo && (hi_open ? v < hi : v <= hi); }
 };
 
-// Ranges of the designer (issue 3) in mm; polyp widths from the seed paper section 2.2.
+// Ranges of the pathology designer in mm; polyp widths from the seed paper section 2.2.
 inline constexpr Limit kMyomaDiameterMm{2.0, 100.0};
 inline constexpr Limit kPolypLengthMm{1.0, 60.0};
 inline constexpr Limit kPolypWidthMm{1.0, 40.0};

@@ -1,4 +1,4 @@
-// Session speed: headless simulation as a multiple of real time (issue 7 target: >= 10x), and the
+// Session speed: headless simulation as a multiple of real time (target: >= 10x), and the
 // lateness of the real-time tick against its absolute deadlines (target: p99 < 100 us).
 #include <benchmark/benchmark.h>
 

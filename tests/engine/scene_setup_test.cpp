@@ -55,10 +55,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, LibraryCase,
                                          CaseSeed{"myoma-figo2", 6}, CaseSeed{"random", 2},
                                          CaseSeed{"polyp-large-cervical", 2}));
 
-TEST(LibraryCaseSeeds, TheSeedsThatOnceFoundNoPlaceNowBuild) {
-  // polyp-sessile and myoma-figo0-pedunculated failed every one of their 16 draws for these seeds:
-  // a 9-20 mm pathology standing on a 5-12 mm deep anterior or posterior wall. The cases now ask for
-  // a cavity distended deep enough, and placement retries only points with room in front.
+TEST(LibraryCaseSeeds, SeedsWithLittleRoomStillFindAPlace) {
+  // These seeds of polyp-sessile and myoma-figo0-pedunculated draw a 9-20 mm pathology on a 5-12 mm
+  // deep anterior or posterior wall: the cases ask for a cavity distended deep enough, and placement
+  // retries only points with room in front, so each builds.
   const struct {
     const char* name;
     std::uint64_t seed;

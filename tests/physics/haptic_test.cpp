@@ -243,7 +243,7 @@ TEST(Coupling, AToolWedgedInAGapNarrowerThanItselfKeepsItsProxyInsteadOfJumping)
     last_force = s.device_force_n;
     last_device = s.tool.device_position_m;
   }
-  EXPECT_GT(s.proxy_unsettled, 0u);  // it was wedged
+  EXPECT_GT(s.proxy_unsettled, 0u);  // the tool was wedged on some ticks
   EXPECT_TRUE(s.in_contact);
   EXPECT_LE(largest_jump, 0.05);  // [N] nothing beyond the device's own motion and sliding on the plates' edges
   EXPECT_GT(s.device_force_n.norm(), 0.5);  // and the tool is held back (pushes the tissue apart)

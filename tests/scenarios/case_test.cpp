@@ -33,7 +33,7 @@ std::vector<std::string> lines(const std::string& text) {
 
 const char* kMinimal = "format = 1\ntitle = \"t\"\nbriefing = \"b\"\n[task]\nkind = \"inspect\"\n";
 
-TEST(CaseLibrary, EveryCaseNamedInIssue7IsPresentAndValid) {
+TEST(CaseLibrary, EveryLibraryCaseIsPresentAndValid) {
   for (const char* name :
        {"normal-cavity", "polyp-sessile", "polyp-pedunculated-fundal", "polyp-cornual", "polyps-multiple",
         "polyp-large-cervical", "myoma-figo0-pedunculated", "myoma-figo1", "myoma-figo2", "random", "TEMPLATE"}) {
