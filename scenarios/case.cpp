@@ -79,6 +79,10 @@ std::string limit_text(const Limit& limit, std::string_view unit) {
   return out;
 }
 
+// A range end as a diagnostic quotes it.
+std::string show(double v) { return num(v); }
+std::string show(std::int64_t v) { return std::to_string(v); }
+
 SourcePos to_pos(const toml::source_region& region) {
   return {std::max<std::uint32_t>(1, region.begin.line), std::max<std::uint32_t>(1, region.begin.column)};
 }
@@ -140,6 +144,32 @@ class Checker {
     return v;
   }
 
+  // A { min = ..., max = ... } table at `node` whose ends `read_end(end_node, end_path)` reads and
+  // checks (reporting its own errors; `end_allowed` says what an end may be): both ends, no other
+  // key, min <= max. The one range reader of the case format, for numbers and integers alike.
+  template <class T, class ReadEnd>
+  std::optional<std::pair<T, T>> min_max(const toml::node& node, const std::string& path,
+                                         const std::string& end_allowed, ReadEnd read_end) {
+    const auto* table = node.as_table();
+    if (!table) return std::nullopt;
+    static constexpr std::array<std::string_view, 2> kKeys{"min", "max"};
+    const std::size_t before = count();
+    check_keys(*table, path, kKeys);
+    const toml::node* lo_node = table->get("min");
+    const toml::node* hi_node = table->get("max");
+    if (!lo_node) missing(node, path, "min", "a range needs both ends", end_allowed);
+    if (!hi_node) missing(node, path, "max", "a range needs both ends", end_allowed);
+    std::optional<T> lo, hi;
+    if (lo_node) lo = read_end(*lo_node, child(path, "min"));
+    if (hi_node) hi = read_end(*hi_node, child(path, "max"));
+    if (count() != before || !lo || !hi) return std::nullopt;
+    if (*lo > *hi) {
+      error(node, path, "min " + show(*lo) + " is greater than max " + show(*hi), "min <= max");
+      return std::nullopt;
+    }
+    return std::pair<T, T>{*lo, *hi};
+  }
+
   // A number, or a { min, max } table of numbers, inside `limit`.
   std::optional<Range> range(const toml::node& node, const std::string& path, const Limit& limit,
                              std::string_view unit) {
@@ -149,33 +179,32 @@ class Checker {
       if (!v) return std::nullopt;
       return Range{*v, *v};
     }
-    const auto* table = node.as_table();
-    if (!table) {
+    if (!node.is_table()) {
       error(node, path, "expected a number or a { min, max } range, got " + std::string(type_name(node)), allowed);
       return std::nullopt;
     }
-    static constexpr std::array<std::string_view, 2> kKeys{"min", "max"};
-    const std::size_t before = count();
-    check_keys(*table, path, kKeys);
-    const toml::node* lo_node = table->get("min");
-    const toml::node* hi_node = table->get("max");
-    if (!lo_node) missing(node, path, "min", "a range needs both ends", limit_text(limit, unit));
-    if (!hi_node) missing(node, path, "max", "a range needs both ends", limit_text(limit, unit));
-    std::optional<double> lo, hi;
-    if (lo_node) lo = number(*lo_node, child(path, "min"), limit, unit);
-    if (hi_node) hi = number(*hi_node, child(path, "max"), limit, unit);
-    if (count() != before || !lo || !hi) return std::nullopt;
-    if (*lo > *hi) {
-      error(node, path, "min " + num(*lo) + " is greater than max " + num(*hi), "min <= max");
-      return std::nullopt;
-    }
-    return Range{*lo, *hi};
+    const auto ends = min_max<double>(node, path, limit_text(limit, unit), [&](const toml::node& end, std::string p) {
+      return number(end, p, limit, unit);
+    });
+    if (!ends) return std::nullopt;
+    return Range{ends->first, ends->second};
+  }
+
+  // A { min, max } table of integers inside [lo, hi].
+  std::optional<std::pair<std::int64_t, std::int64_t>> integer_range(const toml::node& node, const std::string& path,
+                                                                     std::int64_t lo, std::int64_t hi) {
+    return min_max<std::int64_t>(node, path, integer_allowed(lo, hi),
+                                 [&](const toml::node& end, std::string p) { return integer(end, p, lo, hi); });
+  }
+
+  static std::string integer_allowed(std::int64_t lo, std::int64_t hi) {
+    return "an integer " + std::to_string(lo) + " to " + std::to_string(hi);
   }
 
   // An integer inside [lo, hi].
   std::optional<std::int64_t> integer(const toml::node& node, const std::string& path, std::int64_t lo,
                                       std::int64_t hi) {
-    const std::string allowed = "an integer " + std::to_string(lo) + " to " + std::to_string(hi);
+    const std::string allowed = integer_allowed(lo, hi);
     const auto* i = node.as_integer();
     if (!i) {
       error(node, path, "expected an integer, got " + std::string(type_name(node)), allowed);
@@ -248,9 +277,6 @@ constexpr std::array<std::string_view, 7> kRootKeys{"format", "title", "briefing
                                                     "task",   "organ", "pathology"};
 constexpr std::array<std::string_view, 2> kTaskKeys{"kind", "time_limit_s"};
 constexpr std::array<std::string_view, 3> kTaskKinds{"inspect", "find-and-identify", "resect"};
-constexpr std::array<std::string_view, 13> kPathologyKeys{
-    "type",      "count",       "location", "length_mm",           "width_mm",       "widths_mm",      "base",
-    "split_tip", "diameter_mm", "figo",     "intramural_fraction", "stalk_width_mm", "stalk_length_mm"};
 constexpr std::array<std::string_view, 5> kPolypOnly{"length_mm", "width_mm", "widths_mm", "base", "split_tip"};
 constexpr std::array<std::string_view, 3> kMyomaOnly{"diameter_mm", "figo", "intramural_fraction"};
 constexpr std::array<std::string_view, 3> kTypes{"myoma", "polyp", "random"};
@@ -258,11 +284,159 @@ constexpr std::array<std::string_view, 3> kBases{"sessile", "pedunculated", "ran
 constexpr Limit kTimeLimitS{30.0, 7200.0};
 constexpr double kDefaultTimeLimitS = 600.0;
 
+// One [[pathology]] entry as its fields are read into it.
+struct PathologyEntry {
+  Checker& check;
+  const std::string& path;
+  PathologySpec spec;
+  bool type_ok = false;     // `type` given and known
+  bool figo_given = false;  // `figo` given (else the intramural fraction decides the FIGO type)
+
+  std::string key_path(std::string_view key) const { return Checker::child(path, key); }
+};
+
+// The parser of one key of a [[pathology]] entry, given the key's value.
+struct PathologyField {
+  std::string_view key;
+  void (*parse)(PathologyEntry&, const toml::node&, const PathologyField&);
+  std::optional<Range> PathologySpec::*range = nullptr;  // range keys: where the range goes
+  Limit limit{};                                         // range keys: the allowed values
+  std::string_view unit{};                               // range keys: their unit
+};
+
+void parse_type(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  if (const auto type = e.check.choice(node, e.key_path("type"), kTypes)) {
+    e.type_ok = true;
+    if (*type == "myoma") e.spec.type = PathologyType::myoma;
+    if (*type == "polyp") e.spec.type = PathologyType::polyp;
+  }
+}
+
+void parse_count(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  const std::string allowed = "an integer 1 to " + std::to_string(kMaxPathologies) +
+                              ", { min = ..., max = ... }, or \"random\" (20 % multiple)";
+  if (const auto* s = node.as_string()) {
+    if (s->get() == "random")
+      e.spec.count = {1, 3, true};
+    else
+      e.check.error(node, e.key_path("count"), in_quotes(s->get()) + " is not a count", allowed);
+  } else if (node.is_table()) {
+    if (const auto ends = e.check.integer_range(node, e.key_path("count"), 1, kMaxPathologies))
+      e.spec.count = {static_cast<int>(ends->first), static_cast<int>(ends->second), false};
+  } else if (const auto n = e.check.integer(node, e.key_path("count"), 1, kMaxPathologies)) {
+    e.spec.count = {static_cast<int>(*n), static_cast<int>(*n), false};
+  }
+}
+
+void parse_location(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  std::vector<std::string_view> options(region_names().begin(), region_names().end());
+  options.push_back("random");
+  const std::string path = e.key_path("location");
+  if (node.is_string()) {
+    if (const auto region = e.check.choice(node, path, options); region && *region != "random")
+      e.spec.regions.push_back(*region);
+  } else if (const auto* list = node.as_array()) {
+    if (list->empty()) e.check.error(node, path, "empty list", "one or more of " + join_quoted(region_names()));
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string item_path = path + "[" + std::to_string(i) + "]";
+      if (const auto region = e.check.choice(*list->get(i), item_path, region_names())) {
+        if (std::find(e.spec.regions.begin(), e.spec.regions.end(), *region) != e.spec.regions.end())
+          e.check.error(*list->get(i), item_path, in_quotes(*region) + " is listed twice", "each region once");
+        e.spec.regions.push_back(*region);
+      }
+    }
+  } else {
+    e.check.error(node, path, "expected a region name or a list of them, got " + std::string(type_name(node)),
+                  join_quoted(options));
+  }
+}
+
+// A number or { min, max } key: into the field's member of the spec, inside its limit.
+void parse_range(PathologyEntry& e, const toml::node& node, const PathologyField& field) {
+  e.spec.*field.range = e.check.range(node, e.key_path(field.key), field.limit, field.unit);
+}
+
+void parse_widths(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  const std::string path = e.key_path("widths_mm");
+  const auto* list = node.as_array();
+  if (!list || list->size() != 2) {
+    e.check.error(node, path, "expected two widths [w1, w2]",
+                  "[w1, w2], each " + limit_text(kPolypWidthMm, "mm") + " or { min, max }");
+    return;
+  }
+  e.spec.width1_mm = e.check.range(*list->get(0), path + "[0]", kPolypWidthMm, "mm");
+  e.spec.width2_mm = e.check.range(*list->get(1), path + "[1]", kPolypWidthMm, "mm");
+}
+
+void parse_base(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  if (const auto base = e.check.choice(node, e.key_path("base"), kBases)) {
+    if (*base == "sessile") e.spec.base = PolypBase::sessile;
+    if (*base == "pedunculated") e.spec.base = PolypBase::pedunculated;
+  }
+}
+
+void parse_split_tip(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  if (const auto* b = node.as_boolean())
+    e.spec.split_tip = b->get() ? SplitTip::yes : SplitTip::no;
+  else if (node.is_string() && node.as_string()->get() == "random")
+    e.spec.split_tip = SplitTip::random;
+  else
+    e.check.error(node, e.key_path("split_tip"),
+                  "expected true, false or \"random\", got " + std::string(type_name(node)),
+                  "true | false | \"random\"");
+}
+
+void parse_figo(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  e.figo_given = true;
+  const std::string path = e.key_path("figo");
+  const std::string allowed = "0 | 1 | 2, a list of them, { min, max }, or \"random\" (86:298:81)";
+  unsigned mask = 0;
+  if (node.is_string() && node.as_string()->get() == "random") {
+    mask = 0b111;
+  } else if (const auto* list = node.as_array()) {
+    for (std::size_t i = 0; i < list->size(); ++i)
+      if (const auto t = e.check.integer(*list->get(i), path + "[" + std::to_string(i) + "]", 0, 2)) mask |= 1u << *t;
+    if (list->empty()) e.check.error(node, path, "empty list", allowed);
+  } else if (node.is_table()) {
+    if (const auto ends = e.check.integer_range(node, path, 0, 2))
+      for (auto k = ends->first; k <= ends->second; ++k) mask |= 1u << k;
+  } else if (node.is_integer()) {
+    if (const auto k = e.check.integer(node, path, 0, 2)) mask = 1u << *k;
+  } else {
+    e.check.error(node, path, "expected a FIGO type, got " + std::string(type_name(node)), allowed);
+  }
+  if (mask != 0) e.spec.figo_mask = mask;
+}
+
+// Every key of a [[pathology]] entry and its parser, in the order they are read (widths_mm after
+// width_mm: both give the first width).
+constexpr std::array<PathologyField, 13> kPathologyFields{{
+    {"type", parse_type},
+    {"count", parse_count},
+    {"location", parse_location},
+    {"length_mm", parse_range, &PathologySpec::length_mm, kPolypLengthMm, "mm"},
+    {"width_mm", parse_range, &PathologySpec::width1_mm, kPolypWidthMm, "mm"},
+    {"widths_mm", parse_widths},
+    {"base", parse_base},
+    {"split_tip", parse_split_tip},
+    {"diameter_mm", parse_range, &PathologySpec::diameter_mm, kMyomaDiameterMm, "mm"},
+    {"figo", parse_figo},
+    {"intramural_fraction", parse_range, &PathologySpec::intramural_fraction, kIntramuralFraction, ""},
+    {"stalk_width_mm", parse_range, &PathologySpec::stalk_width_mm, kStalkWidthMm, "mm"},
+    {"stalk_length_mm", parse_range, &PathologySpec::stalk_length_mm, kStalkLengthMm, "mm"},
+}};
+constexpr auto kPathologyKeys = [] {
+  std::array<std::string_view, kPathologyFields.size()> keys{};
+  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = kPathologyFields[i].key;
+  return keys;
+}();
+
 // Parses one [[pathology]] entry; nullopt when any of its fields is wrong.
 std::optional<PathologySpec> parse_pathology(Checker& check, const toml::table& table, const std::string& path) {
   const std::size_t before = check.count();
   check.check_keys(table, path, kPathologyKeys);
-  PathologySpec spec;
+  PathologyEntry entry{check, path, {}};
+  PathologySpec& spec = entry.spec;
   spec.where = to_pos(table.source());
   spec.location_where = spec.where;
   std::map<std::string_view, SourcePos> at;  // where each given key's value is
@@ -272,140 +446,11 @@ std::optional<PathologySpec> parse_pathology(Checker& check, const toml::table& 
   }
   const auto key_path = [&](std::string_view key) { return Checker::child(path, key); };
 
-  bool type_ok = false;
-  if (const auto* node = table.get("type")) {
-    if (const auto type = check.choice(*node, key_path("type"), kTypes)) {
-      type_ok = true;
-      if (*type == "myoma") spec.type = PathologyType::myoma;
-      if (*type == "polyp") spec.type = PathologyType::polyp;
-    }
-  } else {
-    check.missing(table, path, "type", "", join_quoted(kTypes));
-  }
-
-  if (const auto* node = table.get("count")) {
-    const std::string allowed = "an integer 1 to " + std::to_string(kMaxPathologies) +
-                                ", { min = ..., max = ... }, or \"random\" (20 % multiple)";
-    if (const auto* s = node->as_string()) {
-      if (s->get() == "random")
-        spec.count = {1, 3, true};
-      else
-        check.error(*node, key_path("count"), in_quotes(s->get()) + " is not a count", allowed);
-    } else if (const auto* t = node->as_table()) {
-      static constexpr std::array<std::string_view, 2> kKeys{"min", "max"};
-      const std::size_t n = check.count();
-      check.check_keys(*t, key_path("count"), kKeys);
-      const auto* lo = t->get("min");
-      const auto* hi = t->get("max");
-      if (!lo) check.missing(*node, key_path("count"), "min", "a range needs both ends", allowed);
-      if (!hi) check.missing(*node, key_path("count"), "max", "a range needs both ends", allowed);
-      std::optional<std::int64_t> a, b;
-      if (lo) a = check.integer(*lo, key_path("count") + ".min", 1, kMaxPathologies);
-      if (hi) b = check.integer(*hi, key_path("count") + ".max", 1, kMaxPathologies);
-      if (check.count() == n && a && b) {
-        if (*a > *b)
-          check.error(*node, key_path("count"),
-                      "min " + std::to_string(*a) + " is greater than max " + std::to_string(*b), "min <= max");
-        else
-          spec.count = {static_cast<int>(*a), static_cast<int>(*b), false};
-      }
-    } else if (const auto n = check.integer(*node, key_path("count"), 1, kMaxPathologies)) {
-      spec.count = {static_cast<int>(*n), static_cast<int>(*n), false};
-    }
-  }
-
-  if (const auto* node = table.get("location")) {
-    spec.location_where = at["location"];
-    std::vector<std::string_view> options(region_names().begin(), region_names().end());
-    options.push_back("random");
-    if (node->is_string()) {
-      if (const auto region = check.choice(*node, key_path("location"), options); region && *region != "random")
-        spec.regions.push_back(*region);
-    } else if (const auto* list = node->as_array()) {
-      if (list->empty())
-        check.error(*node, key_path("location"), "empty list", "one or more of " + join_quoted(region_names()));
-      for (std::size_t i = 0; i < list->size(); ++i) {
-        const std::string item_path = key_path("location") + "[" + std::to_string(i) + "]";
-        if (const auto region = check.choice(*list->get(i), item_path, region_names())) {
-          if (std::find(spec.regions.begin(), spec.regions.end(), *region) != spec.regions.end())
-            check.error(*list->get(i), item_path, in_quotes(*region) + " is listed twice", "each region once");
-          spec.regions.push_back(*region);
-        }
-      }
-    } else {
-      check.error(*node, key_path("location"),
-                  "expected a region name or a list of them, got " + std::string(type_name(*node)),
-                  join_quoted(options));
-    }
-  }
-
-  const auto read_range = [&](std::string_view key, const Limit& limit, std::string_view unit) -> std::optional<Range> {
-    if (const auto* node = table.get(key)) return check.range(*node, key_path(key), limit, unit);
-    return std::nullopt;
-  };
-  spec.length_mm = read_range("length_mm", kPolypLengthMm, "mm");
-  spec.width1_mm = read_range("width_mm", kPolypWidthMm, "mm");
-  if (const auto* node = table.get("widths_mm")) {
-    const auto* list = node->as_array();
-    if (!list || list->size() != 2) {
-      check.error(*node, key_path("widths_mm"), "expected two widths [w1, w2]",
-                  "[w1, w2], each " + limit_text(kPolypWidthMm, "mm") + " or { min, max }");
-    } else {
-      spec.width1_mm = check.range(*list->get(0), key_path("widths_mm") + "[0]", kPolypWidthMm, "mm");
-      spec.width2_mm = check.range(*list->get(1), key_path("widths_mm") + "[1]", kPolypWidthMm, "mm");
-    }
-  }
-  if (const auto* node = table.get("base")) {
-    if (const auto base = check.choice(*node, key_path("base"), kBases)) {
-      if (*base == "sessile") spec.base = PolypBase::sessile;
-      if (*base == "pedunculated") spec.base = PolypBase::pedunculated;
-    }
-  }
-  if (const auto* node = table.get("split_tip")) {
-    if (const auto* b = node->as_boolean())
-      spec.split_tip = b->get() ? SplitTip::yes : SplitTip::no;
-    else if (node->is_string() && node->as_string()->get() == "random")
-      spec.split_tip = SplitTip::random;
-    else
-      check.error(*node, key_path("split_tip"),
-                  "expected true, false or \"random\", got " + std::string(type_name(*node)),
-                  "true | false | \"random\"");
-  }
-  spec.diameter_mm = read_range("diameter_mm", kMyomaDiameterMm, "mm");
-  bool figo_given = false;
-  if (const auto* node = table.get("figo")) {
-    figo_given = true;
-    const std::string allowed = "0 | 1 | 2, a list of them, { min, max }, or \"random\" (86:298:81)";
-    unsigned mask = 0;
-    if (node->is_string() && node->as_string()->get() == "random") {
-      mask = 0b111;
-    } else if (const auto* list = node->as_array()) {
-      for (std::size_t i = 0; i < list->size(); ++i)
-        if (const auto t = check.integer(*list->get(i), key_path("figo") + "[" + std::to_string(i) + "]", 0, 2))
-          mask |= 1u << *t;
-      if (list->empty()) check.error(*node, key_path("figo"), "empty list", allowed);
-    } else if (const auto* t = node->as_table()) {
-      static constexpr std::array<std::string_view, 2> kKeys{"min", "max"};
-      check.check_keys(*t, key_path("figo"), kKeys);
-      const auto* lo = t->get("min");
-      const auto* hi = t->get("max");
-      if (!lo || !hi) check.error(*node, key_path("figo"), "a range needs both min and max", allowed);
-      std::optional<std::int64_t> a, b;
-      if (lo) a = check.integer(*lo, key_path("figo") + ".min", 0, 2);
-      if (hi) b = check.integer(*hi, key_path("figo") + ".max", 0, 2);
-      if (a && b && *a > *b) check.error(*node, key_path("figo"), "min is greater than max", "min <= max");
-      if (a && b)
-        for (auto k = *a; k <= *b; ++k) mask |= 1u << k;
-    } else if (node->is_integer()) {
-      if (const auto k = check.integer(*node, key_path("figo"), 0, 2)) mask = 1u << *k;
-    } else {
-      check.error(*node, key_path("figo"), "expected a FIGO type, got " + std::string(type_name(*node)), allowed);
-    }
-    if (mask != 0) spec.figo_mask = mask;
-  }
-  spec.intramural_fraction = read_range("intramural_fraction", kIntramuralFraction, "");
-  spec.stalk_width_mm = read_range("stalk_width_mm", kStalkWidthMm, "mm");
-  spec.stalk_length_mm = read_range("stalk_length_mm", kStalkLengthMm, "mm");
+  if (!table.get("type")) check.missing(table, path, "type", "", join_quoted(kTypes));
+  if (table.get("location")) spec.location_where = at["location"];
+  for (const PathologyField& field : kPathologyFields)
+    if (const auto* node = table.get(field.key)) field.parse(entry, *node, field);
+  const bool type_ok = entry.type_ok, figo_given = entry.figo_given;
   if (check.count() != before || !type_ok) return std::nullopt;
 
   // Keys that do not fit the type, the base or the FIGO type.
