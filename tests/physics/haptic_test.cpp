@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "physics/contact.hpp"
+#include "physics/lattice.hpp"
 #include "physics/material.hpp"
 #include "physics/probe.hpp"
-#include "physics/scene.hpp"
 #include "physics/step.hpp"
 
 namespace hysim::physics {
@@ -175,7 +175,7 @@ TEST(Coupling, ASmallPatchGetsAtMostItsPlannedShareOfK) {
   EXPECT_LT(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 / 0.5);  // the node holds > half the weight
   EXPECT_GE(t.coupling_stiffness_used_n_per_m, 600.0 * 0.25 - 1e-9);
   // The scratch weights are clean for the next tick.
-  for (const float w : t.node_weight) ASSERT_EQ(w, 0.0f);
+  for (const float w : t.scratch.node_weight) ASSERT_EQ(w, 0.0f);
 }
 
 }  // namespace
@@ -243,7 +243,7 @@ TEST(Coupling, AToolWedgedInAGapNarrowerThanItselfKeepsItsProxyInsteadOfJumping)
     last_force = s.device_force_n;
     last_device = s.tool.device_position_m;
   }
-  EXPECT_GT(s.proxy_unsettled, 0u);  // it was wedged
+  EXPECT_GT(s.proxy_unsettled, 0u);  // the tool was wedged on some ticks
   EXPECT_TRUE(s.in_contact);
   EXPECT_LE(largest_jump, 0.05);  // [N] nothing beyond the device's own motion and sliding on the plates' edges
   EXPECT_GT(s.device_force_n.norm(), 0.5);  // and the tool is held back (pushes the tissue apart)
