@@ -6,13 +6,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include <unistd.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -22,6 +20,7 @@
 #include <vector>
 
 #include "base/number.hpp"
+#include "base/output_files.hpp"
 
 namespace hysim::pathology {
 
@@ -56,18 +55,12 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
-// A unique temporary name beside the target, with the target's extension (OpenMesh picks the
-// writer by extension).
-std::filesystem::path temporary_path(const std::filesystem::path& target) {
-  static std::atomic<unsigned> counter{0};
-  std::string name = ".";  // built with += : GCC 12 warns falsely on "literal" + string&& at -O2
-  name += target.stem().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += "-";
-  name += std::to_string(counter.fetch_add(1));
-  name += target.extension().string();
-  return target.parent_path() / name;
+// The whitespace-separated words of a text mesh line, '#' comments dropped.
+std::vector<std::string> words_of(const std::string& line) {
+  std::istringstream in(line.substr(0, line.find('#')));
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
 }
 
 }  // namespace
@@ -117,25 +110,18 @@ Status write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
       om.property(tissue, handles[i]) = static_cast<unsigned char>(mesh.tissue[i]);
     options += OpenMesh::IO::Options::Custom;
   }
-  // Write beside the target, then rename: readers never see a partial file.
-  const auto temporary = temporary_path(path);
+  // Write beside the target, then rename: readers never see a partial file. The temporary keeps
+  // the extension, by which OpenMesh picks the writer.
+  base::OutputSet output;
+  const auto temporary = output.stage(path);
   bool written = false;
   try {
     written = OpenMesh::IO::write_mesh(om, temporary.string(), options, 9);
   } catch (const std::exception&) {
     written = false;
   }
-  std::error_code ec;
-  if (!written) {
-    std::filesystem::remove(temporary, ec);
-    return fail(quoted(path) + ": cannot write the file (is the folder missing or read-only?)");
-  }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return fail(quoted(path) + ": cannot move the written file into place: " + ec.message());
-  }
+  if (!written) return fail(quoted(path) + ": cannot write the file (is the folder missing or read-only?)");
+  if (const auto error = output.commit()) return fail(*error);
   return Status::ok();
 }
 
@@ -152,9 +138,7 @@ Status read_obj(const std::filesystem::path& path, TriangleMesh& mesh) {
   const char* kNames[3] = {"vertex", "texture coordinate", "normal"};
   while (std::getline(in, line)) {
     ++number;
-    std::istringstream line_words(line.substr(0, line.find('#')));
-    std::vector<std::string> w;
-    for (std::string x; line_words >> x;) w.push_back(x);
+    std::vector<std::string> w = words_of(line);
     if (w.empty()) continue;
     const std::string at = quoted(path) + ":" + std::to_string(number) + ": ";
     if (w[0] == "v" || w[0] == "vt" || w[0] == "vn") {
@@ -225,9 +209,7 @@ Status read_off(const std::filesystem::path& path, TriangleMesh& mesh) {
   };
   while (std::getline(in, line)) {
     ++number;
-    std::istringstream line_words(line.substr(0, line.find('#')));
-    std::vector<std::string> w;
-    for (std::string x; line_words >> x;) w.push_back(x);
+    std::vector<std::string> w = words_of(line);
     if (w.empty()) continue;
     if (!keyword) {
       if (w[0] != "OFF") return bad("the file does not start with 'OFF'");
