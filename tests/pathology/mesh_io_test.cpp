@@ -145,7 +145,7 @@ TEST_F(MeshIo, ReadErrorsNameTheFileAndTheProblem) {
   std::ofstream(dir_ / "empty.obj").close();
   expect_error(dir_ / "empty.obj", "empty");
   std::ofstream(dir_ / "garbage.ply") << "this is not a ply file\n";
-  expect_error(dir_ / "garbage.ply", "cannot parse");
+  expect_error(dir_ / "garbage.ply", "does not start with 'ply'");
   std::ofstream(dir_ / "novert.off") << "OFF\n0 0 0\n";
   auto r = read_mesh(dir_ / "novert.off");
   EXPECT_FALSE(r.has_value());
