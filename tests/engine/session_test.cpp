@@ -88,6 +88,17 @@ TEST(Session, RecordThenReplayVerifiesEveryHash) {
   EXPECT_NE(p.out.find("verified 3 of 3 state hashes: all match"), std::string::npos) << p.out;
 }
 
+// A recording kept in the tree (tests/engine/data, myoma-figo1.toml seed 3, 600 ticks of the
+// tour): every change that keeps behaviour must still verify it, on every build. A deliberate
+// change of behaviour regenerates it, as a golden file is:
+//   hysim run --headless --case scenarios/cases/myoma-figo1.toml --seed 3 --ticks 600
+//     --record tests/engine/data/myoma-figo1-seed3.hysimrec
+TEST(Session, TheRecordingKeptInTheTreeStillVerifies) {
+  const auto p = replay(fs::path(HYSIM_SOURCE_DIR) / "tests/engine/data/myoma-figo1-seed3.hysimrec", true);
+  EXPECT_EQ(p.rc, 0) << p.err;
+  EXPECT_NE(p.out.find("verified 6 of 6 state hashes: all match"), std::string::npos) << p.out;
+}
+
 TEST(Session, SameSeedSameHashesOtherSeedOtherHashes) {
   const auto a = temp("a.hysimrec"), b = temp("b.hysimrec"), c = temp("c.hysimrec");
   for (const auto& [file, seed] : {std::pair{a, 5u}, std::pair{b, 5u}, std::pair{c, 6u}}) {
