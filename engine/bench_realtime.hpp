@@ -21,10 +21,10 @@ struct RealtimeBenchOptions {
 };
 
 struct RealtimeBenchResult {
-  TickStats tick;             //!< the session tick's loop
-  TickStats baseline;         //!< the bare timer loop beside it
-  double tick_mean_us = 0.0;  //!< compute time of one tick (mean) [us]
-  double tick_max_us = 0.0;   //!< and its worst [us]
+  TickStats tick;                           //!< the session tick's loop
+  TickStats baseline;                       //!< the bare timer loop beside it
+  double tick_mean_us = 0.0;                //!< compute time of one tick (mean) [us]
+  double tick_max_us = 0.0;                 //!< and its worst [us]
   std::uint64_t device_samples = 0;         //!< samples whose force reached the hardware
   double device_to_force_median_ticks = 0;  //!< sample set -> force received, median [ticks]
   double device_to_force_max_ticks = 0;     //!< and its worst [ticks]

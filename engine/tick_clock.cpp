@@ -36,7 +36,8 @@ std::int64_t LatenessHistogram::percentile_ns(double p) const {
     seen += bins_[b];
     if (seen < rank) continue;
     const auto i = static_cast<std::int64_t>(b);
-    const std::int64_t upper = i < kFineBins ? (i + 1) * kFineNs : kFineBins * kFineNs + (i - kFineBins + 1) * kCoarseNs;
+    const std::int64_t upper =
+        i < kFineBins ? (i + 1) * kFineNs : kFineBins * kFineNs + (i - kFineBins + 1) * kCoarseNs;
     return b + 1 == bins_.size() ? max_ns_ : std::min(upper, max_ns_);
   }
   return max_ns_;

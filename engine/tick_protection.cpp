@@ -117,13 +117,13 @@ TickThreadProtection::TickThreadProtection(const TickProtectionOptions& o) {
     }
   }
   summary_ = "hysim: tick thread: " + (had.empty() ? std::string("normal scheduling") : had);
-  if (!lacking.empty())
-    summary_ += "; without: " + lacking + " (see docs/session.md, \"Real-time privileges\")";
+  if (!lacking.empty()) summary_ += "; without: " + lacking + " (see docs/session.md, \"Real-time privileges\")";
 }
 
 TickThreadProtection::~TickThreadProtection() {
   if (realtime_) pthread_setschedparam(pthread_self(), old_policy_, &old_param_);
-  if (pinned_cpu_ >= 0 && have_old_affinity_) pthread_setaffinity_np(pthread_self(), sizeof old_affinity_, &old_affinity_);
+  if (pinned_cpu_ >= 0 && have_old_affinity_)
+    pthread_setaffinity_np(pthread_self(), sizeof old_affinity_, &old_affinity_);
   if (memory_locked_) munlockall();
 }
 

@@ -62,9 +62,9 @@ TEST(LatenessHistogram, PercentilesOfOneToAHundredMicroseconds) {
 
 TEST(LatenessHistogram, CoarseBinsAndOverflowAndNegatives) {
   LatenessHistogram h;
-  h.add(-5);            // early: counts as 0
-  h.add(1'250'000);     // 1.25 ms: coarse bin [1.2, 1.3) ms
-  h.add(250'000'000);   // 250 ms: beyond the bins
+  h.add(-5);           // early: counts as 0
+  h.add(1'250'000);    // 1.25 ms: coarse bin [1.2, 1.3) ms
+  h.add(250'000'000);  // 250 ms: beyond the bins
   EXPECT_EQ(h.percentile_ns(1.0 / 3.0), 1'000);
   EXPECT_EQ(h.percentile_ns(2.0 / 3.0), 1'300'000);
   EXPECT_EQ(h.percentile_ns(1.0), 250'000'000);  // the overflow bin reports the true maximum
@@ -95,7 +95,7 @@ TEST(LatenessHistogram, AgreesWithASortedListWithinOneBin) {
 TEST(TickClock, LateFractionCountsWakeupsAPeriodBehind) {
   TickClock clock(kMs, 5, 0);
   for (int i = 0; i < 9; ++i) EXPECT_EQ(clock.due(i * kMs + 100'000), 1);  // 100 us late: on time
-  EXPECT_EQ(clock.due(9 * kMs + 1'500'000), 2);                           // 1.5 ms late: a late wake-up
+  EXPECT_EQ(clock.due(9 * kMs + 1'500'000), 2);                            // 1.5 ms late: a late wake-up
   EXPECT_EQ(clock.stats().lateness.count(), 10u);
   EXPECT_DOUBLE_EQ(clock.stats().late_fraction(), 0.1);
   EXPECT_EQ(clock.stats().lateness.percentile_ns(0.5), 101'000);

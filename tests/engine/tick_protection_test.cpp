@@ -44,7 +44,8 @@ TEST(TickProtection, TheTickCoreIsOneTheThreadMayUseAndOthersKeepOffIt) {
       std::thread([cpu] {  // a thread started meanwhile inherits the exclusion
         const cpu_set_t child = own_affinity();
         EXPECT_FALSE(CPU_ISSET(cpu, &child));
-      }).join();
+      })
+          .join();
       {
         // The tick pins itself to the excluded core; afterwards it is back to the exclusion.
         const TickThreadProtection guard(TickProtectionOptions{.priority = 0, .cpu = cpu, .lock_memory = false});
@@ -59,7 +60,8 @@ TEST(TickProtection, TheTickCoreIsOneTheThreadMayUseAndOthersKeepOffIt) {
     }
     const cpu_set_t after = own_affinity();
     EXPECT_TRUE(CPU_EQUAL(&before, &after));
-  }).join();
+  })
+      .join();
 }
 
 TEST(TickProtection, RealTimeSchedulingIsHadOrSaidToBeMissingAndUndoneAfter) {
