@@ -20,7 +20,7 @@ void add_run_command(CLI::App& root, Commands& commands) {
   app->add_flag("--realtime", o->realtime, "Headless at wall-clock pace");
   app->add_option("--ticks", o->ticks, "Ticks to run (1 ms each by default)")->transform(integer_in(1, 1ULL << 40));
   app->add_option("--tick-ms", o->tick_ms, "Tick period [ms], 0.25 to 2")->transform(real_in(0.25, 2.0, "ms"));
-  app->add_option("--input", o->input, "auto | tour | keyboard | mock:SCRIPT | hid | falcon");
+  app->add_option("--input", o->input, "auto | tour | demo (resect cases) | keyboard | mock:SCRIPT | hid | falcon");
   app->add_option("--falcon-firmware", o->falcon_firmware, "Novint Falcon firmware file (for --input falcon)");
   app->add_option("--record", o->record, "Record the session to FILE");
   app->add_option("--report", o->report, "Write report.json and report.html into DIR");

@@ -27,6 +27,8 @@ class InputSource {
   //! Non-empty while the session must pause (a device was lost); the message says why.
   virtual std::string pause_reason() const { return {}; }
   virtual std::string describe() const = 0;
+  //! True once the input has nothing more to do (a demonstration that is done): the session ends.
+  virtual bool finished() const { return false; }
 };
 
 //! A deterministic guided inspection, fluid on: from the isthmus the shaft turns onto the line from

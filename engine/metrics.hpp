@@ -26,6 +26,7 @@ struct TickObservation {
   bool wall_contact = false;             //!< the force acts on the organ wall (not a pathology)
   double inflow_m3_per_s = 0.0;          //!< distension fluid flow into the cavity [m^3/s]
   double pressure_pa = 0.0;              //!< cavity pressure [Pa]
+  double removed_m3 = 0.0;               //!< pathology volume removed so far (resection) [m^3]
 };
 
 //! A named thing the trainee should see (a tubal ostium, a pathology).
@@ -40,6 +41,7 @@ struct TraceSample {
   double force_n;
   double pressure_pa;
   Eigen::Vector3d tip_m;
+  double removed_m3;  //!< pathology volume removed so far (resection) [m^3]
 };
 
 struct SessionMetrics {

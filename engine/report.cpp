@@ -166,7 +166,34 @@ std::string report_json(const ReportInput& in) {
       w.null();
     w.end_object();
   }
-  w.end_array().end_object().end_object();
+  w.end_array().end_object();
+  if (in.resection) {
+    const ResectionReport& r = *in.resection;
+    w.key("resection").begin_object();
+    w.key("pathologies").begin_array();
+    for (const auto& p : r.pathologies)
+      w.begin_object()
+          .field("name", p.name)
+          .field("removed_fraction", p.removed_fraction)
+          .field("target_fraction", p.target_fraction)
+          .field("residual_base_mm3", p.residual_base_m3 * 1e9)
+          .field("residual_stalk_mm", p.residual_height_m * 1e3)
+          .field("peduncle_cut", p.peduncle_cut)
+          .field("taken_out", p.taken_out)
+          .end_object();
+    w.end_array();
+    w.field("healthy_removed_mm3", r.healthy_removed_m3 * 1e9).field("cuts", r.cuts);
+    w.field("chips_left", r.chips_left).field("chips_out", r.chips_out).field("perforations", r.perforations);
+    w.key("time_to_complete_s");
+    if (r.time_to_complete_s)
+      w.value(*r.time_to_complete_s);
+    else
+      w.null();
+    w.end_object();
+  }
+  w.key("complications").begin_array();
+  for (const auto& c : in.complications) w.begin_object().field("kind", c.kind).field("t_s", c.t_s).end_object();
+  w.end_array().end_object();
   return w.str();
 }
 
@@ -206,6 +233,28 @@ std::string report_html(const ReportInput& in) {
   row("Fluid used", num(m.fluid_used_m3 * 1e6, 1) + " mL");
   for (const auto& tg : m.targets)
     row("Seen: " + html_escape(tg.name), tg.seen ? "yes, at " + num(tg.first_seen_s, 1) + " s" : "no", !tg.seen);
+  if (in.resection) {
+    const ResectionReport& r = *in.resection;
+    h << "</table><h2>Resection</h2><table><tr><th>pathology</th><th>removed</th><th>residual base</th><th>stalk "
+         "left</th><th>cut off its base</th></tr>";
+    for (const auto& rp : r.pathologies)
+      h << "<tr><td>" << html_escape(rp.name) << "</td><td" << (rp.removed_fraction < rp.target_fraction ? " class='bad'" : "")
+        << ">" << num(100 * rp.removed_fraction, 1) << " % (target " << num(100 * rp.target_fraction, 0) << " %)</td><td>"
+        << num(rp.residual_base_m3 * 1e9, 1) << " mm³</td><td>" << num(rp.residual_height_m * 1e3, 1) << " mm</td><td>"
+        << (rp.peduncle_cut ? (rp.taken_out ? "yes, taken out" : "yes, still in the cavity") : "no") << "</td></tr>";
+    h << "</table><table><tr><th>metric</th><th>value</th></tr>";
+    row("Healthy tissue removed", num(r.healthy_removed_m3 * 1e9, 1) + " mm³", r.healthy_removed_m3 > 0);
+    row("Cuts", std::to_string(r.cuts));
+    row("Chips taken out", std::to_string(r.chips_out));
+    row("Chips left in the cavity", std::to_string(r.chips_left), r.chips_left > 0);
+    row("Perforations", std::to_string(r.perforations), r.perforations > 0);
+    row("Time to complete", r.time_to_complete_s ? num(*r.time_to_complete_s, 1) + " s" : "not completed",
+        !r.time_to_complete_s);
+  }
+  if (!in.complications.empty()) {
+    h << "</table><h2>Complications</h2><table><tr><th>complication</th><th>at</th></tr>";
+    for (const auto& c : in.complications) h << "<tr><td class='bad'>" << html_escape(c.kind) << "</td><td>" << num(c.t_s, 1) << " s</td></tr>";
+  }
   h << "</table><h2>Plots</h2><figure>"
     << svg_line_plot(t, f, "time [s]", "contact force [N]",
                      {{in.safety_force_n, "safety"}, {in.perforation_force_n, "perforation risk"}})
@@ -214,6 +263,11 @@ std::string report_html(const ReportInput& in) {
     << svg_scatter(unroll_surface(in.surface_centroids_m), in.surface_seen,
                    "cavity surface unrolled: green = inspected", false)
     << "</figure>";
+  if (in.resection) {
+    std::vector<double> removed;
+    for (const auto& sample : in.trace) removed.push_back(sample.removed_m3 * 1e9);
+    h << "<figure>" << svg_line_plot(t, removed, "time [s]", "pathology removed [mm³]", {}) << "</figure>";
+  }
   h << "<h2>Data</h2><pre id='report-json'>" << html_escape(report_json(in)) << "</pre></body></html>\n";
   return h.str();
 }

@@ -15,6 +15,32 @@
 
 namespace hysim::engine {
 
+//! One pathology's resection, as the report states it.
+struct ResectedPathology {
+  std::string name;
+  double removed_fraction = 0.0;   //!< by volume [-]
+  double target_fraction = 0.95;   //!< what completes it [-]
+  double residual_base_m3 = 0.0;   //!< pathology left on the wall [m^3]
+  double residual_height_m = 0.0;  //!< how far it still stands above the wall (the stalk left) [m]
+  bool peduncle_cut = false;       //!< cut off or torn from its base
+  bool taken_out = false;          //!< out through the cervix once free
+};
+
+struct ResectionReport {
+  std::vector<ResectedPathology> pathologies;
+  double healthy_removed_m3 = 0.0;  //!< wall (myometrium) cut away [m^3]
+  std::uint32_t cuts = 0;           //!< strokes of the active loop that removed tissue
+  std::uint32_t chips_left = 0;     //!< chips and free pieces still in the cavity
+  std::uint32_t chips_out = 0;      //!< chips taken out
+  std::uint32_t perforations = 0;
+  std::optional<double> time_to_complete_s;  //!< every target reached and nothing left inside [s]
+};
+
+struct ReportedComplication {
+  std::string kind;  //!< "perforation", "myoma_detached", "chips_left"
+  double t_s = 0.0;
+};
+
 struct ReportInput {
   std::string case_name;  //!< case file name, or "random"
   std::string briefing;   //!< the trainee's briefing text
@@ -27,6 +53,8 @@ struct ReportInput {
   std::vector<std::uint8_t> surface_seen;            //!< one per centroid
   double safety_force_n = 1.0;
   double perforation_force_n = 2.5;
+  std::optional<ResectionReport> resection;  //!< a resect case
+  std::vector<ReportedComplication> complications;
 };
 
 //! report.json as a string (also embedded in the HTML).

@@ -91,13 +91,18 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
                                        const std::vector<PathologySurface>& pathologies,
                                        const SimulationOptions& options, const std::vector<std::uint8_t>& canal) {
   physics::ModelBuilder b;
+  // In a resection every pathology is a body the resection moves (engine/resection.hpp): its
+  // surface nodes are placed, not integrated.
+  const auto placed = [&](physics::Material material) {
+    return material == physics::Material::myoma || (options.resect && material == physics::Material::polyp);
+  };
   for (std::size_t i = 0; i < m.node_count(); ++i) {
     const double inv = m.inv_mass_per_kg[i];
     const auto node = b.add_node(m.rest_position(i), inv > 0 ? 1.0 / inv : 1.0, m.node_material[i]);
     // A myoma is a near-rigid fibrotic ball held by the wall (docs/physics.md, "Near-rigid myoma"):
     // its nodes are fixed, so the tool feels the full coupling stiffness on it. Stepped freely, its
     // fine, stiff mesh needed 40 000x mass scaling and crept into the wall for seconds.
-    if (inv == 0.0 || m.node_material[i] == physics::Material::myoma) b.fix_node(node);
+    if (inv == 0.0 || placed(m.node_material[i])) b.fix_node(node);
   }
   for (std::size_t s = 0; s < m.spring_count(); ++s)
     b.add_spring({m.spring_a[s], m.spring_b[s], m.spring_rest_m[s], m.spring_k_n_per_m[s], m.spring_c_n_s_per_m[s],
@@ -195,6 +200,14 @@ DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t see
   return d;
 }
 
+namespace {
+// The cervical canal's length [mm]: the scope's tip is in the canal below it.
+double canal_length_mm(const scenarios::Session& session) {
+  const auto canal = session.organ.find("cervical_canal_length");
+  return canal != session.organ.end() ? canal->second : 30.0;
+}
+}  // namespace
+
 SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {
   pathology::SceneRequest request;
   request.seed = pathology::derive_seed(session.seed, "scene");
@@ -269,6 +282,14 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     out.summary += line;
   }
   if (scene.pathologies.empty()) out.summary = "normal cavity (no pathology)\n";
+  if (options.resect) {
+    std::vector<std::string> names;
+    for (std::size_t t = 2; t < out.targets.size(); ++t) names.push_back(out.targets[t].name);
+    const double canal_m = (canal_length_mm(session) ) * 1e-3;
+    auto resection = Resection::build(out.mesh, out.model, scene.pathologies, names, canal_m);
+    if (!resection) return {std::nullopt, SceneSetupError{resection.error().message, resection.error().kind}};
+    out.resection = std::move(*resection);
+  }
   // What the scene could not build as drawn (a shrunk or dropped drawn pathology): the printout and
   // the report state it.
   for (const std::string& note : pathology::outcome_notes(scene)) out.summary += note + "\n";
@@ -283,8 +304,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   out.scope.anterior = Vec3::UnitY();  // scope_pose() keeps its part across the axis: the tilted anterior
   out.scope.max_insertion_m = deepest;
   // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
-  const auto canal = session.organ.find("cervical_canal_length");
-  out.scope.start_insertion_m = (canal != session.organ.end() ? canal->second * 1e-3 : 0.03) + kStartPastInternalOsM;
+  out.scope.start_insertion_m = canal_length_mm(session) * 1e-3 + kStartPastInternalOsM;
   return {std::move(out), std::nullopt};
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "base/output_files.hpp"
+#include "engine/demo_input.hpp"
 #include "engine/input.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/render_scene.hpp"
@@ -61,7 +62,9 @@ int load_session(const std::string& file, const std::string& text, std::optional
   const std::uint64_t chosen = scenarios::choose_seed(loaded.spec, seed);
   out << "hysim: case " << file << ", seed " << chosen << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  auto drawn = draw_session_scene(loaded.spec, chosen, sim_options);
+  SimulationOptions options = sim_options;
+  options.resect = loaded.spec.task == scenarios::TaskKind::resect;
+  auto drawn = draw_session_scene(loaded.spec, chosen, options);
   if (!drawn.setup.scene) {
     err << file << " (seed " << chosen << "): " << drawn.first_error << "\n";
     return drawn.setup.error ? exit_code(drawn.setup.error->kind) : kExitBadInput;
@@ -71,7 +74,7 @@ int load_session(const std::string& file, const std::string& text, std::optional
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out << setup.scene->summary << "hysim: scene of " << setup.scene->mesh.vertex_count() << " vertices, "
       << setup.scene->model.spring_count() << " springs built in " << static_cast<int>(load_ms) << " ms\n";
-  loaded.sim = std::make_unique<Simulation>(std::move(*setup.scene), sim_options);
+  loaded.sim = std::make_unique<Simulation>(std::move(*setup.scene), options);
   return kExitOk;
 }
 
@@ -159,6 +162,10 @@ ReportInput report_input(const Loaded& l, const std::string& case_name, const Si
   in.hysim_version = build_version();
   in.pathology_summary = l.sim->scene().summary;
   in.metrics = l.sim->metrics().metrics();
+  if (const Resection* r = l.sim->resection()) {
+    in.resection.emplace();
+    r->fill_report(*in.resection, in.complications, l.sim->time_s());
+  }
   sight.apply(in.metrics);
   in.trace = l.sim->metrics().trace();
   const auto& mesh = l.sim->scene().mesh;
@@ -281,7 +288,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     TickClock clock(period_ns, 5, monotonic_ns());
     TickCost cost;
     std::string paused;
-    for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick && !interrupted();) {
+    for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick && !interrupted() && !input.finished();) {
       int due = 1;
       if (realtime) {
         sleep_until_ns(clock.next_deadline_ns());
@@ -337,7 +344,7 @@ int drive(Loaded& l, InputSource& input, KeyboardInput* keyboard, bool window, b
     protection = guard.summary();
     started.store(true, std::memory_order_release);
     TickClock clock(period_ns, 5, monotonic_ns());
-    while (!stop.load(std::memory_order_relaxed) && sim.ticks() < ticks && !hooks.mismatch_tick) {
+    while (!stop.load(std::memory_order_relaxed) && sim.ticks() < ticks && !hooks.mismatch_tick && !input.finished()) {
       sleep_until_ns(clock.next_deadline_ns());
       const int due = clock.due(monotonic_ns());
       for (int k = 0; k < due && sim.ticks() < ticks; ++k) {
@@ -402,7 +409,7 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
     input = std::make_unique<ScriptInput>(script.script);
     return kExitOk;
   }
-  if (kind == "tour") return kExitOk;  // made once the scene is loaded (it plans on the scene)
+  if (kind == "tour" || kind == "demo") return kExitOk;  // made once the scene is loaded (they plan on it)
   if (kind == "keyboard") {
     if (!window) {
       err << "--input keyboard: needs a window (drop --headless, and have a display)\n";
@@ -414,7 +421,7 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
     return kExitOk;
   }
   if (kind != "auto" && kind != "hid" && kind != "falcon") {
-    err << "--input " << kind << ": unknown input (allowed: auto, tour, keyboard, mock:SCRIPT, hid, falcon)\n";
+    err << "--input " << kind << ": unknown input (allowed: auto, tour, demo, keyboard, mock:SCRIPT, hid, falcon)\n";
     return kExitBadInput;
   }
   haptics::DeviceHandler handler(haptics::load_profile_dir(haptics::default_profile_dir()));
@@ -458,6 +465,18 @@ int finish(Loaded& l, const std::string& case_name, const SightTracker& sight, c
               ? 100.0 * static_cast<double>(l.sim->state().asleep_ticks) / static_cast<double>(l.sim->ticks())
               : 0.0)
       << " % of ticks\n";
+  if (in.resection) {
+    const ResectionReport& r = *in.resection;
+    for (const auto& p : r.pathologies)
+      out << "hysim: resection: " << p.name << ": removed " << 100.0 * p.removed_fraction << " % (target "
+          << 100.0 * p.target_fraction << " %), residual base " << p.residual_base_m3 * 1e9 << " mm3"
+          << (p.peduncle_cut ? (p.taken_out ? ", cut off and taken out" : ", cut off, still in the cavity") : "") << "\n";
+    out << "hysim: resection: " << r.cuts << " cuts, healthy tissue removed " << r.healthy_removed_m3 * 1e9
+        << " mm3, chips out " << r.chips_out << ", left " << r.chips_left << ", perforations " << r.perforations
+        << ", complete " << (r.time_to_complete_s ? "at " + std::to_string(*r.time_to_complete_s) + " s" : "no")
+        << "\n";
+    for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
+  }
   if (!report.empty()) {
     if (const auto st = write_report(report, in); !st) {
       err << st.error().message << "\n";
@@ -537,6 +556,14 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   }
   Loaded l;
   if (const int rc = load_session(case_name, case_text, o.seed, sim_options, l, out, err); rc != kExitOk) return rc;
+  if (!input && o.input == "demo") {
+    if (!l.sim->resection()) {
+      err << "--input demo: the demonstration resects, and " << case_name
+          << " is not a resection (allowed: a case with [task] kind = \"resect\")\n";
+      return kExitBadInput;
+    }
+    input = std::make_unique<DemoInput>(*l.sim);
+  }
   if (!input) input = std::make_unique<TourInput>(l.sim->scene(), sim_options.tick_s);
   out << "hysim: input: " << input->describe() << "\n";
 
@@ -572,7 +599,9 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
       window ? static_cast<std::uint64_t>(std::max(1.0, l.session.time_limit_s > 0 ? l.session.time_limit_s : 1800.0) /
                                           sim_options.tick_s)
              : static_cast<std::uint64_t>(10.0 / sim_options.tick_s);
-  const std::uint64_t ticks = o.ticks.value_or(default_ticks);
+  // The demonstration runs until it is done (at most half an hour of simulated time).
+  const std::uint64_t ticks =
+      o.ticks.value_or(o.input == "demo" ? static_cast<std::uint64_t>(1800.0 / sim_options.tick_s) : default_ticks);
   TickHooks hooks;
   hooks.writer = writer.get();
   SightTracker sight(*l.sim);

@@ -44,13 +44,33 @@ void Simulation::tick(const TickInputs& in) {
     else
       apply_rates(scene_.scope, scope_state_, in.endoscope, dt);
   }
-  if (in.instrument.connected) {
+  // The instrument's controls: its own device, or the endoscope's when one device serves both.
+  const haptics::DeviceSample& controls = in.instrument.connected ? in.instrument : in.endoscope;
+  if (scene_.resection) {
+    // Resection: the gripper axis is the instrument's extension, 0 retracted .. 1 fully out.
+    if (controls.connected && std::isfinite(controls.gripper))
+      scope_state_.extension_m = std::clamp(controls.gripper, 0.0, 1.0) * scene_.scope.max_extension_m;
+    scope_state_.gripper = 0.0;
+    clamp_state(scene_.scope, scope_state_);
+  } else if (in.instrument.connected) {
     if (std::isfinite(in.instrument.gripper)) scope_state_.gripper = std::clamp(in.instrument.gripper, 0.0, 1.0);
     const double z = in.instrument.position_m[2];
     if (std::isfinite(z)) scope_state_.extension_m = z;
     clamp_state(scene_.scope, scope_state_);
   }
   const ScopePose commanded = scope_pose(scene_.scope, scope_state_);
+  ResectionTickInput cut_in;
+  if (scene_.resection) {
+    cut_in.buttons = controls.buttons;
+    cut_in.controls = controls.connected;
+    cut_in.pose = pose_;  // where the last tick placed the scope
+    cut_in.insertion_m = scope_state_.insertion_m;
+    cut_in.extension_m = scope_state_.extension_m;
+    cut_in.outflow = in.endoscope.connected ? in.endoscope.outflow : 0.0;
+    cut_in.t_s = time_s();
+    cut_in.dt_s = dt;
+    scene_.resection->before_step(cut_in, scene_.model, state_);
+  }
 
   // The tool: the sheath's tip ball and the instrument ahead of the lens, in the tool frame (origin
   // at the lens, z along the shaft). The shaft behind the tip does not collide: the cervix holds it
@@ -60,7 +80,11 @@ void Simulation::tick(const TickInputs& in) {
   tool.active = true;
   tool.shape_count = 0;
   tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3::Zero(), options_.scope_radius_m};
-  if (scope_state_.extension_m > 1e-4)
+  if (scene_.resection)
+    tool.shape_count += static_cast<std::size_t>(scene_.resection->instrument_shapes(
+        scope_state_.extension_m, tool.shapes.data() + tool.shape_count,
+        static_cast<int>(tool.shapes.size() - tool.shape_count)));
+  else if (scope_state_.extension_m > 1e-4)
     tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m),
                                        options_.instrument_radius_m};
   const Vec3 z = commanded.shaft_dir, y = (commanded.up - commanded.up.dot(z) * z).normalized(), x = y.cross(z);
@@ -83,6 +107,10 @@ void Simulation::tick(const TickInputs& in) {
   // stops the tip, the proxy follows the commanded pose (docs/session.md, Design decisions).
   pose_ = commanded;
   if (state_.proxy_valid && state_.proxy_position_m.allFinite()) pose_.tip_m = state_.proxy_position_m;
+  if (scene_.resection) {
+    cut_in.pose = pose_;
+    scene_.resection->after_step(cut_in, state_);
+  }
 
   // Metrics: force on the wall (group 0) counts toward perforation risk.
   bool wall = false;
@@ -93,7 +121,8 @@ void Simulation::tick(const TickInputs& in) {
                     .contact_force_n = state_.in_contact ? state_.device_force_n.norm() : 0.0,
                     .wall_contact = wall,
                     .inflow_m3_per_s = distension_.inflow_m3_per_s(),
-                    .pressure_pa = distension_.pressure_pa()});
+                    .pressure_pa = distension_.pressure_pa(),
+                    .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0});
   ++ticks_;
 }
 
@@ -111,7 +140,8 @@ std::uint64_t Simulation::state_hash() const {
   std::byte buf[sizeof small + sizeof words];
   std::memcpy(buf, small, sizeof small);
   std::memcpy(buf + sizeof small, words, sizeof words);
-  return scenarios::state_hash(std::span<const std::byte>(buf, sizeof buf));
+  const std::uint64_t whole = scenarios::state_hash(std::span<const std::byte>(buf, sizeof buf));
+  return scene_.resection ? scene_.resection->hash(whole) : whole;
 }
 
 void Simulation::fill_snapshot(Snapshot& s) const {
@@ -126,6 +156,20 @@ void Simulation::fill_snapshot(Snapshot& s) const {
   s.pressure_pa = distension_.pressure_pa();
   s.force_n = state_.device_force_n.norm();
   s.time_s = time_s();
+  if (const Resection* r = resection()) {
+    s.resect = true;
+    s.instrument = r->instrument();
+    s.pedal = r->pedal();
+    s.grasp = r->grasp_closed();
+    s.extension_m = scope_state_.extension_m;
+    double all = 0.0, removed = 0.0;
+    for (const auto& b : r->bodies()) {
+      all += b.grid.pathology_cells * b.grid.cell_volume_m3();
+      removed += b.grid.pathology_cells * b.grid.cell_volume_m3() - b.residual_base_m3();
+    }
+    s.removed_fraction = all > 0 ? removed / all : 0.0;
+    s.chips_left = r->chips_left();
+  }
 }
 
 Snapshot Simulation::make_snapshot() const {

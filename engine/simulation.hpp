@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/distension.hpp"
 #include "engine/metrics.hpp"
+#include "engine/resection.hpp"
 #include "engine/scope.hpp"
 #include "haptics/sample.hpp"
 #include "pathology/mesh.hpp"
@@ -32,6 +34,7 @@ struct SessionScene {
   std::vector<SceneTarget> targets;
   ScopeConfig scope;    //!< fulcrum at the external os, entry axis, anterior
   std::string summary;  //!< one line per pathology, for reports
+  std::optional<Resection> resection;  //!< a resect case: its bodies, instruments and chips
 };
 
 //! Per-tick inputs, one sample per device role; exactly what a recording stores.
@@ -49,6 +52,7 @@ struct SimulationOptions {
   physics::HapticParams haptic{};       //!< device coupling limits (from the device spec)
   MetricsConfig metrics{};
   bool physics_sleep = true;  //!< an untouched scene at rest skips its integration (docs/physics.md, sleep)
+  bool resect = false;        //!< the case's task is resection: pathologies are bodies a cut can reduce
 };
 
 //! What the render thread needs of one tick: sized at load, copied without allocation.
@@ -59,6 +63,14 @@ struct Snapshot {
   double pressure_pa = 0.0;
   double force_n = 0.0;  //!< magnitude of the force on the instrument [N]
   double time_s = 0.0;
+  // Resection (a resect case): what the HUD shows.
+  bool resect = false;
+  Instrument instrument = Instrument::loop_electrode;
+  bool pedal = false;
+  bool grasp = false;
+  double extension_m = 0.0;
+  double removed_fraction = 0.0;  //!< of all the pathology, by volume [-]
+  std::uint32_t chips_left = 0;
 };
 
 class Simulation {
@@ -84,6 +96,8 @@ class Simulation {
   const ScopePose& scope_pose_now() const { return pose_; }
   const Distension& distension() const { return distension_; }
   const MetricsRecorder& metrics() const { return metrics_; }
+  //! The resection of a resect case; null otherwise.
+  const Resection* resection() const { return scene_.resection ? &*scene_.resection : nullptr; }
   MetricsRecorder& metrics() { return metrics_; }
   const SimulationOptions& options() const { return options_; }
 

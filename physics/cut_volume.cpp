@@ -46,6 +46,25 @@ void column_crossings(double x, double y, std::span<const std::uint32_t> bin, co
   std::sort(z_out.begin(), z_out.end());
 }
 
+// The cells of the box round a disc of radius `reach` at c.
+struct CellBox {
+  int i0, i1, j0, j1, k0, k1;
+};
+CellBox box_around(const CutGrid& grid, const Vec3& c, double reach) {
+  const double h = grid.spec.cell_m;
+  const Vec3 lo = (c - Vec3::Constant(reach) - grid.spec.min_local_m) / h;
+  const Vec3 hi = (c + Vec3::Constant(reach) - grid.spec.min_local_m) / h;
+  const auto fl = [](double v) { return static_cast<int>(std::floor(std::clamp(v, -1e6, 1e6))); };
+  return {std::max(0, fl(lo.x())), std::min(grid.nx - 1, fl(hi.x())), std::max(0, fl(lo.y())),
+          std::min(grid.ny - 1, fl(hi.y())), std::max(0, fl(lo.z())), std::min(grid.nz - 1, fl(hi.z()))};
+}
+
+// The half disc's test on a cell centre offset q from the loop centre.
+bool under_disc(const Vec3& q, const Vec3& n, const Vec3& d, double r, double wire) {
+  const double along = q.dot(n);
+  return std::abs(along) <= wire && (q - along * n).squaredNorm() <= r * r && q.dot(d) >= 0.0;
+}
+
 }  // namespace
 
 Expected<CutGrid> build_cut_grid(const CutGridSpec& spec, std::span<const Vec3> vertices_m,
@@ -124,7 +143,6 @@ Expected<CutGrid> build_cut_grid(const CutGridSpec& spec, std::span<const Vec3> 
 CutSweep sweep_loop(CutGrid& grid, const LoopPose& from, const LoopPose& to, CutTarget target) {
   CutSweep out;
   if (grid.cell.empty()) return out;
-  const double h = grid.spec.cell_m;
   const double wire = std::max(to.wire_m, 1e-6);
   const double travel = (to.centre_m - from.centre_m).norm();
   const int steps = std::clamp(static_cast<int>(std::ceil(travel / wire)), 1, kMaxSweepSteps);
@@ -138,15 +156,11 @@ CutSweep sweep_loop(CutGrid& grid, const LoopPose& from, const LoopPose& to, Cut
     d -= d.dot(n) * n;
     if (!(d.norm() > 1e-9)) continue;
     d.normalize();
-    const double r = to.radius_m, reach = r + wire;
-    const Vec3 lo = (c - Vec3::Constant(reach) - grid.spec.min_local_m) / h;
-    const Vec3 hi = (c + Vec3::Constant(reach) - grid.spec.min_local_m) / h;
-    const int i0 = std::max(0, static_cast<int>(std::floor(lo.x()))), i1 = std::min(grid.nx - 1, static_cast<int>(std::floor(hi.x())));
-    const int j0 = std::max(0, static_cast<int>(std::floor(lo.y()))), j1 = std::min(grid.ny - 1, static_cast<int>(std::floor(hi.y())));
-    const int k0 = std::max(0, static_cast<int>(std::floor(lo.z()))), k1 = std::min(grid.nz - 1, static_cast<int>(std::floor(hi.z())));
-    for (int k = k0; k <= k1; ++k)
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) {
+    const double r = to.radius_m;
+    const CellBox b = box_around(grid, c, r + wire);
+    for (int k = b.k0; k <= b.k1; ++k)
+      for (int j = b.j0; j <= b.j1; ++j)
+        for (int i = b.i0; i <= b.i1; ++i) {
           const std::size_t idx = grid.index(i, j, k);
           const std::uint8_t v = grid.cell[idx];
           if ((v & kCutTissueMask) == 0 || (v & kCutRemoved) != 0) continue;
@@ -154,10 +168,7 @@ CutSweep sweep_loop(CutGrid& grid, const LoopPose& from, const LoopPose& to, Cut
           if ((kind == CutTissue::pathology && target == CutTarget::wall_only) ||
               (kind == CutTissue::wall && target == CutTarget::pathology_only))
             continue;
-          const Vec3 q = grid.local_centre(i, j, k) - c;
-          const double along = q.dot(n);
-          if (std::abs(along) > wire) continue;
-          if ((q - along * n).squaredNorm() > r * r || q.dot(d) < 0.0) continue;
+          if (!under_disc(grid.local_centre(i, j, k) - c, n, d, r, wire)) continue;
           grid.cell[idx] = static_cast<std::uint8_t>(v | kCutRemoved);
           const Vec3 centre = grid.local_centre(i, j, k);
           out.centroid_sum_local_m += centre;
@@ -174,6 +185,34 @@ CutSweep sweep_loop(CutGrid& grid, const LoopPose& from, const LoopPose& to, Cut
           out.hi = {std::max(out.hi[0], i), std::max(out.hi[1], j), std::max(out.hi[2], k)};
         }
   }
+  return out;
+}
+
+LoopCount count_under_loop(const CutGrid& grid, const LoopPose& pose) {
+  LoopCount out;
+  if (grid.cell.empty() || !pose.centre_m.allFinite() || !(pose.normal.norm() > 1e-9)) return out;
+  const Vec3 n = pose.normal.normalized();
+  Vec3 d = pose.down - pose.down.dot(n) * n;
+  if (!(d.norm() > 1e-9)) return out;
+  d.normalize();
+  const double wire = std::max(pose.wire_m, 1e-6);
+  const CellBox b = box_around(grid, pose.centre_m, pose.radius_m + wire);
+  for (int k = b.k0; k <= b.k1; ++k)
+    for (int j = b.j0; j <= b.j1; ++j)
+      for (int i = b.i0; i <= b.i1; ++i) {
+        const Vec3 centre = grid.local_centre(i, j, k);
+        if (!under_disc(centre - pose.centre_m, n, d, pose.radius_m, wire)) continue;
+        out.min_z_m = std::min(out.min_z_m, centre.z());
+        const std::size_t idx = grid.index(i, j, k);
+        if (!grid.solid(idx)) continue;
+        if (grid.tissue(idx) == CutTissue::pathology) {
+          ++out.pathology;
+        } else {
+          ++out.wall;
+          const float serosa = grid.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(grid.nx) * j];
+          if (std::isfinite(serosa)) out.min_serosa_distance_m = std::min(out.min_serosa_distance_m, centre.z() - serosa);
+        }
+      }
   return out;
 }
 

@@ -100,6 +100,16 @@ enum class CutTarget : std::uint8_t { pathology_only, wall_only, all };
 CutSweep sweep_loop(CutGrid& grid, const LoopPose& from_local, const LoopPose& to_local, CutTarget target);
 inline constexpr int kMaxSweepSteps = 64;
 
+//! What lies under the loop at one pose (grid frame), read only: solid cells by tissue, the lowest
+//! frame z the disc reaches, and the least serosa distance of a solid wall cell in it.
+struct LoopCount {
+  std::uint32_t pathology = 0;
+  std::uint32_t wall = 0;
+  double min_z_m = 1e30;
+  double min_serosa_distance_m = 1e30;
+};
+LoopCount count_under_loop(const CutGrid& grid, const LoopPose& pose_local);
+
 //! The frame centre of the nearest solid (tissue, not removed) cell within max_cells of a frame
 //! point, searched in growing cubic shells; empty when there is none.
 std::optional<Vec3> nearest_solid(const CutGrid& grid, const Vec3& local_m, int max_cells);

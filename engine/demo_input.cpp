@@ -1,0 +1,345 @@
+#include "engine/demo_input.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hysim::engine {
+
+namespace {
+
+constexpr double kCutSpeedMPerS = 0.015;    // loop travel while cutting (a stroke of 1.5 cm a second)
+constexpr double kMoveSpeedMPerS = 0.030;   // loop travel while placing it
+constexpr double kRasterStepXM = 3.0e-3;    // across the loop (4.4 mm wide)
+constexpr double kRasterStepYM = 1.6e-3;    // down the loop (2.2 mm deep)
+constexpr double kScanStepM = 0.25e-3;      // along a pass, planning
+constexpr double kScanReachM = 0.030;       // planned either side of the raster point
+constexpr double kSerosaKeepM = 3.0e-3;     // the demonstration stays this far from the serosa
+constexpr double kPhaseTimeoutS = 6.0;      // a move that cannot arrive is given up
+constexpr int kMaxRounds = 4;               // raster rounds per pathology
+constexpr int kMaxCollectRounds = 6;
+
+double clamp1(double v) { return std::clamp(v, -1.0, 1.0); }
+
+Vec3 tool_y(const ScopePose& pose) {
+  const Vec3 z = pose.shaft_dir.normalized();
+  const Vec3 y = pose.up - pose.up.dot(z) * z;
+  return y.norm() > 1e-9 ? Vec3(y.normalized()) : z.unitOrthogonal();
+}
+
+}  // namespace
+
+DemoInput::DemoInput(const Simulation& sim) : sim_(sim) {}
+
+DemoInput::Aim DemoInput::aim_at(const Vec3& target_m, double extension_m, double ahead_m) const {
+  const ScopeConfig& c = sim_.scene().scope;
+  const ResectionConfig& rc = sim_.resection()->config();
+  const Vec3 a = c.entry_axis.normalized();
+  const Vec3 n = (c.anterior - c.anterior.dot(a) * a).normalized();
+  const Vec3 l = a.cross(n);
+  Vec3 s = (target_m - c.fulcrum_m).normalized();
+  Aim aim;
+  Vec3 y = Vec3::Zero();
+  for (int it = 0; it < 6; ++it) {
+    aim.pitch_rad = std::asin(std::clamp(s.dot(n), -1.0, 1.0));
+    aim.yaw_rad = std::atan2(s.dot(l), s.dot(a));
+    ScopeState st = sim_.scope_state();
+    st.pitch_rad = aim.pitch_rad;
+    st.yaw_rad = aim.yaw_rad;
+    y = tool_y(scope_pose(c, st));
+    s = (target_m - c.fulcrum_m + rc.channel_offset_m * y).normalized();
+  }
+  aim.extension_m = extension_m;
+  const double along = (target_m - c.fulcrum_m + rc.channel_offset_m * y).dot(s);
+  aim.insertion_m = along - extension_m - ahead_m;
+  return aim;
+}
+
+bool DemoInput::drive_to(const Aim& aim, haptics::DeviceSample& e, double tolerance_scale) const {
+  const ScopeConfig& c = sim_.scene().scope;
+  const ScopeState& st = sim_.scope_state();
+  const double dt = sim_.options().tick_s;
+  const double dp = aim.pitch_rad - st.pitch_rad, dy = aim.yaw_rad - st.yaw_rad;
+  const double di = aim.insertion_m - st.insertion_m;
+  e.translation_rate[1] = clamp1(0.25 * dp / (c.tilt_speed_rad_per_s * dt));
+  e.translation_rate[0] = clamp1(0.25 * dy / (c.tilt_speed_rad_per_s * dt));
+  e.translation_rate[2] = clamp1(0.25 * di / (c.insertion_speed_m_per_s * dt));
+  return std::abs(dp) < 2e-4 * tolerance_scale && std::abs(dy) < 2e-4 * tolerance_scale &&
+         std::abs(di) < 0.1e-3 * tolerance_scale;
+}
+
+double DemoInput::neck_z_m(const CutBody& b) const {
+  // The thinnest layer between the base and the widest layer: the peduncle's narrowest point.
+  const auto& g = b.grid;
+  int widest = g.base_layer;
+  for (int k = g.base_layer; k < g.nz; ++k)
+    if (g.layer_pathology[static_cast<std::size_t>(k)] > g.layer_pathology[static_cast<std::size_t>(widest)]) widest = k;
+  int neck = g.base_layer;
+  for (int k = g.base_layer; k <= widest; ++k)
+    if (g.layer_pathology[static_cast<std::size_t>(k)] <= g.layer_pathology[static_cast<std::size_t>(neck)]) neck = k;
+  return g.spec.min_local_m.z() + (neck + 1) * g.spec.cell_m;
+}
+
+bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
+  const Resection& r = *sim_.resection();
+  const ResectionConfig& rc = r.config();
+  const ScopeConfig& sc = sim_.scene().scope;
+  const auto& g = b.grid;
+  // Where the loop may go: off the wall, and above a peduncle until the head above it is gone.
+  double z_keep = -1e9;
+  if (b.type == pathology::PathologyType::polyp) z_keep = 0.0;
+  if (b.pedunculated) {
+    const double neck = neck_z_m(b);
+    std::uint64_t above = 0;
+    for (int k = 0; k < g.nz; ++k)
+      if (g.spec.min_local_m.z() + k * g.spec.cell_m >= neck) above += g.layer_pathology[static_cast<std::size_t>(k)];
+    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : 0.25e-3;
+  }
+  for (int round = 0; round < 2; ++round) {
+    if (raster_index_ >= raster_count_) {
+      // A new raster over what is left: centred on it, across the shaft aimed at its centre.
+      Vec3 sum = Vec3::Zero();
+      std::uint64_t n = 0;
+      for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i) {
+            const std::size_t idx = g.index(i, j, k);
+            if (g.tissue(idx) == physics::CutTissue::pathology && g.solid(idx)) sum += g.local_centre(i, j, k), ++n;
+          }
+      if (n < 4 || ++empty_sweeps_ > kMaxRounds) return false;
+      raster_centre_m_ = b.to_current(g.to_world(sum / static_cast<double>(n)));
+      const Aim centre = aim_at(raster_centre_m_, 0.005, rc.loop_ahead_m);
+      ScopeState st = sim_.scope_state();
+      st.pitch_rad = centre.pitch_rad;
+      st.yaw_rad = centre.yaw_rad;
+      const ScopePose pose = scope_pose(sc, st);
+      raster_y_ = tool_y(pose);
+      raster_x_ = raster_y_.cross(pose.shaft_dir.normalized());
+      double half = 0.0;
+      for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i) {
+            const std::size_t idx = g.index(i, j, k);
+            if (g.tissue(idx) != physics::CutTissue::pathology || !g.solid(idx)) continue;
+            const Vec3 d = b.to_current(g.to_world(g.local_centre(i, j, k))) - raster_centre_m_;
+            half = std::max({half, std::abs(d.dot(raster_x_)), std::abs(d.dot(raster_y_))});
+          }
+      raster_half_m_ = half + 1.0e-3;
+      raster_columns_ = 1 + static_cast<int>(2 * raster_half_m_ / kRasterStepXM);
+      const int rows = 2 + static_cast<int>((2 * raster_half_m_ + rc.loop_radius_m) / kRasterStepYM);
+      raster_count_ = raster_columns_ * rows;
+      raster_index_ = 0;
+    }
+    for (; raster_index_ < raster_count_; ++raster_index_) {
+      // Top down: rows from the top of the image (the loop cuts below its centre), across each row.
+      const int row = raster_index_ / raster_columns_, col = raster_index_ % raster_columns_;
+      const double v = raster_half_m_ + rc.loop_radius_m - row * kRasterStepYM;
+      const double u = -raster_half_m_ + col * kRasterStepXM;
+      const Vec3 p = raster_centre_m_ + u * raster_x_ + v * raster_y_;
+      const Aim at = aim_at(p, 0.005, rc.loop_ahead_m);
+      ScopeState st = sim_.scope_state();
+      st.pitch_rad = at.pitch_rad;
+      st.yaw_rad = at.yaw_rad;
+      st.insertion_m = 0.0;
+      st.extension_m = 0.0;
+      const ScopePose base = scope_pose(sc, st);
+      const physics::LoopPose origin = r.loop_pose(base, 0.0);  // loop at extension 0, insertion 0
+      const Vec3 s = base.shaft_dir.normalized();
+      const double lambda_p = (p - origin.centre_m).dot(s);
+      double first = -1.0, last = -1.0;
+      std::uint32_t cells = 0;
+      for (double lam = std::max(0.0, lambda_p - kScanReachM); lam <= lambda_p + kScanReachM; lam += kScanStepM) {
+        physics::LoopPose w = origin;
+        w.centre_m = origin.centre_m + lam * s;
+        physics::LoopPose local = w;
+        local.centre_m = g.to_local(b.to_rest(w.centre_m));
+        local.normal = g.spec.axes.transpose() * (b.rotation().transpose() * w.normal);
+        local.down = g.spec.axes.transpose() * (b.rotation().transpose() * w.down);
+        const physics::LoopCount count = physics::count_under_loop(g, local);
+        const bool safe = count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
+                          count.min_z_m >= z_keep;
+        if (count.pathology > 0 && safe) {
+          if (first < 0) first = lam;
+          last = lam;
+          cells += count.pathology;
+        } else if (first >= 0 && !safe) {
+          break;
+        }
+      }
+      if (first < 0 || cells < 8) continue;
+      // Start a millimetre before the tissue, the loop 3 mm out of the sheath.
+      pass.start = at;
+      pass.start.extension_m = 0.003;
+      pass.start.insertion_m = first - 1.0e-3 - pass.start.extension_m;
+      pass.far_extension_m = std::min(last - pass.start.insertion_m, sc.max_extension_m - 0.5e-3);
+      ++raster_index_;
+      empty_sweeps_ = 0;
+      return true;
+    }
+  }
+  return false;
+}
+
+TickInputs DemoInput::next(std::uint64_t, double t_s) {
+  const Resection& r = *sim_.resection();
+  const ResectionConfig& rc = r.config();
+  const ScopeConfig& sc = sim_.scene().scope;
+  const double dt = sim_.options().tick_s;
+  TickInputs in;
+  haptics::DeviceSample& e = in.endoscope;
+  e.connected = true;
+  e.time_s = t_s;
+  e.inflow = 1.0;
+  e.outflow = 1.0;  // continuous flow: the outflow draws chips to the sheath
+  haptics::DeviceSample& tool = in.instrument;
+  tool.connected = true;
+  tool.time_s = t_s;
+  std::uint32_t buttons = 0;
+  const double canal_m = sc.start_insertion_m - kStartPastInternalOsM;
+  const auto start = [&](Phase p) {
+    phase_ = p;
+    phase_start_s_ = t_s;
+  };
+  const auto timed_out = [&] { return t_s - phase_start_s_ > kPhaseTimeoutS; };
+  const auto move_extension = [&](double target, double speed) {
+    const double step = speed * dt;
+    extension_m_ += std::clamp(target - extension_m_, -step, step);
+    return std::abs(target - extension_m_) < 1e-6;
+  };
+  const auto bodies = r.bodies();
+  switch (phase_) {
+    case Phase::choose: {
+      if (body_ >= bodies.size()) {
+        if (r.chips_left() > 0 && collect_rounds_ < kMaxCollectRounds) {
+          wanted_ = Instrument::grasper;
+          after_ = Phase::settle;
+          start(Phase::switch_to);
+        } else {
+          start(Phase::done);
+        }
+        break;
+      }
+      const CutBody& b = bodies[body_];
+      if (b.out || (b.attached && b.removed_fraction() >= b.target_fraction && r.chips_left() == 0)) {
+        ++body_;
+        raster_count_ = raster_index_ = empty_sweeps_ = 0;
+        collect_rounds_ = 0;
+        break;
+      }
+      if (!b.attached || (b.type == pathology::PathologyType::polyp && b.pedunculated)) {
+        // Grasp it (a pedunculated polyp by its head, or a piece that came free) and take it out.
+        if (r.instrument() != Instrument::grasper) {
+          wanted_ = Instrument::grasper;
+          after_ = Phase::choose;
+          start(Phase::switch_to);
+          break;
+        }
+        Vec3 head = b.to_current(b.grid.to_world(b.vertex_local_m[0]));
+        double best = -1e30;
+        for (std::uint32_t i = 0; i < b.vertex_count; ++i)
+          if (b.vertex_local_m[i].z() > best) best = b.vertex_local_m[i].z(), head = b.to_current(b.grid.to_world(b.vertex_local_m[i]));
+        work_aim_ = aim_at(head, 0.004, rc.jaw_length_m);
+        pass_.start = work_aim_;
+        after_ = Phase::grasp;
+        start(Phase::move);
+        break;
+      }
+      const bool done_cutting = b.removed_fraction() >= std::min(0.995, b.target_fraction + 0.03);
+      Pass next_pass;
+      if (!done_cutting && plan_pass(b, next_pass)) {
+        if (r.instrument() != Instrument::loop_electrode) {
+          wanted_ = Instrument::loop_electrode;
+          after_ = Phase::choose;
+          raster_index_ = std::max(0, raster_index_ - 1);
+          start(Phase::switch_to);
+          break;
+        }
+        pass_ = next_pass;
+        work_aim_ = pass_.start;
+        after_ = Phase::cut_in;
+        start(Phase::move);
+        break;
+      }
+      // Nothing more to cut here: collect the chips.
+      if (r.chips_left() > 0 && collect_rounds_ < kMaxCollectRounds) {
+        wanted_ = Instrument::grasper;
+        after_ = Phase::settle;
+        start(Phase::switch_to);
+      } else {
+        ++body_;
+        raster_count_ = raster_index_ = empty_sweeps_ = 0;
+        collect_rounds_ = 0;
+      }
+      break;
+    }
+    case Phase::switch_to:
+      if (r.instrument() == wanted_) {
+        pressing_ = false;
+        start(after_);
+      } else {
+        pressing_ = !pressing_;  // one tick down, one up: each press is one switch
+        if (pressing_) buttons |= kSwitchBit;
+      }
+      break;
+    case Phase::move: {
+      const bool there = drive_to(pass_.start, e);
+      const bool out = move_extension(pass_.start.extension_m, kMoveSpeedMPerS);
+      if (there && out) start(after_);
+      else if (timed_out()) start(Phase::choose);
+      break;
+    }
+    case Phase::cut_in:
+      buttons |= kCutPedalBit;
+      drive_to(pass_.start, e);
+      if (move_extension(pass_.far_extension_m, kCutSpeedMPerS)) start(Phase::cut_out);
+      break;
+    case Phase::cut_out:
+      buttons |= kCutPedalBit;
+      drive_to(pass_.start, e);
+      if (move_extension(pass_.start.extension_m, kCutSpeedMPerS)) start(Phase::choose);
+      break;
+    case Phase::settle: {
+      // Still, the jaws where the outflow gathers the chips (ahead of the sheath, below its axis).
+      const double jaw_ext = std::max(0.0, rc.chip_hold_off_m - rc.jaw_length_m);
+      move_extension(jaw_ext, kMoveSpeedMPerS);
+      if (t_s - phase_start_s_ > 2.5) {
+        work_aim_ = {sim_.scope_state().pitch_rad, sim_.scope_state().yaw_rad, sim_.scope_state().insertion_m, jaw_ext};
+        ++collect_rounds_;
+        start(Phase::grasp);
+      }
+      break;
+    }
+    case Phase::grasp:
+      buttons |= kGraspBit;
+      if (t_s - phase_start_s_ > 0.1) {
+        const bool polyp_on_base = body_ < bodies.size() && bodies[body_].grasped && bodies[body_].attached;
+        start(polyp_on_base ? Phase::pull : Phase::withdraw);
+      }
+      break;
+    case Phase::pull:
+      buttons |= kGraspBit;
+      e.translation_rate[2] = -0.15;  // 3 mm a second back along the shaft
+      if (body_ >= bodies.size() || !bodies[body_].attached || timed_out()) start(Phase::withdraw);
+      break;
+    case Phase::withdraw:
+      buttons |= kGraspBit;
+      e.translation_rate[2] = -1.0;
+      if (sim_.scope_state().insertion_m < canal_m - 3e-3 || timed_out()) start(Phase::release);
+      break;
+    case Phase::release:
+      if (t_s - phase_start_s_ > 0.05) {
+        pass_.start = work_aim_;
+        after_ = Phase::choose;
+        start(Phase::move);
+      }
+      break;
+    case Phase::done:
+      if (done_s_ < 0) done_s_ = t_s;
+      if (t_s - done_s_ > 1.0) finished_ = true;
+      break;
+  }
+  tool.buttons = buttons;
+  tool.gripper = std::clamp(extension_m_ / sc.max_extension_m, 0.0, 1.0);
+  return in;
+}
+
+}  // namespace hysim::engine

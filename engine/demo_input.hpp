@@ -1,0 +1,79 @@
+// The built-in resection demonstration (`--input demo`): the expert reference, closed loop like the
+// inspection tour. It reads the simulation it drives (before each tick, so a replay of its
+// recorded inputs is exact) and resects each pathology the way it is done: a myoma or a sessile
+// polyp in strips with the loop electrode, each strip a pass drawn along the shaft over what is
+// left, keeping off the wall and, for a myoma on a peduncle, keeping the peduncle until the rest
+// is gone; a pedunculated polyp grasped at its head and pulled until its base tears. After each
+// pathology the grasper takes the chips, which the outflow has drawn to the sheath, out through
+// the cervix. docs/resection.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "engine/input.hpp"
+#include "engine/resection.hpp"
+#include "engine/simulation.hpp"
+
+namespace hysim::engine {
+
+class DemoInput final : public InputSource {
+ public:
+  explicit DemoInput(const Simulation& sim);
+  TickInputs next(std::uint64_t tick, double t_s) override;
+  std::string describe() const override { return "built-in resection demonstration"; }
+  bool finished() const override { return finished_; }
+
+ private:
+  enum class Phase : std::uint8_t {
+    choose,      // pick the next thing to do
+    switch_to,   // press the switch until the wanted instrument is on
+    move,        // drive the scope to the planned pose, pedal off
+    cut_in,      // pedal on, loop out along the pass
+    cut_out,     // pedal on, loop back
+    grasp,       // close the jaws
+    pull,        // a grasped polyp: draw back until its base tears
+    withdraw,    // jaws closed, tip back into the cervical canal
+    release,     // open the jaws in the canal
+    settle,      // wait (chips drifting to the sheath)
+    done,
+  };
+  struct Aim {
+    double pitch_rad = 0, yaw_rad = 0, insertion_m = 0, extension_m = 0;
+  };
+  struct Pass {
+    Aim start;
+    double far_extension_m = 0;
+  };
+
+  //! The scope state that puts the point `ahead_m` beyond the instrument's end (loop centre or jaws)
+  //! at target_m with the instrument out by extension_m.
+  Aim aim_at(const Vec3& target_m, double extension_m, double ahead_m) const;
+  bool plan_pass(const CutBody& body, Pass& pass);
+  bool drive_to(const Aim& aim, haptics::DeviceSample& s, double tolerance_scale = 1.0) const;
+  double neck_z_m(const CutBody& body) const;
+
+  const Simulation& sim_;
+  Phase phase_ = Phase::choose;
+  Phase after_ = Phase::choose;  // what follows a settle or a switch
+  Instrument wanted_ = Instrument::loop_electrode;
+  std::size_t body_ = 0;           // the pathology being resected
+  int raster_index_ = 0;           // next raster line to try
+  int raster_count_ = 0;
+  int raster_columns_ = 1;
+  int empty_sweeps_ = 0;           // raster rounds that found nothing to cut
+  Vec3 raster_centre_m_{0, 0, 0};
+  Vec3 raster_x_{1, 0, 0}, raster_y_{0, 1, 0};
+  double raster_half_m_ = 0.0;
+  Pass pass_;
+  double extension_m_ = 0.0;       // commanded extension (rate-limited here)
+  double work_insertion_m_ = 0.0;  // where the scope works from, to come back after a withdrawal
+  Aim work_aim_;
+  bool pressing_ = false;          // the switch button is down this tick
+  double phase_start_s_ = 0.0;
+  int collect_rounds_ = 0;
+  bool finished_ = false;
+  double done_s_ = -1.0;
+};
+
+}  // namespace hysim::engine
