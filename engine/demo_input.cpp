@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace hysim::engine {
 
@@ -15,10 +17,19 @@ constexpr double kScanStepM = 0.25e-3;      // along a pass, planning
 constexpr double kScanReachM = 0.030;       // planned either side of the raster point
 constexpr double kSerosaKeepM = 3.0e-3;     // the demonstration stays this far from the serosa
 constexpr double kPhaseTimeoutS = 6.0;      // a move that cannot arrive is given up
-constexpr int kMaxRounds = 4;               // raster rounds per pathology
+constexpr int kMaxRounds = 8;               // rasters in a row that found nothing to cut
 constexpr int kMaxCollectRounds = 6;
+constexpr int kMaxFutilePasses = 24;        // passes in a row that removed nothing: the loop cannot reach the rest
+constexpr double kRetreatM = 5.0e-3;
+constexpr double kStripDepthM = 3.0e-3;     // how deep one raster of strips goes below the top        // the scope backs off this far between passes
 
 double clamp1(double v) { return std::clamp(v, -1.0, 1.0); }
+
+std::uint64_t total_removed(const Resection& r) {
+  std::uint64_t n = 0;
+  for (const auto& b : r.bodies()) n += b.grid.removed_pathology;
+  return n;
+}
 
 Vec3 tool_y(const ScopePose& pose) {
   const Vec3 z = pose.shaft_dir.normalized();
@@ -92,10 +103,25 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
     std::uint64_t above = 0;
     for (int k = 0; k < g.nz; ++k)
       if (g.spec.min_local_m.z() + k * g.spec.cell_m >= neck) above += g.layer_pathology[static_cast<std::size_t>(k)];
-    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : 0.25e-3;
+    // With the head gone, the peduncle goes from the top down, 1.5 mm a pass, so that no cut
+    // frees what is left above it.
+    int highest = g.base_layer;
+    for (int k = g.base_layer; k < g.nz; ++k)
+      if (g.layer_pathology[static_cast<std::size_t>(k)] > 0) highest = k;
+    const double top = g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m;
+    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : std::max(0.25e-3, top - 1.5e-3);
   }
+  if (futile_passes_ > kMaxFutilePasses) return false;
   for (int round = 0; round < 2; ++round) {
     if (raster_index_ >= raster_count_) {
+      // Strips from the top down: a raster takes at most kStripDepthM below the top of what is left.
+      int highest = -1;
+      for (int k = 0; k < g.nz; ++k)
+        if (g.layer_pathology[static_cast<std::size_t>(k)] > 0) highest = k;
+      // A raster that found nothing reachable (empty_sweeps_ counts them) reaches one strip deeper.
+      floor_z_m_ = highest < 0 ? 0.0
+                               : g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m -
+                                     kStripDepthM * (1 + std::min(empty_sweeps_, kMaxRounds));
       // A new raster over what is left: centred on it, across the shaft aimed at its centre.
       Vec3 sum = Vec3::Zero();
       std::uint64_t n = 0;
@@ -155,8 +181,8 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
         local.normal = g.spec.axes.transpose() * (b.rotation().transpose() * w.normal);
         local.down = g.spec.axes.transpose() * (b.rotation().transpose() * w.down);
         const physics::LoopCount count = physics::count_under_loop(g, local);
-        const bool safe = count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
-                          count.min_z_m >= z_keep;
+        const bool safe = 3 * count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
+                          count.min_z_m >= std::max(z_keep, floor_z_m_);
         if (count.pathology > 0 && safe) {
           if (first < 0) first = lam;
           last = lam;
@@ -172,7 +198,6 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
       pass.start.insertion_m = first - 1.0e-3 - pass.start.extension_m;
       pass.far_extension_m = std::min(last - pass.start.insertion_m, sc.max_extension_m - 0.5e-3);
       ++raster_index_;
-      empty_sweeps_ = 0;
       return true;
     }
   }
@@ -196,6 +221,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
   std::uint32_t buttons = 0;
   const double canal_m = sc.start_insertion_m - kStartPastInternalOsM;
   const auto start = [&](Phase p) {
+    if (std::getenv("HYSIM_DEMO_TRACE"))
+      std::fprintf(stderr, "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u)\n", t_s,
+                   static_cast<int>(phase_), static_cast<int>(p), static_cast<int>(r.instrument()), body_,
+                   body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left());
     phase_ = p;
     phase_start_s_ = t_s;
   };
@@ -205,7 +234,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
     extension_m_ += std::clamp(target - extension_m_, -step, step);
     return std::abs(target - extension_m_) < 1e-6;
   };
-  const auto bodies = r.bodies();
+  const auto& bodies = r.bodies();
   switch (phase_) {
     case Phase::choose: {
       if (body_ >= bodies.size()) {
@@ -219,14 +248,14 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         break;
       }
       const CutBody& b = bodies[body_];
-      if (b.out || (b.attached && b.removed_fraction() >= b.target_fraction && r.chips_left() == 0)) {
+      if (!b.attached || (b.removed_fraction() >= b.target_fraction && r.chips_left() == 0)) {
         ++body_;
-        raster_count_ = raster_index_ = empty_sweeps_ = 0;
+        raster_count_ = raster_index_ = empty_sweeps_ = futile_passes_ = 0;
         collect_rounds_ = 0;
         break;
       }
-      if (!b.attached || (b.type == pathology::PathologyType::polyp && b.pedunculated)) {
-        // Grasp it (a pedunculated polyp by its head, or a piece that came free) and take it out.
+      if (b.attached && b.type == pathology::PathologyType::polyp && b.pedunculated) {
+        // A pedunculated polyp: grasped at its head and pulled until its base tears, then taken out.
         if (r.instrument() != Instrument::grasper) {
           wanted_ = Instrument::grasper;
           after_ = Phase::choose;
@@ -256,7 +285,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         pass_ = next_pass;
         work_aim_ = pass_.start;
         after_ = Phase::cut_in;
-        start(Phase::move);
+        back_ = {sim_.scope_state().pitch_rad, sim_.scope_state().yaw_rad,
+                 std::min(sim_.scope_state().insertion_m, pass_.start.insertion_m) - kRetreatM, 0.0};
+        removed_before_ = total_removed(r);
+        start(Phase::retreat);
         break;
       }
       // Nothing more to cut here: collect the chips.
@@ -266,7 +298,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         start(Phase::switch_to);
       } else {
         ++body_;
-        raster_count_ = raster_index_ = empty_sweeps_ = 0;
+        raster_count_ = raster_index_ = empty_sweeps_ = futile_passes_ = 0;
         collect_rounds_ = 0;
       }
       break;
@@ -280,6 +312,19 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         if (pressing_) buttons |= kSwitchBit;
       }
       break;
+    case Phase::retreat: {
+      // Loop in and the scope back before going across, so the loop never drags through tissue.
+      const bool in_sheath = move_extension(0.0, kMoveSpeedMPerS);
+      if (in_sheath && drive_to(back_, e, 4.0)) start(Phase::approach);
+      else if (timed_out()) start(Phase::approach);
+      break;
+    }
+    case Phase::approach: {
+      Aim across = pass_.start;
+      across.insertion_m -= kRetreatM;
+      if (drive_to(across, e, 2.0) || timed_out()) start(Phase::move);
+      break;
+    }
     case Phase::move: {
       const bool there = drive_to(pass_.start, e);
       const bool out = move_extension(pass_.start.extension_m, kMoveSpeedMPerS);
@@ -295,7 +340,12 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
     case Phase::cut_out:
       buttons |= kCutPedalBit;
       drive_to(pass_.start, e);
-      if (move_extension(pass_.start.extension_m, kCutSpeedMPerS)) start(Phase::choose);
+      if (move_extension(pass_.start.extension_m, kCutSpeedMPerS)) {
+        // A pass that removed nothing does not count as progress (the raster gives up after a few).
+        if (total_removed(r) > removed_before_) empty_sweeps_ = futile_passes_ = 0;
+        else ++futile_passes_;
+        start(Phase::choose);
+      }
       break;
     case Phase::settle: {
       // Still, the jaws where the outflow gathers the chips (ahead of the sheath, below its axis).

@@ -28,6 +28,8 @@ class DemoInput final : public InputSource {
   enum class Phase : std::uint8_t {
     choose,      // pick the next thing to do
     switch_to,   // press the switch until the wanted instrument is on
+    retreat,     // loop in, scope back from the tissue
+    approach,    // across to the next pass, still backed off
     move,        // drive the scope to the planned pose, pedal off
     cut_in,      // pedal on, loop out along the pass
     cut_out,     // pedal on, loop back
@@ -61,14 +63,18 @@ class DemoInput final : public InputSource {
   int raster_index_ = 0;           // next raster line to try
   int raster_count_ = 0;
   int raster_columns_ = 1;
-  int empty_sweeps_ = 0;           // raster rounds that found nothing to cut
+  int empty_sweeps_ = 0;           // raster rounds since a pass last removed something
+  int futile_passes_ = 0;          // passes in a row that removed nothing
   Vec3 raster_centre_m_{0, 0, 0};
   Vec3 raster_x_{1, 0, 0}, raster_y_{0, 1, 0};
   double raster_half_m_ = 0.0;
+  double floor_z_m_ = -1e9;        // this raster's lowest reach (grid frame z)
   Pass pass_;
   double extension_m_ = 0.0;       // commanded extension (rate-limited here)
   double work_insertion_m_ = 0.0;  // where the scope works from, to come back after a withdrawal
   Aim work_aim_;
+  Aim back_;                       // where a retreat goes
+  std::uint64_t removed_before_ = 0;  // pathology cells removed when the pass began
   bool pressing_ = false;          // the switch button is down this tick
   double phase_start_s_ = 0.0;
   int collect_rounds_ = 0;

@@ -88,14 +88,12 @@ void spring_step(Vector3d& x, Vector3d& v, const Vector3d& force, double mass, d
 
 double CutBody::removed_fraction() const {
   if (grid.pathology_cells == 0) return 0.0;
-  const double left = static_cast<double>(residual_base_m3() / grid.cell_volume_m3());
-  return 1.0 - left / grid.pathology_cells;
+  return static_cast<double>(grid.removed_pathology) / grid.pathology_cells;
 }
 
 double CutBody::residual_base_m3() const {
-  // Attached: all that is left of it; free (or out): what stayed on the wall below the cut.
-  if (attached) return static_cast<double>(grid.pathology_cells - grid.removed_pathology) * grid.cell_volume_m3();
-  return static_cast<double>(residual_cells) * grid.cell_volume_m3();
+  // What is left on the wall (a free piece's cells left the grid with it).
+  return static_cast<double>(grid.pathology_cells - grid.removed_pathology) * grid.cell_volume_m3();
 }
 
 double CutBody::residual_height_m() const {
@@ -116,7 +114,6 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
                                      const std::vector<pathology::FusedPathology>& pathologies,
                                      const std::vector<std::string>& names, double internal_os_insertion_m,
                                      const ResectionConfig& config) {
-  (void)model;
   Resection r;
   r.config_ = config;
   r.internal_os_insertion_m_ = internal_os_insertion_m;
@@ -202,6 +199,14 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
     if (b.grid.pathology_cells == 0) return fail(b.name + ": its cut volume holds no tissue (allowed: a pathology of at least one 0.5 mm cell)");
     b.vertex_local_m = std::move(local);
     b.vertex_exposed.assign(p.vertex_count, 0);
+    b.vertex_anchored.assign(p.vertex_count, 0);
+    const auto mine = [&](std::uint32_t v) { return v >= p.first_vertex && v < p.first_vertex + p.vertex_count; };
+    const auto wall = [&](std::uint32_t v) { return v < mesh.vertex_count() && !mine(v); };
+    for (std::size_t sp = 0; sp < model.spring_count(); ++sp) {
+      const std::uint32_t a = model.spring_a[sp], c = model.spring_b[sp];
+      if (mine(a) && wall(c)) b.vertex_anchored[a - p.first_vertex] = 1;
+      if (mine(c) && wall(a)) b.vertex_anchored[c - p.first_vertex] = 1;
+    }
     const double volume = b.grid.pathology_cells * b.grid.cell_volume_m3();
     b.mass_kg = kTissueDensityKgM3 * volume;
     const double r_eq = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
@@ -271,7 +276,7 @@ void Resection::move_bodies(const ResectionTickInput& in, const physics::Model& 
   const Vector3d jaw = jaw_point(in.pose, in.extension_m);
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     CutBody& b = bodies_[k];
-    if (b.out) continue;
+    if (!b.attached) continue;
     // The tool's last push on this body: its share of the contact weights.
     double share = 0.0;
     for (std::size_t i = 0; i < state.tool_contact_count; ++i) {
@@ -281,15 +286,8 @@ void Resection::move_bodies(const ResectionTickInput& in, const physics::Model& 
     }
     Vector3d force = state.in_contact ? Vector3d(share * state.tissue_force_n) : Vector3d::Zero();
     Vector3d at = state.contact_origin_m;
+    if (!b.attached) continue;  // its free piece is a chip; the wound bed stays at rest
     const Vector3d grasp_world = b.to_current(b.grid.to_world(b.grasp_local_m));
-    if (b.grasped && !b.attached) {
-      // Held in the jaws: it goes where they go.
-      b.offset_m += jaw - grasp_world;
-      b.velocity_m_s.setZero();
-      b.angular_velocity_rad_s.setZero();
-      dirty_[k] = 1;
-      continue;
-    }
     if (b.grasped) {
       force += config_.grasp_stiffness_n_per_m * (jaw - grasp_world);
       at = grasp_world;
@@ -297,27 +295,11 @@ void Resection::move_bodies(const ResectionTickInput& in, const physics::Model& 
     const Vector3d before = b.offset_m, turned = b.rotation_rad;
     const Vector3d lever = at - (b.pivot_m + b.offset_m);
     const Vector3d torque = share > 0.0 || b.grasped ? Vector3d(lever.cross(force)) : Vector3d::Zero();
-    if (b.attached) {
-      const double k_lin = b.base_stiffness_n_per_m, c_lin = 2.0 * std::sqrt(k_lin * b.mass_kg);
-      const double r2 = b.inertia_kg_m2 / b.mass_kg;
-      const double k_rot = k_lin * r2, c_rot = 2.0 * std::sqrt(k_rot * b.inertia_kg_m2);
-      spring_step(b.offset_m, b.velocity_m_s, force, b.mass_kg, k_lin, c_lin, h);
-      spring_step(b.rotation_rad, b.angular_velocity_rad_s, torque, b.inertia_kg_m2, k_rot, c_rot, h);
-    } else {
-      // Free in the fluid: drag toward the outflow at the sheath, where the flow carries it.
-      const Vector3d centre = b.to_current(b.grid.to_world(Vector3d(0, 0, 0.5 * b.grid.spec.max_local_m.z())));
-      const Vector3d target = in.pose.tip_m + config_.chip_hold_off_m * in.pose.shaft_dir;
-      const Vector3d d = target - centre;
-      const Vector3d flow = d.norm() > 1e-3 ? Vector3d(d.normalized() * config_.chip_drift_m_per_s * in.outflow)
-                                            : Vector3d::Zero();
-      const double c = config_.fluid_drag_n_s_per_m;
-      b.velocity_m_s = (b.velocity_m_s + h * (force + c * flow) / b.mass_kg) / (1.0 + h * c / b.mass_kg);
-      b.offset_m += h * b.velocity_m_s;
-      const double c_rot = c * b.inertia_kg_m2 / b.mass_kg;
-      b.angular_velocity_rad_s = (b.angular_velocity_rad_s + h * torque / b.inertia_kg_m2) /
-                                 (1.0 + h * c_rot / b.inertia_kg_m2);
-      b.rotation_rad += h * b.angular_velocity_rad_s;
-    }
+    const double k_lin = b.base_stiffness_n_per_m, c_lin = 2.0 * std::sqrt(k_lin * b.mass_kg);
+    const double r2 = b.inertia_kg_m2 / b.mass_kg;
+    const double k_rot = k_lin * r2, c_rot = 2.0 * std::sqrt(k_rot * b.inertia_kg_m2);
+    spring_step(b.offset_m, b.velocity_m_s, force, b.mass_kg, k_lin, c_lin, h);
+    spring_step(b.rotation_rad, b.angular_velocity_rad_s, torque, b.inertia_kg_m2, k_rot, c_rot, h);
     if ((b.offset_m - before).squaredNorm() > 1e-18 || (b.rotation_rad - turned).squaredNorm() > 1e-18) dirty_[k] = 1;
   }
 }
@@ -352,7 +334,7 @@ void Resection::cut(const ResectionTickInput& in) {
   const physics::LoopPose from = have_loop_ ? last_loop_ : now;
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     CutBody& b = bodies_[k];
-    if (b.out) continue;
+    if (!b.attached) continue;  // the wound bed of a piece come free is not cut further
     const auto in_grid = [&](const physics::LoopPose& w, bool body_frame) {
       physics::LoopPose l = w;
       const Vector3d c = body_frame ? b.to_rest(w.centre_m) : w.centre_m;
@@ -395,7 +377,7 @@ void Resection::expose_vertices(CutBody& b, const physics::CutSweep& sweep) {
   const Vector3d hi = b.grid.local_centre(sweep.hi[0], sweep.hi[1], sweep.hi[2]) + Vector3d::Constant(2.5 * h);
   for (std::uint32_t i = 0; i < b.vertex_count; ++i) {
     Vector3d& v = b.vertex_local_m[i];
-    if ((v.array() < lo.array()).any() || (v.array() > hi.array()).any()) continue;
+    if (b.vertex_anchored[i] || (v.array() < lo.array()).any() || (v.array() > hi.array()).any()) continue;
     // A surface point keeps a tissue cell within a cell and a half; one that lost it moves onto
     // the nearest tissue left, half a cell out from that cell's centre (the new surface).
     const auto near = physics::nearest_solid(b.grid, v, 2);
@@ -430,14 +412,52 @@ void Resection::check_severed(CutBody& b, double t_s) {
         }
     return;
   }
+  detach(b, k, t_s, false);
+}
+
+void Resection::detach(CutBody& b, int k, double t_s, bool held) {
+  const auto index = static_cast<std::size_t>(&b - bodies_.data());
+  // The free part leaves the grid as one piece, floating where it was.
+  Vector3d sum = Vector3d::Zero();
+  std::uint32_t cells = 0;
+  for (int kk = k + 1; kk < b.grid.nz; ++kk)
+    for (int j = 0; j < b.grid.ny; ++j)
+      for (int i = 0; i < b.grid.nx; ++i) {
+        const std::size_t idx = b.grid.index(i, j, kk);
+        if (b.grid.tissue(idx) != physics::CutTissue::pathology || !b.grid.solid(idx)) continue;
+        b.grid.cell[idx] |= physics::kCutRemoved;
+        --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
+        ++b.grid.removed_pathology;
+        ++cells;
+        sum += b.to_current(b.grid.to_world(b.grid.local_centre(i, j, kk)));
+      }
   b.attached = false;
+  b.grasped = false;
   b.peduncle_cut = true;
   b.detached_t_s = t_s;
-  b.residual_cells = static_cast<std::uint32_t>(below);
   b.severed_k = k;
+  if (cells > 0) {
+    const double volume = cells * b.grid.cell_volume_m3();
+    const Chip piece{sum / cells, volume, std::cbrt(3.0 * volume / (4.0 * std::numbers::pi)), held,
+                     static_cast<std::uint8_t>(std::min<std::size_t>(index, 254))};
+    if (chip_count_ < kMaxChips) chips_[chip_count_++] = piece;
+    else chips_[kMaxChips - 1] = piece;
+  }
+  settle_surface(b);
   // A myoma cut off its base floats and can be resected no further (seed paper, Table 1).
-  if (b.type == pathology::PathologyType::myoma)
-    note(ComplicationKind::myoma_detached, t_s, static_cast<std::size_t>(&b - bodies_.data()));
+  if (b.type == pathology::PathologyType::myoma) note(ComplicationKind::myoma_detached, t_s, index);
+}
+
+void Resection::settle_surface(CutBody& b) {
+  b.offset_m.setZero();
+  b.rotation_rad.setZero();
+  b.velocity_m_s.setZero();
+  b.angular_velocity_rad_s.setZero();
+  physics::CutSweep all;
+  all.lo = {0, 0, 0};
+  all.hi = {b.grid.nx - 1, b.grid.ny - 1, b.grid.nz - 1};
+  expose_vertices(b, all);
+  dirty_[static_cast<std::size_t>(&b - bodies_.data())] = 1;
 }
 
 void Resection::end_stroke(double t_s) {
@@ -445,9 +465,10 @@ void Resection::end_stroke(double t_s) {
   if (stroke_cells_ > 0) {
     ++cuts_;
     const double volume = stroke_cells_ * (bodies_.empty() ? 0.0 : bodies_[0].grid.cell_volume_m3());
-    const Vector3d at = stroke_sum_m_ / stroke_cells_;
+    const Chip chip{stroke_sum_m_ / stroke_cells_, volume, std::cbrt(3.0 * volume / (4.0 * std::numbers::pi)), false,
+                    kStripChip};
     if (chip_count_ < kMaxChips) {
-      chips_[chip_count_++] = {at, volume, false};
+      chips_[chip_count_++] = chip;
     } else {
       chips_[kMaxChips - 1].volume_m3 += volume;  // the cavity holds more chips than counted apart
     }
@@ -469,15 +490,15 @@ void Resection::grasp_and_extract(const ResectionTickInput& in) {
   for (std::size_t c = 0; c < chip_count_; ++c) any = any || chips_[c].grasped;
   for (const auto& b : bodies_) any = any || b.grasped;
   if (!any) {
-    // Closing: the jaws take every chip within reach, or else the nearest body within reach.
+    // Closing: the jaws take every chip within reach of its surface, or else the nearest body.
     for (std::size_t c = 0; c < chip_count_; ++c)
-      if ((chips_[c].position_m - jaw).norm() <= config_.grasp_reach_m) chips_[c].grasped = any = true;
+      if ((chips_[c].position_m - jaw).norm() - chips_[c].radius_m <= config_.grasp_reach_m) chips_[c].grasped = any = true;
     if (!any) {
       double best = config_.grasp_reach_m;
       CutBody* take = nullptr;
       for (auto& b : bodies_) {
-        if (b.out) continue;
-        for (std::uint32_t i = 0; i < b.vertex_count; i += 1) {
+        if (!b.attached) continue;
+        for (std::uint32_t i = 0; i < b.vertex_count; ++i) {
           const double d = (b.to_current(b.grid.to_world(b.vertex_local_m[i])) - jaw).norm();
           if (d < best) best = d, take = &b;
         }
@@ -490,54 +511,24 @@ void Resection::grasp_and_extract(const ResectionTickInput& in) {
   }
   for (std::size_t c = 0; c < chip_count_; ++c)
     if (chips_[c].grasped) chips_[c].position_m = jaw;
-  // A grasped polyp pulled off its base tears there (extrusion), leaving its lowest layer.
+  // A grasped polyp pulled off its base tears there (extrusion), leaving its lowest layer; the
+  // torn polyp stays in the jaws.
   for (auto& b : bodies_) {
     if (!b.grasped || !b.attached || b.type != pathology::PathologyType::polyp) continue;
     if (b.base_stiffness_n_per_m * b.offset_m.norm() < config_.polyp_tear_force_n) continue;
-    b.attached = false;
-    b.peduncle_cut = true;
-    b.detached_t_s = in.t_s;
-    b.residual_cells = b.grid.layer_pathology[static_cast<std::size_t>(b.grid.base_layer)];
-    b.severed_k = b.grid.base_layer;
+    detach(b, b.grid.base_layer, in.t_s, true);
+    chips_[chip_count_ - 1].position_m = jaw;
   }
   // Out through the cervix: what the jaws hold once the tip is back in the canal.
   if (in.insertion_m >= internal_os_insertion_m_) return;
   for (std::size_t c = 0; c < chip_count_;) {
     if (chips_[c].grasped) {
-      ++chips_out_;
+      if (chips_[c].piece_of < bodies_.size()) bodies_[chips_[c].piece_of].out = true;
+      else ++chips_out_;
       chips_[c] = chips_[--chip_count_];
     } else {
       ++c;
     }
-  }
-  for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    CutBody& b = bodies_[k];
-    if (!b.grasped || b.attached) continue;
-    b.grasped = false;
-    b.out = true;
-    // What came out leaves its wound bed: the cells above the base are gone, and the surface
-    // settles onto what is left at rest.
-    int severed = physics::severed_layer(b.grid, b.grid.base_layer);
-    if (severed < 0) severed = b.grid.base_layer;
-    for (int kk = severed + 1; kk < b.grid.nz; ++kk)
-      for (int j = 0; j < b.grid.ny; ++j)
-        for (int i = 0; i < b.grid.nx; ++i) {
-          const std::size_t idx = b.grid.index(i, j, kk);
-          if (b.grid.tissue(idx) == physics::CutTissue::pathology && b.grid.solid(idx)) {
-            b.grid.cell[idx] |= physics::kCutRemoved;
-            --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
-            ++b.grid.removed_pathology;
-          }
-        }
-    b.offset_m.setZero();
-    b.rotation_rad.setZero();
-    b.velocity_m_s.setZero();
-    b.angular_velocity_rad_s.setZero();
-    physics::CutSweep all;
-    all.lo = {0, 0, 0};
-    all.hi = {b.grid.nx - 1, b.grid.ny - 1, b.grid.nz - 1};
-    expose_vertices(b, all);
-    dirty_[k] = 1;
   }
 }
 
@@ -559,9 +550,7 @@ void Resection::note(ComplicationKind kind, double t_s, std::size_t body) {
 }
 
 std::uint32_t Resection::chips_left() const {
-  std::uint32_t n = static_cast<std::uint32_t>(chip_count_);
-  for (const auto& b : bodies_) n += !b.attached && !b.out ? 1 : 0;
-  return n;
+  return static_cast<std::uint32_t>(chip_count_);
 }
 
 double Resection::healthy_removed_m3() const {

@@ -47,7 +47,7 @@ struct ResectionConfig {
   double polyp_tear_force_n = 1.5;        //!< pull at which a grasped polyp's base tears [N]
   double grasp_stiffness_n_per_m = 400.0;  //!< grasper to the grasped point [N/m]
   double myoma_base_stiffness_n_per_m = 2000.0;  //!< myoma held by its base: 0.5 mm a newton [N/m]
-  double polyp_base_stiffness_n_per_m = 300.0;   //!< a polyp swings on its stalk [N/m]
+  double polyp_base_stiffness_n_per_m = 1000.0;  //!< a polyp gives 1 mm a newton on its stalk [N/m]
   double fluid_drag_n_s_per_m = 0.05;     //!< a free body's drag in the distension fluid [N·s/m]
 };
 
@@ -64,19 +64,19 @@ struct CutBody {
   std::uint32_t first_vertex = 0, vertex_count = 0;
   std::vector<Eigen::Vector3d> vertex_local_m;
   std::vector<std::uint8_t> vertex_exposed;  //!< 1: moved by a cut
+  std::vector<std::uint8_t> vertex_anchored; //!< 1: sprung to the wall (its rim): never moved by a cut
   std::uint8_t surface_group = 0;            //!< physics triangle group of its surface
   // Body state: rotation vector and offset about its base point (rest: zero).
   Eigen::Vector3d pivot_m = Eigen::Vector3d::Zero();  //!< base point (world, at rest) [m]
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero(), velocity_m_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_rad = Eigen::Vector3d::Zero(), angular_velocity_rad_s = Eigen::Vector3d::Zero();
   double mass_kg = 1e-3, inertia_kg_m2 = 1e-9, base_stiffness_n_per_m = 1000.0;
-  bool attached = true;          //!< held by its base
-  bool grasped = false;          //!< in the grasper
-  bool out = false;              //!< taken out through the cervix
+  bool attached = true;          //!< held by its base (else its free piece is a Chip)
+  bool grasped = false;          //!< held in the grasper while still on its base
+  bool out = false;              //!< its free piece was taken out through the cervix
   bool peduncle_cut = false;     //!< cut off (or torn) from its base
   double detached_t_s = -1.0;    //!< when it came free [s]
-  std::uint32_t residual_cells = 0;  //!< pathology cells left on the wall once it came free
-  int severed_k = -1;                //!< the grid layer it came free at
+  int severed_k = -1;  //!< the grid layer it came free at
   Eigen::Vector3d grasp_local_m = Eigen::Vector3d::Zero();  //!< grasped point, grid frame
   double removed_fraction() const;
   double residual_base_m3() const;
@@ -88,11 +88,16 @@ struct CutBody {
   Eigen::Matrix3d rotation() const;
 };
 
+//! A strip cut off by the loop, or a whole piece of a pathology come free of its base (a polyp
+//! cut or torn off, a myoma cut through its peduncle), floating in the distension fluid.
 struct Chip {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  //!< its centre [m]
   double volume_m3 = 0.0;
+  double radius_m = 0.0;         //!< of the sphere of its volume [m]
   bool grasped = false;
+  std::uint8_t piece_of = 0xff;  //!< the body it is the free piece of; 0xff: a strip
 };
+inline constexpr std::uint8_t kStripChip = 0xff;
 inline constexpr std::size_t kMaxChips = 512;
 
 enum class ComplicationKind : std::uint8_t { perforation, myoma_detached };
@@ -153,7 +158,7 @@ class Resection {
   std::uint32_t cuts() const { return cuts_; }
   std::uint32_t perforations() const { return perforations_; }
   std::uint32_t chips_out() const { return chips_out_; }
-  //! Chips and free bodies still in the cavity.
+  //! Chips and free pieces still in the cavity.
   std::uint32_t chips_left() const;
   double healthy_removed_m3() const;
   double removed_volume_m3() const;
@@ -171,6 +176,10 @@ class Resection {
   void cut(const ResectionTickInput& in);
   void expose_vertices(CutBody& body, const physics::CutSweep& sweep);
   void check_severed(CutBody& body, double t_s);
+  //! The body comes free above layer k: that part becomes a floating piece (in the jaws when
+  //! `held`), the surface settles onto the wound bed.
+  void detach(CutBody& body, int k, double t_s, bool held);
+  void settle_surface(CutBody& body);
   void end_stroke(double t_s);
   void grasp_and_extract(const ResectionTickInput& in);
   void drift_chips(const ResectionTickInput& in);
