@@ -31,4 +31,21 @@ length_mm = 10
 widths_mm = [7, 6]
 )";
 
+// The resection `hysim bench physics` times: the demonstration carving this FIGO 1 myoma.
+inline constexpr const char* kResectBenchCase = R"(format = 1
+title = "bench: resection"
+briefing = "Benchmark scene."
+seed = 1
+[task]
+kind = "resect"
+[organ]
+ap_depth_mm = 20
+[[pathology]]
+type = "myoma"
+figo = 1
+location = "anterior"
+diameter_mm = 12
+intramural_fraction = 0.35
+)";
+
 }  // namespace hysim::engine

@@ -3,6 +3,8 @@
 // polyp by phase, substeps per region, and the myoma/polyp force-displacement curves, as one JSON
 // object (--json) or a short report.
 #include <cstdio>
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include "engine/commands.hpp"
 #include "engine/probe_site.hpp"
 #include "engine/scene_setup.hpp"
+#include "engine/demo_input.hpp"
 #include "physics/bench.hpp"
 #include "physics/lattice.hpp"
 #include "physics/probe.hpp"
@@ -74,6 +77,44 @@ std::string timing_json(const physics::TickTiming& t) {
   return o.str();
 }
 
+// The demonstration carving the bench myoma: every tick timed; the cutting ticks (the loop
+// electrode's pedal held) are the ones the resection adds work to, and they re-shape the surface in
+// the tick itself, so the slowest of them bounds the surface update.
+struct CuttingTiming {
+  double median_ms = 0, p99_ms = 0, max_ms = 0, real_time_factor = 0;
+  std::size_t cutting_ticks = 0;
+};
+
+Expected<CuttingTiming> time_cutting(const SimulationOptions& base, std::size_t wanted_ticks) {
+  SimulationOptions sim = base;
+  sim.resect = true;
+  auto scene = bench_scene(kResectBenchCase, sim, 1);
+  if (!scene) return scene.error();
+  Simulation s(std::move(*scene), sim);
+  DemoInput demo(s);
+  std::vector<double> cutting;
+  cutting.reserve(wanted_ticks);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t limit = static_cast<std::uint64_t>(120.0 / sim.tick_s);
+  while (cutting.size() < wanted_ticks && s.ticks() < limit && !demo.finished()) {
+    const TickInputs in = demo.next(s.ticks(), s.time_s());
+    const auto a = std::chrono::steady_clock::now();
+    s.tick(in);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
+    if (s.resection()->cutting()) cutting.push_back(ms);
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CuttingTiming t;
+  t.cutting_ticks = cutting.size();
+  t.real_time_factor = wall_s > 0 ? s.time_s() / wall_s : 0.0;
+  if (cutting.empty()) return t;
+  std::sort(cutting.begin(), cutting.end());
+  t.median_ms = cutting[cutting.size() / 2];
+  t.p99_ms = cutting[std::min(cutting.size() - 1, cutting.size() * 99 / 100)];
+  t.max_ms = cutting.back();
+  return t;
+}
+
 int run_bench(const BenchOptions& opt) {
   using namespace physics;
   std::ostringstream j;
@@ -116,6 +157,11 @@ int run_bench(const BenchOptions& opt) {
   };
   const TickTiming tm = time_scene(*myoma);
   const TickTiming tp = time_scene(*polyp);
+  const auto cut = time_cutting(sim, opt.quick ? 500 : 5000);
+  if (!cut) {
+    std::cerr << "hysim bench physics: resection scene: " << cut.error().message << "\n";
+    return kFailure;
+  }
   const Model& m = myoma->model;
 
   // Force-displacement at the device: myoma and polyp tissue blocks, same sphere, same coupling.
@@ -207,6 +253,11 @@ int run_bench(const BenchOptions& opt) {
     << ", \"polyp_site\": " << site_json(site_p)
     << ", \"scene\": \"the fused myoma and polyp scenes, pressed along the surface normal where the sphere has "
        "room, nearest the pathology axis\"}"
+    << ", \"cutting_tick_median_ms\": " << num(cut->median_ms) << ", \"cutting_tick_p99_ms\": " << num(cut->p99_ms)
+    << ", \"surface_update_ms\": " << num(cut->max_ms) << ", \"cutting_ticks\": " << cut->cutting_ticks
+    << ", \"resection_real_time_factor\": " << num(cut->real_time_factor)
+    << ", \"cutting_scene\": \"the demonstration carving a 12 mm FIGO 1 anterior myoma (seed 1); the surface is "
+       "re-shaped in the cutting tick, so surface_update_ms is the slowest cutting tick\""
     << ", \"load_average_1min\": " << load_average() << "}";
   if (opt.json) {
     std::cout << j.str() << "\n";
@@ -216,6 +267,9 @@ int run_bench(const BenchOptions& opt) {
               << "scene (" << m.node_count() << " nodes, " << m.spring_count() << " springs, myoma): tick median "
               << num(tm.median_ms) << " ms, p99 " << num(tm.p99_ms) << " ms\n"
               << "polyp scene: tick median " << num(tp.median_ms) << " ms, p99 " << num(tp.p99_ms) << " ms\n"
+              << "cutting (resection demonstration): tick median " << num(cut->median_ms) << " ms, p99 "
+              << num(cut->p99_ms) << " ms, slowest (surface update) " << num(cut->max_ms) << " ms, "
+              << num(cut->real_time_factor) << "x real time\n"
               << "(--json for every figure)\n";
   }
   return (tm.blowups == 0 && tp.blowups == 0) ? kOk : kFailure;

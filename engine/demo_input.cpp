@@ -21,7 +21,9 @@ constexpr int kMaxRounds = 8;               // rasters in a row that found nothi
 constexpr int kMaxCollectRounds = 6;
 constexpr int kMaxFutilePasses = 24;        // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
-constexpr double kStripDepthM = 3.0e-3;     // how deep one raster of strips goes below the top        // the scope backs off this far between passes
+constexpr double kStripDepthM = 3.0e-3;
+constexpr double kPressN = 0.25;            // a sheath pressing harder than this is standing too close
+constexpr double kMaxStandoffM = 0.012;     // how deep one raster of strips goes below the top        // the scope backs off this far between passes
 
 double clamp1(double v) { return std::clamp(v, -1.0, 1.0); }
 
@@ -40,6 +42,15 @@ Vec3 tool_y(const ScopePose& pose) {
 }  // namespace
 
 DemoInput::DemoInput(const Simulation& sim) : sim_(sim) {}
+
+DemoInput::Aim DemoInput::standing_off(const Aim& aim) const {
+  const double room = sim_.scene().scope.max_extension_m - 1e-3 - aim.extension_m;
+  const double off = std::clamp(standoff_m_, 0.0, std::max(0.0, room));
+  Aim a = aim;
+  a.insertion_m -= off;
+  a.extension_m += off;
+  return a;
+}
 
 DemoInput::Aim DemoInput::aim_at(const Vec3& target_m, double extension_m, double ahead_m) const {
   const ScopeConfig& c = sim_.scene().scope;
@@ -222,9 +233,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
   const double canal_m = sc.start_insertion_m - kStartPastInternalOsM;
   const auto start = [&](Phase p) {
     if (std::getenv("HYSIM_DEMO_TRACE"))
-      std::fprintf(stderr, "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u)\n", t_s,
+      std::fprintf(stderr, "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u, path %.1f mm, force %.2f N)\n", t_s,
                    static_cast<int>(phase_), static_cast<int>(p), static_cast<int>(r.instrument()), body_,
-                   body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left());
+                   body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left(),
+                   sim_.metrics().metrics().scope_path_length_m * 1e3, sim_.state().device_force_n.norm());
     phase_ = p;
     phase_start_s_ = t_s;
   };
@@ -235,6 +247,12 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
     return std::abs(target - extension_m_) < 1e-6;
   };
   const auto& bodies = r.bodies();
+  // The sheath pressing on tissue means the plan put the scope too close: stand it off (the scope
+  // back, the instrument further out by as much, so the loop keeps its line), and ease back when free.
+  if (sim_.state().in_contact && sim_.state().device_force_n.norm() > kPressN)
+    standoff_m_ = std::min(standoff_m_ + 0.02e-3, kMaxStandoffM);
+  else
+    standoff_m_ = std::max(0.0, standoff_m_ - 0.002e-3);
   switch (phase_) {
     case Phase::choose: {
       if (body_ >= bodies.size()) {
@@ -320,27 +338,29 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       break;
     }
     case Phase::approach: {
-      Aim across = pass_.start;
+      Aim across = standing_off(pass_.start);
       across.insertion_m -= kRetreatM;
       if (drive_to(across, e, 2.0) || timed_out()) start(Phase::move);
       break;
     }
     case Phase::move: {
-      const bool there = drive_to(pass_.start, e);
-      const bool out = move_extension(pass_.start.extension_m, kMoveSpeedMPerS);
+      const Aim aim = standing_off(pass_.start);
+      const bool there = drive_to(aim, e);
+      const bool out = move_extension(aim.extension_m, kMoveSpeedMPerS);
       if (there && out) start(after_);
       else if (timed_out()) start(Phase::choose);
       break;
     }
     case Phase::cut_in:
       buttons |= kCutPedalBit;
-      drive_to(pass_.start, e);
-      if (move_extension(pass_.far_extension_m, kCutSpeedMPerS)) start(Phase::cut_out);
+      drive_to(standing_off(pass_.start), e);
+      if (move_extension(std::min(pass_.far_extension_m + standoff_m_, sc.max_extension_m), kCutSpeedMPerS))
+        start(Phase::cut_out);
       break;
     case Phase::cut_out:
       buttons |= kCutPedalBit;
-      drive_to(pass_.start, e);
-      if (move_extension(pass_.start.extension_m, kCutSpeedMPerS)) {
+      drive_to(standing_off(pass_.start), e);
+      if (move_extension(standing_off(pass_.start).extension_m, kCutSpeedMPerS)) {
         // A pass that removed nothing does not count as progress (the raster gives up after a few).
         if (total_removed(r) > removed_before_) empty_sweeps_ = futile_passes_ = 0;
         else ++futile_passes_;

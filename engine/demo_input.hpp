@@ -54,6 +54,8 @@ class DemoInput final : public InputSource {
   bool plan_pass(const CutBody& body, Pass& pass);
   bool drive_to(const Aim& aim, haptics::DeviceSample& s, double tolerance_scale = 1.0) const;
   double neck_z_m(const CutBody& body) const;
+  //! The aim with the scope stood off from the tissue (see standoff_m_).
+  Aim standing_off(const Aim& aim) const;
 
   const Simulation& sim_;
   Phase phase_ = Phase::choose;
@@ -71,6 +73,7 @@ class DemoInput final : public InputSource {
   double floor_z_m_ = -1e9;        // this raster's lowest reach (grid frame z)
   Pass pass_;
   double extension_m_ = 0.0;       // commanded extension (rate-limited here)
+  double standoff_m_ = 0.0;        // scope held back (and instrument out) by this much
   double work_insertion_m_ = 0.0;  // where the scope works from, to come back after a withdrawal
   Aim work_aim_;
   Aim back_;                       // where a retreat goes
