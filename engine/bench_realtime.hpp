@@ -11,7 +11,7 @@
 
 #include "engine/cli.hpp"
 #include "engine/tick_clock.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::engine {
 

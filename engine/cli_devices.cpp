@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -59,17 +60,18 @@ std::string hex4(unsigned v) {
 
 int run_decode(const DevicesOptions& o) {
   const std::string& which = o.decode[0];
-  hp::ProfileResult loaded;
+  std::optional<hp::Profile> loaded;
   const hp::Profile* profile = nullptr;
   hp::ProfileSet set;
   // PROFILE is a file (any path ending in .toml or existing) or the name of a shipped profile.
   if (which.find('/') != std::string::npos || which.ends_with(".toml") || std::filesystem::is_regular_file(which)) {
-    loaded = hp::load_profile_file(which);
-    if (!loaded.ok) {
-      std::cerr << "hysim devices --decode: " << loaded.error << "\n";
-      return kBadInput;
+    auto file = hp::load_profile_file(which);
+    if (!file) {
+      std::cerr << "hysim devices --decode: " << file.error().message << "\n";
+      return exit_code(file.error().kind);
     }
-    profile = &loaded.profile;
+    loaded = std::move(*file);
+    profile = &*loaded;
   } else {
     set = load_profiles(o);
     profile = hp::find_profile(set, which);
@@ -152,16 +154,15 @@ std::string human_line(const std::string& name, double t_ms, const hp::DeviceSam
 // script time, however busy the machine (a sample the polling loop would see is what a device
 // reports; malformed and NaN reports are dropped, as the device layer drops them).
 int play_script(const DevicesOptions& o) {
-  hp::ScriptResult script = hp::load_device_script(o.script);
-  if (!script.ok) {
-    std::cerr << "hysim devices --script: " << script.error << "\n";
-    return kBadInput;
+  auto script = hp::load_device_script(o.script);
+  if (!script) {
+    std::cerr << "hysim devices --script: " << script.error().message << "\n";
+    return exit_code(script.error().kind);
   }
   const std::string name = std::filesystem::path(o.script).filename().string();
-  const double end_ms = o.duration_ms > 0
-                            ? static_cast<double>(o.duration_ms)
-                            : (script.script.events.empty() ? 0.0 : script.script.events.back().t_s * 1e3) + 1;
-  hp::ScriptedDriver driver(std::move(script.script), nullptr, false);
+  const double end_ms = o.duration_ms > 0 ? static_cast<double>(o.duration_ms)
+                                          : (script->events.empty() ? 0.0 : script->events.back().t_s * 1e3) + 1;
+  hp::ScriptedDriver driver(std::move(*script), nullptr, false);
   hp::DeviceSample sample;
   sample.connected = driver.open(0.0);
   for (std::int64_t t = 0; static_cast<double>(t) < end_ms; ++t) {

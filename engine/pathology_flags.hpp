@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pathology/designer.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::engine {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/metrics.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::engine {
 

@@ -191,7 +191,7 @@ DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t see
     if (d.setup.error->kind == ErrorKind::internal) break;  // the program's failure, not the draw's
   }
   if (d.first_error.empty()) d.first_error = "no session could be drawn";
-  if (!d.setup.error) d.setup.error = SceneSetupError{d.first_error, ErrorKind::does_not_fit};
+  if (!d.setup.error) d.setup.error = fail(ErrorKind::does_not_fit, d.first_error);
   return d;
 }
 
@@ -201,7 +201,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   pathology::OrganParams organ;
   for (const auto& [name, value] : session.organ) {
     const Status set = pathology::set_organ_param(organ, name, value);
-    if (!set) return {std::nullopt, SceneSetupError{"organ." + name + ": " + set.error().message, set.error().kind}};
+    if (!set) return {std::nullopt, prefixed("organ." + name + ": ", set.error())};
   }
   request.organ_params = organ;
   for (const auto& p : session.pathologies) {
@@ -209,8 +209,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     r.params = scenarios::to_designer(p);
     r.params->seed = pathology::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
     const auto region = pathology::region_from_string(p.region);
-    if (!region)
-      return {std::nullopt, SceneSetupError{"pathology location: " + region.error().message, ErrorKind::bad_input}};
+    if (!region) return {std::nullopt, fail(ErrorKind::bad_input, "pathology location: " + region.error().message)};
     r.region = *region;
     request.pathologies.push_back(r);
   }
@@ -218,7 +217,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   request.count = static_cast<std::uint32_t>(session.pathologies.size());
   request.verify = false;  // the fused mesh is checked by the scene tests; not per session load
   auto built = pathology::build_scene(request);
-  if (!built.scene) return {std::nullopt, SceneSetupError{built.error->message, built.error->kind}};
+  if (!built.scene) return {std::nullopt, *built.error};
   pathology::Scene& scene = *built.scene;
 
   SessionScene out;
@@ -228,8 +227,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   for (std::size_t v = 0; v < canal_vertex.size() && v < scene.region.size(); ++v)
     canal_vertex[v] = scene.region[v] == pathology::Region::cervical_canal ? 1 : 0;
   auto model = session_model(scene.mesh, scene.model, surfaces, options, canal_vertex);
-  if (!model)
-    return {std::nullopt, SceneSetupError{"session physics model: " + model.error().message, ErrorKind::internal}};
+  if (!model) return {std::nullopt, fail(ErrorKind::internal, "session physics model: " + model.error().message)};
   out.model = std::move(*model);
   out.mesh = std::move(scene.mesh);
   // Coverage counts the cavity lining and the pathologies (not the outer wall or the canal).

@@ -8,21 +8,16 @@
 #include <optional>
 #include <string>
 
+#include "base/expected.hpp"
 #include "engine/simulation.hpp"
-#include "physics/expected.hpp"
 #include "scenarios/resolve.hpp"
 
 namespace hysim::engine {
 
-struct SceneSetupError {
-  std::string message;
-  //! bad_input or does_not_fit: the case or this draw of it is impossible (exit 2); internal (exit 1)
-  ErrorKind kind = ErrorKind::bad_input;
-};
-
 struct SceneSetup {
   std::optional<SessionScene> scene;
-  std::optional<SceneSetupError> error;
+  //! bad_input or does_not_fit: the case or this draw of it is impossible (exit 2); internal (exit 1)
+  std::optional<Error> error;
 };
 
 //! Builds the scene; the physics model is stepped at the options' tick with their coupling.

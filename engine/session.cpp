@@ -395,11 +395,11 @@ int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& i
   const std::string& kind = o.input;
   if (kind.rfind("mock:", 0) == 0) {
     const auto script = haptics::load_device_script(kind.substr(5));
-    if (!script.ok) {
-      err << "--input " << kind << ": " << script.error << "\n";
-      return kExitBadInput;
+    if (!script) {
+      err << "--input " << kind << ": " << script.error().message << "\n";
+      return exit_code(script.error().kind);
     }
-    input = std::make_unique<ScriptInput>(script.script);
+    input = std::make_unique<ScriptInput>(*script);
     return kExitOk;
   }
   if (kind == "tour") return kExitOk;  // made once the scene is loaded (it plans on the scene)

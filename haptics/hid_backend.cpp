@@ -102,8 +102,9 @@ bool HidDriver::open(double now_s) {
   error_.clear();
   // Report sizes from the device's own descriptor, to split reads that carry several reports.
   std::vector<std::uint8_t> descriptor;
-  descriptor_ =
-      read_sysfs_report_descriptor(path, descriptor) ? parse_report_descriptor(descriptor) : DescriptorSummary{};
+  descriptor_.reset();
+  if (read_sysfs_report_descriptor(path, descriptor))
+    if (auto summary = parse_report_descriptor(descriptor)) descriptor_ = std::move(*summary);
   next_liveness_s_ = now_s + kLivenessInterval_s;
   // Fixed reports on open (e.g. LED on); a device that refuses them still works.
   for (const FixedReport& r : profile_.on_open) hid_write(handle_, r.bytes.data(), r.bytes.size());
@@ -144,8 +145,8 @@ PollStatus HidDriver::poll(DeviceSample& sample, double now_s, int timeout_ms) {
   std::size_t at = 0;
   while (at < data.size()) {
     std::size_t size = data.size() - at;
-    if (descriptor_.ok) {
-      const std::size_t declared = descriptor_.size_of(ReportKind::input, data[at]);
+    if (descriptor_) {
+      const std::size_t declared = descriptor_->size_of(ReportKind::input, data[at]);
       if (declared > 0 && declared < size) size = declared;
     }
     const DecodeResult r = decode_report(profile_, data.subspan(at, size), sample);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,7 @@ class HidDriver final : public Driver {
   const Profile& profile_;
   DeviceSpec spec_;
   hid_device_* handle_ = nullptr;
-  DescriptorSummary descriptor_;  // report sizes from sysfs (ok == false: unknown)
+  std::optional<DescriptorSummary> descriptor_;  // report sizes from sysfs (empty: unknown)
   double next_liveness_s_ = 0.0;
   std::string error_;
 };

@@ -15,7 +15,7 @@ std::size_t DescriptorSummary::size_of(ReportKind kind, std::uint8_t report_id) 
   return 0;
 }
 
-DescriptorSummary parse_report_descriptor(std::span<const std::uint8_t> d) {
+Expected<DescriptorSummary> parse_report_descriptor(std::span<const std::uint8_t> d) {
   DescriptorSummary out;
   struct Globals {
     std::uint32_t usage_page = 0, report_size = 0, report_count = 0;
@@ -36,8 +36,7 @@ DescriptorSummary parse_report_descriptor(std::span<const std::uint8_t> d) {
     }
     const std::size_t n = (prefix & 3) == 3 ? 4 : (prefix & 3);
     if (i + 1 + n > d.size()) {
-      out.error = "item at byte " + std::to_string(i) + " runs past the end";
-      return out;
+      return fail("item at byte " + std::to_string(i) + " runs past the end");
     }
     std::uint32_t v = 0;
     for (std::size_t k = 0; k < n; ++k) v |= static_cast<std::uint32_t>(d[i + 1 + k]) << (8 * k);
@@ -71,8 +70,7 @@ DescriptorSummary parse_report_descriptor(std::span<const std::uint8_t> d) {
     i += 1 + n;
   }
   if (depth != 0) {
-    out.error = "unbalanced collections";
-    return out;
+    return fail("unbalanced collections");
   }
   for (const auto& [key, b] : bits) {
     if (b == 0) continue;
@@ -82,7 +80,6 @@ DescriptorSummary parse_report_descriptor(std::span<const std::uint8_t> d) {
     r.size_bytes = static_cast<std::size_t>((b + 7) / 8) + (uses_ids ? 1 : 0);
     out.reports.push_back(r);
   }
-  out.ok = true;
   return out;
 }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
+
 namespace hysim::haptics {
 
 enum class ReportKind : std::uint8_t { input, output, feature };
@@ -20,15 +22,14 @@ struct DescribedReport {
 };
 
 struct DescriptorSummary {
-  bool ok = false;
-  std::string error;
   std::vector<DescribedReport> reports;
   std::vector<std::pair<std::uint16_t, std::uint16_t>> top_level_usages;  //!< (usage page, usage)
   //! Size in bytes (with ID byte) of a report, 0 if not declared.
   std::size_t size_of(ReportKind kind, std::uint8_t report_id) const;
 };
 
-DescriptorSummary parse_report_descriptor(std::span<const std::uint8_t> descriptor);
+//! The reports and usages a descriptor declares, or why it cannot be read (bad_input).
+Expected<DescriptorSummary> parse_report_descriptor(std::span<const std::uint8_t> descriptor);
 
 //! The descriptor of /dev/hidrawN from /sys/class/hidraw/hidrawN/device/report_descriptor.
 bool read_sysfs_report_descriptor(const std::string& hidraw_path, std::vector<std::uint8_t>& descriptor);

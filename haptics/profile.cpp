@@ -352,28 +352,22 @@ const char* to_string(FieldType type) {
   return "?";
 }
 
-ProfileResult parse_profile(std::string_view toml_text, const std::string& source_name) {
-  ProfileResult out;
+Expected<Profile> parse_profile(std::string_view toml_text, const std::string& source_name) {
   try {
     toml::table root = toml::parse(toml_text, source_name);
-    out.profile = parse(root, source_name);
-    out.ok = true;
+    return parse(root, source_name);
   } catch (const toml::parse_error& e) {
-    out.error = source_name + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description());
+    return base::fail(source_name + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   } catch (const ProfileError& e) {
-    out.error = source_name + ":" + std::to_string(e.line) + ": " + e.message;
+    return base::fail(source_name + ":" + std::to_string(e.line) + ": " + e.message);
   }
-  return out;
 }
 
-ProfileResult load_profile_file(const std::string& path) {
+Expected<Profile> load_profile_file(const std::string& path) {
   auto file = base::read_text_file(path, kMaxProfileBytes);
-  if (file.problem) {
-    ProfileResult r;
-    r.error = path + ": " + *file.problem + " (allowed: a device profile file, .toml, at most " +
-              std::to_string(kMaxProfileBytes) + " bytes)";
-    return r;
-  }
+  if (file.problem)
+    return base::fail(path + ": " + *file.problem + " (allowed: a device profile file, .toml, at most " +
+                      std::to_string(kMaxProfileBytes) + " bytes)");
   return parse_profile(file.text, path);
 }
 
@@ -389,11 +383,11 @@ ProfileSet load_profile_dir(const std::string& directory) {
   }
   std::sort(files.begin(), files.end());  // deterministic order: first match wins
   for (const auto& f : files) {
-    ProfileResult r = load_profile_file(f.string());
-    if (r.ok)
-      set.profiles.push_back(std::move(r.profile));
+    Expected<Profile> r = load_profile_file(f.string());
+    if (r)
+      set.profiles.push_back(std::move(*r));
     else
-      set.errors.push_back(r.error);
+      set.errors.push_back(r.error().message);
   }
   return set;
 }

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "haptics/device_spec.hpp"
 
 namespace hysim::haptics {
@@ -107,17 +108,11 @@ struct Profile {
   double stall_timeout_s = 0.0;    //!< no input for longer = stalled [s]; 0: device reports on change only
 };
 
-//! A loaded profile or a one-line error naming file, line and field.
-struct ProfileResult {
-  bool ok = false;
-  Profile profile;
-  std::string error;
-};
-
-ProfileResult parse_profile(std::string_view toml_text, const std::string& source_name);
+//! A loaded profile, or a one-line error naming file, line and field (bad_input).
+Expected<Profile> parse_profile(std::string_view toml_text, const std::string& source_name);
 //! Largest profile file read [bytes]; a larger one (or a pipe that never ends) is refused.
 inline constexpr std::size_t kMaxProfileBytes = 1u << 20;
-ProfileResult load_profile_file(const std::string& path);
+Expected<Profile> load_profile_file(const std::string& path);
 
 //! Every *.toml of a directory; a bad file is reported and skipped, never fatal for the others.
 struct ProfileSet {

@@ -30,18 +30,15 @@ constexpr double kMaxPositionMm = 10000.0;  // 10 m: anything larger is a unit m
 
 }  // namespace
 
-ScriptResult parse_device_script(const std::string& text, const std::string& source) {
-  ScriptResult r;
-  r.script.source = source;
+Expected<DeviceScript> parse_device_script(const std::string& text, const std::string& source) {
+  DeviceScript script;
+  script.source = source;
   std::istringstream in(text);
   std::string line;
   int number = 0;
   bool header = false;
   double last_t = -1.0;
-  auto error = [&](const std::string& message) {
-    r.error = source + ":" + std::to_string(number) + ": " + message;
-    return r;
-  };
+  auto error = [&](const std::string& message) { return fail(source + ":" + std::to_string(number) + ": " + message); };
   while (std::getline(in, line)) {
     ++number;
     line = line.substr(0, line.find('#'));
@@ -100,24 +97,20 @@ ScriptResult parse_device_script(const std::string& text, const std::string& sou
     } else {
       return error("unknown event '" + kind + "' (allowed: pose, disconnect, reconnect, malformed, stall, nan)");
     }
-    r.script.events.push_back(e);
+    script.events.push_back(e);
   }
   if (!header) {
     number = 1;
     return error("empty script: first line must be 'hysim-device-script 1'");
   }
-  r.ok = true;
-  return r;
+  return script;
 }
 
-ScriptResult load_device_script(const std::string& path) {
+Expected<DeviceScript> load_device_script(const std::string& path) {
   auto file = base::read_text_file(path, kMaxScriptBytes);
-  if (file.problem) {
-    ScriptResult r;
-    r.error = path + ": " + *file.problem + " (allowed: a device script file, at most " +
-              std::to_string(kMaxScriptBytes) + " bytes)";
-    return r;
-  }
+  if (file.problem)
+    return fail(path + ": " + *file.problem + " (allowed: a device script file, at most " +
+                std::to_string(kMaxScriptBytes) + " bytes)");
   return parse_device_script(file.text, path);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "haptics/mock_device.hpp"
 #include "haptics/polled_device.hpp"
 
@@ -32,16 +33,11 @@ struct DeviceScript {
   std::vector<ScriptEvent> events;  //!< in time order
 };
 
-struct ScriptResult {
-  bool ok = false;
-  DeviceScript script;
-  std::string error;  //!< "file:line: message (allowed ...)"
-};
-
-ScriptResult parse_device_script(const std::string& text, const std::string& source_name);
+//! The script, or one error "file:line: message (allowed ...)" (bad_input).
+Expected<DeviceScript> parse_device_script(const std::string& text, const std::string& source_name);
 //! Largest device script read [bytes] (about a day of 1 kHz poses is far less than this).
 inline constexpr std::size_t kMaxScriptBytes = 64u << 20;
-ScriptResult load_device_script(const std::string& path);
+Expected<DeviceScript> load_device_script(const std::string& path);
 
 //! What the scripted hardware received; shared with the test (any thread).
 class ScriptRecorder {

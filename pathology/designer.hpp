@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pathology/mesh.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 #include "physics/model.hpp"
 
 namespace hysim::pathology {

@@ -11,7 +11,7 @@
 #include "pathology/designer.hpp"
 #include "pathology/mesh.hpp"
 #include "pathology/uterus.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::pathology {
 

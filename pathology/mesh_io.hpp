@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "pathology/mesh.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::pathology {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::pathology {
 

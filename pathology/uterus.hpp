@@ -19,7 +19,7 @@
 
 #include "pathology/mesh.hpp"
 #include "pathology/random.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::pathology {
 

@@ -2,4 +2,4 @@
 file(GLOB physics_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 hysim_add_module(physics
   SOURCES ${physics_sources}
-  DEPENDS Eigen3::Eigen)
+  DEPENDS base Eigen3::Eigen)

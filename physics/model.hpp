@@ -12,7 +12,7 @@
 #include <span>
 #include <vector>
 
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::physics {
 

@@ -2,4 +2,4 @@
 file(GLOB render_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 hysim_add_module(render
   SOURCES ${render_sources}
-  DEPENDS glfw OpenGL::GL glm::glm hysim::dep::stb ${CMAKE_DL_LIBS})
+  DEPENDS base glfw OpenGL::GL glm::glm hysim::dep::stb ${CMAKE_DL_LIBS})

@@ -10,18 +10,18 @@
 
 namespace hysim::render {
 
-RenderStatus save_png(const Image& image, const std::string& path) {
+Status save_png(const Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0 || image.rgb.size() != 3u * image.width * image.height)
-    return RenderError{"save_png " + path + ": image is empty or inconsistent"};
+    return fail(ErrorKind::internal, "save_png " + path + ": image is empty or inconsistent");
   if (stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), 3 * image.width) == 0)
-    return RenderError{"cannot write PNG " + path + ": " + std::strerror(errno)};
+    return fail(ErrorKind::internal, "cannot write PNG " + path + ": " + std::strerror(errno));
   return {};
 }
 
-Result<Image> load_png(const std::string& path) {
+Expected<Image> load_png(const std::string& path) {
   int w = 0, h = 0, channels = 0;
   stbi_uc* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
-  if (data == nullptr) return RenderError{"cannot read PNG " + path + ": " + stbi_failure_reason()};
+  if (data == nullptr) return fail(ErrorKind::bad_input, "cannot read PNG " + path + ": " + stbi_failure_reason());
   Image image;
   image.width = w;
   image.height = h;

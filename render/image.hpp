@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "render/result.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::render {
 
@@ -17,8 +17,8 @@ struct Image {
   const std::uint8_t* at(int x, int y) const { return &rgb[3 * (static_cast<std::size_t>(y) * width + x)]; }
 };
 
-RenderStatus save_png(const Image& image, const std::string& path);
-Result<Image> load_png(const std::string& path);
+Status save_png(const Image& image, const std::string& path);
+Expected<Image> load_png(const std::string& path);
 
 //! Peak signal-to-noise ratio [dB] over all channels (peak 255); +inf for identical images.
 //! Images must have the same size (else returns -1).

@@ -112,7 +112,7 @@ struct GpuMesh {
   }
 };
 
-Result<GLuint> compile(GLenum kind, const char* source, const char* name) {
+Expected<GLuint> compile(GLenum kind, const char* source, const char* name) {
   const GLuint shader = glCreateShader(kind);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
@@ -122,12 +122,12 @@ Result<GLuint> compile(GLenum kind, const char* source, const char* name) {
     std::array<char, 4096> log{};
     glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
     glDeleteShader(shader);
-    return RenderError{std::string("GLSL ") + name + " does not compile: " + log.data()};
+    return fail(ErrorKind::internal, std::string("GLSL ") + name + " does not compile: " + log.data());
   }
   return shader;
 }
 
-Result<GLuint> link(const char* vertex, const char* fragment, const char* name) {
+Expected<GLuint> link(const char* vertex, const char* fragment, const char* name) {
   auto vs = compile(GL_VERTEX_SHADER, vertex, name);
   if (!vs) return vs.error();
   auto fs = compile(GL_FRAGMENT_SHADER, fragment, name);
@@ -147,7 +147,7 @@ Result<GLuint> link(const char* vertex, const char* fragment, const char* name) 
     std::array<char, 4096> log{};
     glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
     glDeleteProgram(program);
-    return RenderError{std::string("GLSL ") + name + " does not link: " + log.data()};
+    return fail(ErrorKind::internal, std::string("GLSL ") + name + " does not link: " + log.data());
   }
   return program;
 }
@@ -159,7 +159,7 @@ struct Target {
   GLuint fbo = 0, colour = 0, depth = 0;
   int width = 0, height = 0;
 
-  RenderStatus resize(int w, int h) {
+  Status resize(int w, int h) {
     if (w == width && h == height && fbo != 0) return {};
     destroy();
     width = w;
@@ -181,8 +181,8 @@ struct Target {
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE)
-      return RenderError{"framebuffer " + std::to_string(w) + "x" + std::to_string(h) + " incomplete (status " +
-                         std::to_string(status) + ")"};
+      return fail(ErrorKind::internal, "framebuffer " + std::to_string(w) + "x" + std::to_string(h) +
+                                           " incomplete (status " + std::to_string(status) + ")");
     return {};
   }
   void destroy() {
@@ -283,7 +283,7 @@ struct Renderer::Impl {
     glDisable(GL_BLEND);
   }
 
-  RenderStatus draw_endoscope(const EndoscopeCamera& camera) {
+  Status draw_endoscope(const EndoscopeCamera& camera) {
     const float theta_max = glm::radians(0.5f * camera.fov_deg);
     const float theta_scene = theta_max + kSceneMarginRad;
     // Scene texture resolution: the lens magnifies the centre by kappa tan(theta_max) / tan(kappa theta_max).
@@ -368,18 +368,19 @@ Renderer::~Renderer() {
   if (had_window && --g_glfw_users == 0) glfwTerminate();
 }
 
-Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& options) {
+Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& options) {
   if (options.width < 64 || options.width > 4096 || options.height < 64 || options.height > 4096)
-    return RenderError{"renderer size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
-                       " px outside [64, 4096]"};
+    return fail(ErrorKind::bad_input, "renderer size " + std::to_string(options.width) + "x" +
+                                          std::to_string(options.height) + " px outside [64, 4096]");
   if (!(options.supersampling >= 0.5f && options.supersampling <= 2.0f))
-    return RenderError{"renderer supersampling " + std::to_string(options.supersampling) + " outside [0.5, 2]"};
+    return fail(ErrorKind::bad_input,
+                "renderer supersampling " + std::to_string(options.supersampling) + " outside [0.5, 2]");
   if (g_glfw_users == 0) {
     glfwSetErrorCallback(on_glfw_error);
     g_glfw_error.clear();
     if (glfwInit() != GLFW_TRUE)
-      return RenderError{"no OpenGL context: cannot initialise GLFW: " + g_glfw_error +
-                         "; run with a display, or headless under xvfb-run"};
+      return fail(ErrorKind::device, "no OpenGL context: cannot initialise GLFW: " + g_glfw_error +
+                                         "; run with a display, or headless under xvfb-run");
   }
   ++g_glfw_users;
   auto impl = std::make_unique<Impl>();
@@ -395,7 +396,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   impl->window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (impl->window == nullptr) {
     if (--g_glfw_users == 0) glfwTerminate();
-    return RenderError{"no OpenGL 3.3 core context: " + g_glfw_error};
+    return fail(ErrorKind::device, "no OpenGL 3.3 core context: " + g_glfw_error);
   }
   glfwMakeContextCurrent(impl->window);
   pin_gl_driver();
@@ -406,7 +407,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
   std::unique_ptr<Renderer> renderer(new Renderer(std::move(impl)));
   Impl& r = *renderer->impl_;
   if (major * 10 + minor < 33)
-    return RenderError{"OpenGL " + std::to_string(major) + "." + std::to_string(minor) + " is too old: need 3.3 core"};
+    return fail(ErrorKind::device,
+                "OpenGL " + std::to_string(major) + "." + std::to_string(minor) + " is too old: need 3.3 core");
   const std::string scene_fragment = shaders::scene_fragment();
   auto scene = link(shaders::kSceneVertex, scene_fragment.c_str(), "scene");
   if (!scene) return scene.error();
@@ -443,12 +445,13 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& option
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
   });
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
-    return RenderError{"OpenGL error " + std::to_string(error) + " while setting up the renderer"};
+    return fail(ErrorKind::internal, "OpenGL error " + std::to_string(error) + " while setting up the renderer");
   return renderer;
 }
 
-RenderStatus Renderer::upload(const MeshView& view) {
-  if (const std::string problem = check_mesh_view(view); !problem.empty()) return RenderError{"mesh view: " + problem};
+Status Renderer::upload(const MeshView& view) {
+  if (const std::string problem = check_mesh_view(view); !problem.empty())
+    return fail(ErrorKind::bad_input, "mesh view: " + problem);
   Impl& r = *impl_;
   glfwMakeContextCurrent(r.window);
   const std::size_t n = view.vertex_count();
@@ -493,13 +496,14 @@ RenderStatus Renderer::upload(const MeshView& view) {
   return {};
 }
 
-RenderStatus Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay) {
-  if (const std::string problem = check_camera(camera); !problem.empty()) return RenderError{problem};
+Status Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay) {
+  if (const std::string problem = check_camera(camera); !problem.empty()) return fail(ErrorKind::bad_input, problem);
   if (!(instrument.extension_m >= 0.0f && instrument.extension_m <= 0.040f))
-    return RenderError{"instrument extension " + std::to_string(1000.0f * instrument.extension_m) +
-                       " mm outside [0, 40]"};
+    return fail(ErrorKind::bad_input,
+                "instrument extension " + std::to_string(1000.0f * instrument.extension_m) + " mm outside [0, 40]");
   if (!(instrument.jaw_opening_deg >= 0.0f && instrument.jaw_opening_deg <= 60.0f))
-    return RenderError{"instrument jaw opening " + std::to_string(instrument.jaw_opening_deg) + " deg outside [0, 60]"};
+    return fail(ErrorKind::bad_input,
+                "instrument jaw opening " + std::to_string(instrument.jaw_opening_deg) + " deg outside [0, 60]");
   Impl& r = *impl_;
   glfwMakeContextCurrent(r.window);
   if (!r.tool_built || !same_instrument(instrument, r.tool_shape)) {
@@ -518,7 +522,7 @@ RenderStatus Renderer::draw(const EndoscopeCamera& camera, const Instrument& ins
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
-    return RenderError{"OpenGL error " + std::to_string(error) + " while drawing"};
+    return fail(ErrorKind::internal, "OpenGL error " + std::to_string(error) + " while drawing");
   return {};
 }
 

@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
+#include "base/expected.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/mesh_view.hpp"
-#include "render/result.hpp"
 
 namespace hysim::render {
 
@@ -54,17 +54,17 @@ class Renderer {
  public:
   //! A renderer with its own GL context; an error (never a crash) when no OpenGL 3.3 core context
   //! can be had (no display, GL too old) or the options are out of range.
-  static Result<std::unique_ptr<Renderer>> create(const RendererOptions& options);
+  static Expected<std::unique_ptr<Renderer>> create(const RendererOptions& options);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   //! Copies the mesh to the GPU (call once per frame with the current snapshot; the spans are not
   //! kept). Normals are recomputed (area-weighted) unless the view carries them.
-  RenderStatus upload(const MeshView& mesh);
+  Status upload(const MeshView& mesh);
 
   //! Draws the last uploaded mesh in the current view mode into the output frame.
-  RenderStatus draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
+  Status draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
 
   //! The output frame, top row first.
   Image read_pixels() const;

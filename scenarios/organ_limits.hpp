@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "pathology/uterus.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::scenarios {
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "haptics/sample.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::scenarios {
 

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 #include "scenarios/recording.hpp"
 #include "scenarios/spsc_ring.hpp"
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "haptics/sample.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 #include "scenarios/recording.hpp"
 
 namespace hysim::scenarios {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 #include "scenarios/case.hpp"
 #include "scenarios/pathology_params.hpp"
 #include "scenarios/placement.hpp"

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 namespace hysim::scenarios {
 

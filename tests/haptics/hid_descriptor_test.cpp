@@ -33,8 +33,9 @@ void expect_profile_matches(const Profile& p, const DescriptorSummary& d, bool a
 }
 
 TEST(Descriptor, RealSpaceNavigatorDescriptorMatchesProfile) {
-  const DescriptorSummary d = parse_report_descriptor(spacenavigator_descriptor());
-  ASSERT_TRUE(d.ok) << d.error;
+  const auto parsed = parse_report_descriptor(spacenavigator_descriptor());
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  const DescriptorSummary& d = *parsed;
   EXPECT_EQ(d.size_of(ReportKind::input, 1), 7u);
   EXPECT_EQ(d.size_of(ReportKind::input, 2), 7u);
   EXPECT_EQ(d.size_of(ReportKind::input, 3), 3u);
@@ -57,8 +58,9 @@ TEST(Descriptor, ReferenceDeviceDescriptorDataMatchesItsProfile) {
   std::string error;
   ASSERT_TRUE(parse_descriptor_text(test::read_text(test::profile_dir() + "/hysim-reference.rdesc"), bytes, error))
       << error;
-  const DescriptorSummary d = parse_report_descriptor(bytes);
-  ASSERT_TRUE(d.ok) << d.error;
+  const auto parsed = parse_report_descriptor(bytes);
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  const DescriptorSummary& d = *parsed;
   EXPECT_EQ(d.size_of(ReportKind::input, 1), 24u);
   EXPECT_EQ(d.size_of(ReportKind::output, 2), 13u);
   EXPECT_EQ(d.size_of(ReportKind::feature, 3), 17u);
@@ -77,9 +79,9 @@ TEST(Descriptor, ReferenceDeviceDescriptorDataMatchesItsProfile) {
 
 TEST(Descriptor, TruncatedDescriptorIsAnError) {
   const std::vector<std::uint8_t> bad{0x05, 0x01, 0x09, 0x08, 0xa1, 0x01, 0x27, 0xff};
-  EXPECT_FALSE(parse_report_descriptor(bad).ok);
+  EXPECT_FALSE(parse_report_descriptor(bad));
   const std::vector<std::uint8_t> open_collection{0x05, 0x01, 0x09, 0x08, 0xa1, 0x01};
-  EXPECT_FALSE(parse_report_descriptor(open_collection).ok);
+  EXPECT_FALSE(parse_report_descriptor(open_collection));
 }
 
 }  // namespace

@@ -110,7 +110,9 @@ TEST(UmockdevInner, DISABLED_ReadAndDisconnect) {
   EXPECT_EQ(entries[0].product_id, 0xc626);
   std::vector<std::uint8_t> descriptor;
   ASSERT_TRUE(read_sysfs_report_descriptor("/dev/hidraw0", descriptor));
-  EXPECT_EQ(parse_report_descriptor(descriptor).size_of(ReportKind::input, 1), 7u);
+  const auto summary = parse_report_descriptor(descriptor);
+  ASSERT_TRUE(summary) << summary.error().message;
+  EXPECT_EQ(summary->size_of(ReportKind::input, 1), 7u);
 
   DeviceHandler handler(test::shipped_profiles());
   const std::vector<DeviceCandidate> found = handler.enumerate();

@@ -45,14 +45,14 @@ TEST(Profiles, ShippedProfilesLoadWithoutErrors) {
 }
 
 TEST(Profiles, FieldUnitsScaleAndDeadZone) {
-  ProfileResult r = parse_profile(kMinimal, "test.toml");
-  ASSERT_TRUE(r.ok) << r.error;
+  const Expected<Profile> r = parse_profile(kMinimal, "test.toml");
+  ASSERT_TRUE(r) << r.error().message;
   DeviceSample s;
   // 300 counts * 0.1 = 30 deg
-  ASSERT_TRUE(decode_report(r.profile, std::vector<std::uint8_t>{1, 0x2c, 0x01}, s).ok());
+  ASSERT_TRUE(decode_report(*r, std::vector<std::uint8_t>{1, 0x2c, 0x01}, s).ok());
   EXPECT_NEAR(s.lens_rotation_rad, 30.0 * 3.14159265358979323846 / 180.0, 1e-12);
   // 5 counts * 0.1 = 0.5 deg: inside the dead zone
-  ASSERT_TRUE(decode_report(r.profile, std::vector<std::uint8_t>{1, 5, 0}, s).ok());
+  ASSERT_TRUE(decode_report(*r, std::vector<std::uint8_t>{1, 5, 0}, s).ok());
   EXPECT_EQ(s.lens_rotation_rad, 0.0);
 }
 
@@ -79,9 +79,10 @@ TEST(Profiles, BadProfilesNameFileLineAndAllowedValues) {
     const auto at = text.find(c.from);
     ASSERT_NE(at, std::string::npos) << c.from;
     text.replace(at, std::string(c.from).size(), c.to);
-    ProfileResult r = parse_profile(text, "test.toml");
-    EXPECT_FALSE(r.ok) << c.to;
-    EXPECT_NE(r.error.find(c.message), std::string::npos) << "got: " << r.error;
+    const Expected<Profile> r = parse_profile(text, "test.toml");
+    ASSERT_FALSE(r) << c.to;
+    EXPECT_EQ(r.error().kind, ErrorKind::bad_input);
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << "got: " << r.error().message;
   }
 }
 

@@ -29,18 +29,18 @@ DeviceSpec actuated_spec() {
 }
 
 TEST(DeviceScript, ParsesEventsInMillimetresToSI) {
-  ScriptResult r = parse_device_script(kScript, "s.txt");
-  ASSERT_TRUE(r.ok) << r.error;
-  ASSERT_EQ(r.script.events.size(), 9u);
-  const ScriptEvent& e = r.script.events[1];
+  const Expected<DeviceScript> r = parse_device_script(kScript, "s.txt");
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->events.size(), 9u);
+  const ScriptEvent& e = r->events[1];
   EXPECT_EQ(e.kind, ScriptEventKind::pose);
   EXPECT_NEAR(e.t_s, 0.010, 1e-15);
   EXPECT_NEAR(e.position_m[2], 0.006, 1e-15);
   EXPECT_NEAR(e.orientation_wxyz[3], 1.0, 1e-15);  // normalised
   EXPECT_EQ(e.buttons, 3u);
   EXPECT_EQ(e.gripper, 0.5);
-  EXPECT_EQ(r.script.events[7].kind, ScriptEventKind::stall);
-  EXPECT_NEAR(r.script.events[7].duration_s, 0.05, 1e-15);
+  EXPECT_EQ(r->events[7].kind, ScriptEventKind::stall);
+  EXPECT_NEAR(r->events[7].duration_s, 0.05, 1e-15);
 }
 
 TEST(DeviceScript, BadScriptsNameFileAndLine) {
@@ -60,21 +60,22 @@ TEST(DeviceScript, BadScriptsNameFileAndLine) {
       {"", "empty script"},
   };
   for (const Case& c : cases) {
-    ScriptResult r = parse_device_script(c.text, "s.txt");
-    EXPECT_FALSE(r.ok) << c.text;
-    EXPECT_NE(r.error.find(c.message), std::string::npos) << "got: " << r.error;
+    const Expected<DeviceScript> r = parse_device_script(c.text, "s.txt");
+    ASSERT_FALSE(r) << c.text;
+    EXPECT_EQ(r.error().kind, ErrorKind::bad_input);
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << "got: " << r.error().message;
   }
-  EXPECT_FALSE(load_device_script("/nonexistent/script.txt").ok);
+  EXPECT_FALSE(load_device_script("/nonexistent/script.txt"));
 }
 
 TEST(ScriptedDevice, PlaysPosesFaultsAndRecordsEveryForce) {
-  ScriptResult r = parse_device_script(kScript, "s.txt");
-  ASSERT_TRUE(r.ok) << r.error;
+  const Expected<DeviceScript> r = parse_device_script(kScript, "s.txt");
+  ASSERT_TRUE(r) << r.error().message;
   auto recorder = std::make_shared<ScriptRecorder>();
   PolledDeviceConfig c;
   c.reconnect_interval_s = 0.001;
   c.safety.ramp_time_s = 0.0;
-  auto device = make_scripted_device(r.script, recorder, actuated_spec(), c);
+  auto device = make_scripted_device(*r, recorder, actuated_spec(), c);
   std::uint64_t seq = 0;
   auto at = [&](double t_ms) {
     ForceCommand cmd;

@@ -19,7 +19,7 @@ using test::make_renderer;
 Image render(Renderer& r, const SceneMesh& scene, const EndoscopeCamera& camera, const Instrument& tool = {},
              const Overlay& overlay = {}) {
   EXPECT_TRUE(r.upload(scene.view()));
-  const RenderStatus status = r.draw(camera, tool, overlay);
+  const Status status = r.draw(camera, tool, overlay);
   EXPECT_TRUE(status) << (status ? "" : status.error().message);
   Image image = r.read_pixels();
   if (const char* dir = std::getenv("HYSIM_RENDER_DUMP")) {
@@ -272,12 +272,12 @@ TEST(Renderer, BadInputIsAnErrorValue) {
   ASSERT_TRUE(r);
   const std::vector<float> p{0, 0, 0, 1, 0, 0, 0, 1, 0};
   const std::vector<std::uint32_t> bad{0, 1, 7};
-  const RenderStatus upload = r->upload({.positions_m = p, .normals = {}, .indices = bad, .tissue = {}});
+  const Status upload = r->upload({.positions_m = p, .normals = {}, .indices = bad, .tissue = {}});
   ASSERT_FALSE(upload);
   EXPECT_NE(upload.error().message.find("indices[2] = 7"), std::string::npos);
   EndoscopeCamera camera;
   camera.fov_deg = 10.0f;
-  const RenderStatus draw = r->draw(camera, {}, {});
+  const Status draw = r->draw(camera, {}, {});
   ASSERT_FALSE(draw);
   EXPECT_NE(draw.error().message.find("field of view"), std::string::npos);
   EXPECT_FALSE(r->draw({}, Instrument{InstrumentKind::grasper, 0.5f, 20.0f}, {}));

@@ -1,5 +1,5 @@
 // Errors carry a kind that callers decide on, and the kind fixes the exit code.
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,9 @@ namespace {
 TEST(ErrorKind, MapsToTheExitCodes) {
   EXPECT_EQ(exit_code(ErrorKind::bad_input), 2);
   EXPECT_EQ(exit_code(ErrorKind::does_not_fit), 2);
+  EXPECT_EQ(exit_code(ErrorKind::device), 1);
   EXPECT_EQ(exit_code(ErrorKind::internal), 1);
+  EXPECT_STREQ(to_string(ErrorKind::device), "device");
 }
 
 TEST(ErrorKind, TravelsWithTheErrorNotItsMessage) {

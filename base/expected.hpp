@@ -1,5 +1,8 @@
-// Errors as values at module boundaries: Expected<T> holds a T or an Error (std::expected-style,
-// kept to C++20 so that clang 14, used for fuzzing, compiles it too).
+// Errors as values at module boundaries, one kind for every module: Expected<T> holds a T or an
+// Error (std::expected-style, kept to C++20 so that clang 14, used for fuzzing, compiles it too).
+// The error's kind decides what the caller does and the exit code; its message is one located line
+// for the user and is never read by control flow. Standard library only, so every module, the
+// leaves physics and render included, may use it.
 #pragma once
 
 #include <cassert>
@@ -7,17 +10,21 @@
 #include <utility>
 #include <variant>
 
-namespace hysim {
+namespace hysim::base {
 
 //! What an error means for the caller: retry-or-fail decisions read this, never the message text.
 enum class ErrorKind {
   bad_input,     //!< the input is invalid or impossible as given (exit 2)
   does_not_fit,  //!< a valid request that this place or draw cannot hold: another draw may (exit 2)
+  device,        //!< a device is absent, lost or refuses I/O: the machine's state, not the input's (exit 1)
   internal,      //!< a failure of the program, not of the input (exit 1)
 };
 
-//! The process exit code of an error of this kind: 2 for the input's fault, 1 for the program's.
-constexpr int exit_code(ErrorKind kind) noexcept { return kind == ErrorKind::internal ? 1 : 2; }
+//! The process exit code of an error of this kind: 2 for the input's fault (bad input, does not
+//! fit), 1 for a device's or the program's (a device asked for and not found exits 1 as it did).
+constexpr int exit_code(ErrorKind kind) noexcept {
+  return kind == ErrorKind::bad_input || kind == ErrorKind::does_not_fit ? 2 : 1;
+}
 
 constexpr const char* to_string(ErrorKind kind) noexcept {
   switch (kind) {
@@ -25,6 +32,8 @@ constexpr const char* to_string(ErrorKind kind) noexcept {
       return "bad input";
     case ErrorKind::does_not_fit:
       return "does not fit";
+    case ErrorKind::device:
+      return "device";
     case ErrorKind::internal:
       return "internal";
   }
@@ -97,4 +106,15 @@ class [[nodiscard]] Status {
   bool ok_ = true;
 };
 
+}  // namespace hysim::base
+
+namespace hysim {
+// The error idiom is spelled without a prefix in every module (`Expected<Mesh>`, `fail(...)`).
+using base::Error;
+using base::ErrorKind;
+using base::exit_code;
+using base::Expected;
+using base::fail;
+using base::prefixed;
+using base::Status;
 }  // namespace hysim
