@@ -10,10 +10,10 @@
 
 #include "base/number.hpp"
 #include "base/output_files.hpp"
+#include "base/random.hpp"
 #include "engine/commands.hpp"
 #include "engine/pathology_flags.hpp"
 #include "pathology/mesh_io.hpp"
-#include "pathology/random.hpp"
 #include "pathology/scene.hpp"
 
 namespace hysim::engine {
@@ -155,7 +155,7 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
                      " pathologies given with --type (allowed: " + std::to_string(groups.size()) + " to " +
                      std::to_string(kMaxPathologies) + ")");
   for (std::size_t k = 0; k < groups.size(); ++k) {
-    groups[k].seed = std::to_string(derive_seed(request.seed, "design/" + std::to_string(k)));
+    groups[k].seed = std::to_string(base::derive_seed(request.seed, "design/" + std::to_string(k)));
     auto params = pathology_params_from_flags(groups[k]);
     if (!params) return bad_input("pathology " + std::to_string(k + 1) + ": " + params.error().message);
     request.pathologies.push_back({*params, std::nullopt});
@@ -176,7 +176,7 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   if (request.pathologies.empty() && !result.scene && result.error->kind == ErrorKind::does_not_fit) {
     first = result.error->message;
     for (int k = 1; k < 16 && !result.scene; ++k) {
-      request.seed = derive_seed(seed, "redraw/" + std::to_string(k));
+      request.seed = base::derive_seed(seed, "redraw/" + std::to_string(k));
       result = build_scene(request);
       redraws = k;
     }

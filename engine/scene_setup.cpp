@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "pathology/random.hpp"
+#include "base/random.hpp"
 #include "pathology/scene.hpp"
 #include "physics/step.hpp"
 #include "scenarios/pathology_params.hpp"
@@ -170,8 +170,7 @@ Expected<physics::Model> session_model(const pathology::TriangleMesh& mesh, cons
 DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t seed, const SimulationOptions& options) {
   DrawnScene d;
   for (int attempt = 0; attempt < kDrawAttempts; ++attempt) {
-    const std::uint64_t draw_seed =
-        attempt == 0 ? seed : pathology::derive_seed(seed, "redraw/" + std::to_string(attempt));
+    const std::uint64_t draw_seed = attempt == 0 ? seed : base::derive_seed(seed, "redraw/" + std::to_string(attempt));
     auto session = scenarios::resolve(spec, draw_seed);
     if (!session) {
       if (d.first_error.empty()) d.first_error = session.error().message;
@@ -197,7 +196,7 @@ DrawnScene draw_session_scene(const scenarios::CaseSpec& spec, std::uint64_t see
 
 SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {
   pathology::SceneRequest request;
-  request.seed = pathology::derive_seed(session.seed, "scene");
+  request.seed = base::derive_seed(session.seed, "scene");
   pathology::OrganParams organ;
   for (const auto& [name, value] : session.organ) {
     const Status set = pathology::set_organ_param(organ, name, value);
@@ -207,7 +206,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   for (const auto& p : session.pathologies) {
     pathology::PathologyRequest r;
     r.params = scenarios::to_designer(p);
-    r.params->seed = pathology::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
+    r.params->seed = base::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
     const auto region = pathology::region_from_string(p.region);
     if (!region) return {std::nullopt, fail(ErrorKind::bad_input, "pathology location: " + region.error().message)};
     r.region = *region;

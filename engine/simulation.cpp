@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "base/checksum.hpp"
 #include "physics/step.hpp"
-#include "scenarios/checksum.hpp"
 
 namespace hysim::engine {
 
@@ -100,8 +100,8 @@ void Simulation::tick(const TickInputs& in) {
 std::uint64_t Simulation::state_hash() const {
   // Physics first (the bulk), then the small state, folded in order.
   const auto bytes = [](const auto& v) { return std::as_bytes(std::span(v.data(), v.size())); };
-  std::uint64_t h = scenarios::state_hash(bytes(state_.x));
-  const std::uint64_t hv = scenarios::state_hash(bytes(state_.v));
+  std::uint64_t h = base::state_hash(bytes(state_.x));
+  const std::uint64_t hv = base::state_hash(bytes(state_.v));
   const double small[] = {scope_state_.insertion_m,  scope_state_.pitch_rad,      scope_state_.yaw_rad,
                           scope_state_.roll_rad,     scope_state_.extension_m,    scope_state_.gripper,
                           distension_.pressure_pa(), static_cast<double>(ticks_), state_.device_force_n.x(),
@@ -111,7 +111,7 @@ std::uint64_t Simulation::state_hash() const {
   std::byte buf[sizeof small + sizeof words];
   std::memcpy(buf, small, sizeof small);
   std::memcpy(buf + sizeof small, words, sizeof words);
-  return scenarios::state_hash(std::span<const std::byte>(buf, sizeof buf));
+  return base::state_hash(std::span<const std::byte>(buf, sizeof buf));
 }
 
 void Simulation::fill_snapshot(Snapshot& s) const {

@@ -9,9 +9,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "base/random.hpp"
 #include "pathology/perturbation.hpp"
 #include "pathology/profile.hpp"
-#include "pathology/random.hpp"
 #include "physics/material.hpp"
 
 namespace hysim::pathology {
@@ -275,7 +275,7 @@ Expected<Pathology> generate(const PathologyParams& input) {
   out.socket_semi_axis_y_m = profile.aspect_y * out.socket_semi_axis_x_m;
 
   // Perturbation d(p) = r(p) · taper(t) · sum_k a_k x_k along the undistorted normals.
-  const Rng rng = Rng(params.seed).stream("pathology");
+  const base::Rng rng = base::Rng(params.seed).stream("pathology");
   const std::vector<double> relative =
       relative_displacement(rings, points, *params.octaves, rng.stream("perturbation"));
   const std::vector<Vec3> normals0 = vertex_normals(mesh);
@@ -295,7 +295,7 @@ Expected<Pathology> generate(const PathologyParams& input) {
   // deepest at the pole. It lowers points by depth · w(z) · g(phi) with w rising over a zone of 2 ·
   // depth, so z still rises along every meridian (slope of the lowering <= 0.75) and nothing folds.
   if (params.type == PathologyType::polyp && params.polyp.split_tip > 0.0) {
-    Rng split = rng.stream("split");
+    base::Rng split = rng.stream("split");
     const double phi0 = 2.0 * kPi * split.uniform01();
     const double depth = params.polyp.split_tip * params.polyp.length_m;
     const double zone = 2.0 * depth;

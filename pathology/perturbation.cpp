@@ -21,7 +21,7 @@ std::vector<double> gaussian_kernel(double sigma_cells) {
 
 }  // namespace
 
-std::vector<double> smoothed_noise(std::uint32_t rings, std::uint32_t points, double filter_length, Rng& rng) {
+std::vector<double> smoothed_noise(std::uint32_t rings, std::uint32_t points, double filter_length, base::Rng& rng) {
   const std::size_t nr = rings, np = points;
   std::vector<double> noise(nr * np);
   for (double& x : noise) x = rng.symmetric();
@@ -79,10 +79,10 @@ std::vector<double> smoothed_noise(std::uint32_t rings, std::uint32_t points, do
 }
 
 std::vector<double> relative_displacement(std::uint32_t rings, std::uint32_t points,
-                                          const std::vector<PerturbationOctave>& octaves, const Rng& rng) {
+                                          const std::vector<PerturbationOctave>& octaves, const base::Rng& rng) {
   std::vector<double> field(static_cast<std::size_t>(rings) * points, 0.0);
   for (std::size_t k = 0; k < octaves.size(); ++k) {
-    Rng stream = rng.stream("octave/" + std::to_string(k));
+    base::Rng stream = rng.stream("octave/" + std::to_string(k));
     const std::vector<double> x = smoothed_noise(rings, points, octaves[k].filter_length, stream);
     for (std::size_t n = 0; n < field.size(); ++n) field[n] += octaves[k].amplitude * x[n];
   }

@@ -19,7 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since_ms(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-double log_uniform(Rng& rng, double lo, double hi) { return lo * std::exp(rng.uniform01() * std::log(hi / lo)); }
+double log_uniform(base::Rng& rng, double lo, double hi) { return lo * std::exp(rng.uniform01() * std::log(hi / lo)); }
 
 // Vertices of a region that can hold a pathology origin, in index order.
 std::vector<std::uint32_t> region_vertices(const WorkMesh& w, Region region) {
@@ -54,9 +54,9 @@ std::vector<double> free_depths(const WorkMesh& w, const std::vector<Vec3>& norm
 }
 
 // Stage: the organ: the given one, or built from given or seed-drawn parameters.
-Expected<Organ> scene_organ(const SceneRequest& request, const Rng& root) {
+Expected<Organ> scene_organ(const SceneRequest& request, const base::Rng& root) {
   if (request.organ) return *request.organ;
-  Rng organ_rng = root.stream("organ");
+  base::Rng organ_rng = root.stream("organ");
   const OrganParams params = request.organ_params ? *request.organ_params : random_organ_params(organ_rng);
   return build_organ(params);
 }
@@ -92,7 +92,7 @@ struct PlacedPathology {
 // Stage: design the pathology and fuse it at the first of up to 12 places that holds it; a drawn one
 // is shrunk every third failed place. `work` changes only when a place succeeds.
 PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, PathologyParams params, bool drawn,
-                                Rng& place_rng, FusionStages* stages, SceneTimings& timings) {
+                                base::Rng& place_rng, FusionStages* stages, SceneTimings& timings) {
   PlacedPathology out;
   const auto fatal = [&](Error error) {
     out.fatal = std::move(error);
@@ -365,7 +365,7 @@ Status verify_scene(const Scene& scene) {
 
 }  // namespace
 
-Region random_region(Rng& rng, PathologyType type) {
+Region random_region(base::Rng& rng, PathologyType type) {
   // Polyps: mostly fundal, usually cornual (paper 2.2); myomas: corpus walls and fundus.
   static constexpr std::array<double, kRegionCount> polyp = {0.35, 0.15, 0.15, 0.10, 0.10, 0.05, 0.05, 0.05, 0.0};
   static constexpr std::array<double, kRegionCount> myoma = {0.25, 0.0, 0.0, 0.25, 0.25, 0.10, 0.10, 0.05, 0.0};
@@ -378,7 +378,7 @@ Region random_region(Rng& rng, PathologyType type) {
   return Region::fundus;
 }
 
-PathologyParams random_pathology_params(Rng& rng, const Organ& organ) {
+PathologyParams random_pathology_params(base::Rng& rng, const Organ& organ) {
   PathologyParams p;
   p.seed = rng.next();
   // The cavity's smaller size bounds what fits (ap_depth is the tightest at most places).
@@ -437,7 +437,7 @@ SceneResult build_scene(const SceneRequest& request) {
     return result;
   };
   Scene scene;
-  const Rng root(request.seed);
+  const base::Rng root(request.seed);
   auto t0 = Clock::now();
   auto organ = scene_organ(request, root);
   if (!organ) return bad(organ.error());
@@ -447,12 +447,12 @@ SceneResult build_scene(const SceneRequest& request) {
   auto listed = wanted_pathologies(request);
   if (!listed) return bad(listed.error());
   std::vector<PathologyRequest> wanted = std::move(*listed);
-  Rng count_rng = root.stream("count");
+  base::Rng count_rng = root.stream("count");
   WorkMesh work = WorkMesh::from_organ(scene.organ);
   for (std::size_t k = 0; k < wanted.size(); ++k) {
     const bool drawn = !wanted[k].params.has_value();
-    Rng prng = root.stream("pathology/" + std::to_string(k));
-    Rng place_rng = root.stream("placement/" + std::to_string(k));
+    base::Rng prng = root.stream("pathology/" + std::to_string(k));
+    base::Rng place_rng = root.stream("placement/" + std::to_string(k));
     const PathologyParams params = drawn ? random_pathology_params(prng, scene.organ) : *wanted[k].params;
     // About 20 % of polyps are multiple: a drawn single polyp gets siblings.
     if (drawn && !request.count && request.pathologies.empty() && k == 0 && params.type == PathologyType::polyp &&

@@ -87,9 +87,9 @@ SceneResult build_scene(const SceneRequest& request);
 
 //! The seed's pathology: type, size and shape with clinical weights (FIGO 0:1:2 = 86:298:81,
 //! Lasmar 2011; polyps mostly small, half pedunculated), sized to the organ's cavity.
-PathologyParams random_pathology_params(Rng& rng, const Organ& organ);
+PathologyParams random_pathology_params(base::Rng& rng, const Organ& organ);
 
 //! Clinical region weights for placement (polyps mostly fundal and cornual; paper section 2.2).
-Region random_region(Rng& rng, PathologyType type);
+Region random_region(base::Rng& rng, PathologyType type);
 
 }  // namespace hysim::pathology

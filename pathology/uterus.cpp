@@ -218,7 +218,7 @@ Status validate(const OrganParams& p) {
   return Status::ok();
 }
 
-OrganParams random_organ_params(Rng& rng) {
+OrganParams random_organ_params(base::Rng& rng) {
   for (int attempt = 0; attempt < 64; ++attempt) {
     OrganParams p;
     for (const auto& row : kTable) {

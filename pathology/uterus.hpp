@@ -17,9 +17,9 @@
 #include <string_view>
 #include <vector>
 
-#include "pathology/mesh.hpp"
-#include "pathology/random.hpp"
 #include "base/expected.hpp"
+#include "base/random.hpp"
+#include "pathology/mesh.hpp"
 
 namespace hysim::pathology {
 
@@ -81,7 +81,7 @@ Status validate(const OrganParams& params);
 
 //! Parameters drawn from the seed inside their ranges: a truncated normal around the default
 //! (sd = range / 6) for the lengths, anteversion with probability 0.8 (clinical-facts.md).
-OrganParams random_organ_params(Rng& rng);
+OrganParams random_organ_params(base::Rng& rng);
 
 //! A point of interest on the cavity surface.
 struct Landmark {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "scenarios/checksum.hpp"
+#include "base/checksum.hpp"
 
 namespace hysim::scenarios {
 
@@ -76,8 +76,8 @@ void frame(RecordKind kind, const std::vector<std::byte>& payload, std::vector<s
   put_u32(out, static_cast<std::uint32_t>(payload.size()));
   put_u16(out, static_cast<std::uint16_t>(kind));
   put_u16(out, 0);
-  put_u32(out, crc32c(payload));
-  put_u32(out, crc32c(std::span(out).subspan(start, 12)));
+  put_u32(out, base::crc32c(payload));
+  put_u32(out, base::crc32c(std::span(out).subspan(start, 12)));
   out.insert(out.end(), payload.begin(), payload.end());
 }
 
@@ -125,7 +125,7 @@ void encode_prologue_and_header(const RecordingHeader& header, std::vector<std::
   const std::size_t start = out.size();
   for (const char c : kRecordingMagic) out.push_back(static_cast<std::byte>(c));
   put_u32(out, header.format_version);
-  put_u32(out, crc32c(std::span(out).subspan(start, 12)));
+  put_u32(out, base::crc32c(std::span(out).subspan(start, 12)));
   std::vector<std::byte> p;
   put_u64(p, header.seed);
   put_u64(p, header.tick_period_ns);
@@ -213,12 +213,13 @@ Expected<std::optional<RecordKind>> RecordingReader::bad_frame(std::uint64_t at,
   }
   for (std::size_t o = 1; o + kFrameHeaderBytes <= tail.size(); ++o) {
     const std::span<const std::byte> fh(tail.data() + o, kFrameHeaderBytes);
-    if (crc32c(fh.first(12)) != get_u32_at(fh.data() + 12)) continue;
+    if (base::crc32c(fh.first(12)) != get_u32_at(fh.data() + 12)) continue;
     const std::uint32_t size = get_u32_at(fh.data());
     const std::uint32_t kind = get_u32_at(fh.data() + 4);
     if ((kind >> 16) != 0 || size > kMaxRecordPayload || kind < 1 || kind > 5) continue;
     if (o + kFrameHeaderBytes + size <= tail.size() &&
-        crc32c(std::span<const std::byte>(tail.data() + o + kFrameHeaderBytes, size)) != get_u32_at(fh.data() + 8))
+        base::crc32c(std::span<const std::byte>(tail.data() + o + kFrameHeaderBytes, size)) !=
+            get_u32_at(fh.data() + 8))
       continue;
     return damaged(at, what + "; an intact record follows at byte " + std::to_string(at + o));
   }
@@ -261,7 +262,8 @@ Status RecordingReader::read_start() {
   }
   if (got < kPrologueBytes)
     return fail(name_ + ": truncated recording: " + std::to_string(got) + " bytes, ends inside the file prologue");
-  if (crc32c(std::span(pro).first(12)) != get_u32_at(pro.data() + 12)) return damaged(0, "prologue checksum mismatch");
+  if (base::crc32c(std::span(pro).first(12)) != get_u32_at(pro.data() + 12))
+    return damaged(0, "prologue checksum mismatch");
   const std::uint32_t version = get_u32_at(pro.data() + 8);
   if (version != kRecordingFormat)
     return fail(name_ + ": recording format version " + std::to_string(version) +
@@ -316,7 +318,7 @@ Expected<std::optional<RecordKind>> RecordingReader::read_frame(bool header_pend
   const std::uint32_t kind_and_flags = get_u32_at(fh.data() + 4);
   const std::uint32_t payload_crc = get_u32_at(fh.data() + 8);
   const auto frame_bytes = [&fh] { return std::vector<std::byte>(fh.begin(), fh.end()); };
-  if (crc32c(std::span(fh).first(12)) != get_u32_at(fh.data() + 12)) {
+  if (base::crc32c(std::span(fh).first(12)) != get_u32_at(fh.data() + 12)) {
     if (header_pending) return damaged(at, "record frame checksum mismatch");
     return bad_frame(at, frame_bytes(), "record frame checksum mismatch");
   }
@@ -332,7 +334,7 @@ Expected<std::optional<RecordKind>> RecordingReader::read_frame(bool header_pend
     truncated_ = true;
     return std::optional<RecordKind>{};
   }
-  if (crc32c(payload_) != payload_crc) {
+  if (base::crc32c(payload_) != payload_crc) {
     if (header_pending && !payload_.empty() && payload_.back() == std::byte{0} && zero_until_end({}))
       return fail(name_ +
                   ": truncated recording: the header record is cut off by zeros (a crash before it was "

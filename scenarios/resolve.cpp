@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "pathology/random.hpp"
+#include "base/random.hpp"
 #include "pathology/uterus.hpp"
 #include "scenarios/case_bounds.hpp"
 #include "scenarios/organ_limits.hpp"
@@ -14,10 +14,10 @@ namespace hysim::scenarios {
 
 namespace {
 
-double draw(pathology::Rng& rng, const Range& r) { return r.fixed() ? r.min : rng.uniform(r.min, r.max); }
+double draw(base::Rng& rng, const Range& r) { return r.fixed() ? r.min : rng.uniform(r.min, r.max); }
 
 // Index drawn with the given non-negative weights (uniform when they are all zero).
-std::size_t weighted(pathology::Rng& rng, const std::vector<double>& weights) {
+std::size_t weighted(base::Rng& rng, const std::vector<double>& weights) {
   double total = 0.0;
   for (const double w : weights) total += w;
   if (total <= 0.0) return static_cast<std::size_t>(rng.below(weights.size()));
@@ -45,7 +45,7 @@ std::uint64_t choose_seed(const CaseSpec& spec, std::optional<std::uint64_t> com
 }
 
 Expected<Session> resolve(const CaseSpec& spec, std::uint64_t seed) {
-  const pathology::Rng root(seed);
+  const base::Rng root(seed);
   Session session;
   session.seed = seed;
   session.title = spec.title;

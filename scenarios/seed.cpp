@@ -6,7 +6,7 @@
 #include <string>
 
 #include "base/number.hpp"
-#include "pathology/random.hpp"
+#include "base/random.hpp"
 
 namespace hysim::scenarios {
 
@@ -21,7 +21,7 @@ std::uint64_t draw_seed() {
   std::random_device device;
   std::uint64_t state = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
                         static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
-  return pathology::splitmix64(state);
+  return base::splitmix64(state);
 }
 
 }  // namespace hysim::scenarios

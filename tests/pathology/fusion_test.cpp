@@ -80,7 +80,7 @@ SceneRequest small_request(std::uint64_t seed) {
   SceneRequest r;
   r.seed = seed;
   OrganParams p;
-  Rng rng(seed);
+  base::Rng rng(seed);
   p = random_organ_params(rng);
   p.points_per_ring = 48;
   r.organ_params = p;

@@ -34,7 +34,7 @@ double roughness(const std::vector<double>& x, std::uint32_t rings, std::uint32_
 
 TEST(Perturbation, FieldIsCentredAndScaledToUnitPeak) {
   for (double filter : {0.01, 0.05, 0.2, 0.5}) {
-    Rng rng(7);
+    base::Rng rng(7);
     const auto x = smoothed_noise(48, 32, filter, rng);
     ASSERT_EQ(x.size(), 48u * 32u);
     double mean = 0, peak = 0;
@@ -54,7 +54,7 @@ TEST(Perturbation, SmoothnessRisesWithFilterLength) {
   for (double filter : filters) {
     double mean_roughness = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      Rng rng(seed);
+      base::Rng rng(seed);
       mean_roughness += roughness(smoothed_noise(64, 64, filter, rng), 64, 64) / 10;
     }
     EXPECT_LT(mean_roughness, previous) << filter;
@@ -62,7 +62,7 @@ TEST(Perturbation, SmoothnessRisesWithFilterLength) {
   }
   EXPECT_LT(previous, 0.02);
   // Nearly white at the shortest filter (sigma 0.64 cells).
-  Rng rng(1);
+  base::Rng rng(1);
   EXPECT_GT(roughness(smoothed_noise(64, 64, 0.01, rng), 64, 64), 0.5);
 }
 
@@ -70,7 +70,7 @@ TEST(Perturbation, PeriodicInPhi) {
   // The seam between the last and the first point of a ring is as smooth as any other neighbour pair.
   double seam = 0, inner = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    Rng rng(seed);
+    base::Rng rng(seed);
     const auto x = smoothed_noise(16, 64, 0.1, rng);
     for (std::uint32_t j = 0; j < 16; ++j) {
       seam += std::abs(x[j * 64 + 63] - x[j * 64]);
@@ -83,7 +83,7 @@ TEST(Perturbation, PeriodicInPhi) {
 
 TEST(Perturbation, OctavesSumAmplitudesDeterministically) {
   const std::vector<PerturbationOctave> octaves = {{0.1, 0.2}, {0.05, 0.05}};
-  const Rng rng(123);
+  const base::Rng rng(123);
   const auto a = relative_displacement(48, 32, octaves, rng);
   const auto b = relative_displacement(48, 32, octaves, rng);
   EXPECT_EQ(a, b);
@@ -93,10 +93,10 @@ TEST(Perturbation, OctavesSumAmplitudesDeterministically) {
   EXPECT_GT(peak, 0.1);
   // Octave k draws from its own sub-stream: dropping octave 1 leaves octave 0's field as it was.
   const auto first = relative_displacement(48, 32, {octaves[0]}, rng);
-  Rng own = rng.stream("octave/0");
+  base::Rng own = rng.stream("octave/0");
   const auto expected = smoothed_noise(48, 32, 0.2, own);
   for (std::size_t k = 0; k < first.size(); ++k) EXPECT_DOUBLE_EQ(first[k], 0.1 * expected[k]);
-  const auto other = relative_displacement(48, 32, octaves, Rng(124));
+  const auto other = relative_displacement(48, 32, octaves, base::Rng(124));
   EXPECT_NE(a, other);
   const auto none = relative_displacement(48, 32, {}, rng);
   EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](double v) { return v == 0.0; }));

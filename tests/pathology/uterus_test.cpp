@@ -104,7 +104,7 @@ TEST(Uterus, RandomOrgansStayInRangeAndAreValid) {
   const int seeds = 16;
   int retroverted = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    Rng rng(static_cast<std::uint64_t>(seed));
+    base::Rng rng(static_cast<std::uint64_t>(seed));
     const OrganParams p = random_organ_params(rng);
     for (const auto& row : organ_param_table()) {
       const double v = organ_param_value(p, row);
@@ -185,7 +185,7 @@ TEST(Uterus, RegionNamesRoundTrip) {
 }
 
 TEST(Uterus, Deterministic) {
-  Rng a(99), b(99);
+  base::Rng a(99), b(99);
   auto o1 = build_organ(random_organ_params(a));
   auto o2 = build_organ(random_organ_params(b));
   ASSERT_TRUE(o1 && o2);

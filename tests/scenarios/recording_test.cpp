@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "scenarios/checksum.hpp"
+#include "base/checksum.hpp"
 #include "scenarios/recording_writer.hpp"
 
 namespace hysim::scenarios {
@@ -273,7 +273,7 @@ TEST(Recording, OtherFormatVersionAndOtherFilesGetClearErrors) {
   std::string v2 = s.bytes;
   v2[8] = 2;
   // Re-seal the prologue so only the version differs.
-  const auto crc = crc32c(std::as_bytes(std::span(v2.data(), 12)));
+  const auto crc = base::crc32c(std::as_bytes(std::span(v2.data(), 12)));
   for (int i = 0; i < 4; ++i) v2[12 + i] = static_cast<char>((crc >> (8 * i)) & 0xFF);
   const auto rec = read_recording_bytes(v2, "v2.rec");
   ASSERT_FALSE(rec);

@@ -1,4 +1,4 @@
-#include "scenarios/checksum.hpp"
+#include "base/checksum.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hysim::scenarios {
+namespace hysim::base {
 namespace {
 
 std::span<const std::byte> bytes(std::string_view s) { return std::as_bytes(std::span(s.data(), s.size())); }
@@ -71,4 +71,4 @@ TEST(StateHash, EveryBitAndTheLengthMatter) {
 }
 
 }  // namespace
-}  // namespace hysim::scenarios
+}  // namespace hysim::base

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace hysim::pathology {
+namespace hysim::base {
 
 //! One step of SplitMix64 (Steele, Lea, Flood 2014); advances state.
 std::uint64_t splitmix64(std::uint64_t& state);
@@ -39,4 +39,4 @@ class Rng {
   std::uint64_t s_[4];
 };
 
-}  // namespace hysim::pathology
+}  // namespace hysim::base

@@ -1,11 +1,11 @@
-#include "pathology/random.hpp"
+#include "base/random.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-namespace hysim::pathology {
+namespace hysim::base {
 namespace {
 
 TEST(SplitMix64, MatchesReferenceOutput) {
@@ -101,4 +101,4 @@ TEST(Rng, StreamsAreIndependentAndStable) {
 }
 
 }  // namespace
-}  // namespace hysim::pathology
+}  // namespace hysim::base

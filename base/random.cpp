@@ -1,8 +1,8 @@
-#include "pathology/random.hpp"
+#include "base/random.hpp"
 
 #include <cmath>
 
-namespace hysim::pathology {
+namespace hysim::base {
 
 namespace {
 constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -74,4 +74,4 @@ double Rng::normal() {
 
 Rng Rng::stream(std::string_view name) const { return Rng(derive_seed(seed_, name)); }
 
-}  // namespace hysim::pathology
+}  // namespace hysim::base

@@ -1,10 +1,10 @@
-#include "scenarios/checksum.hpp"
+#include "base/checksum.hpp"
 
 #include <array>
 #include <bit>
 #include <cstring>
 
-namespace hysim::scenarios {
+namespace hysim::base {
 
 namespace {
 constexpr std::array<std::uint32_t, 256> make_crc_table() {
@@ -69,4 +69,4 @@ std::uint64_t state_hash(std::span<const std::byte> bytes) {
   return hasher.digest();
 }
 
-}  // namespace hysim::scenarios
+}  // namespace hysim::base

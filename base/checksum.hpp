@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <span>
 
-namespace hysim::scenarios {
+namespace hysim::base {
 
 //! CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), as in iSCSI / ext4; crc32c("123456789")
 //! is 0xE3069283. `crc` continues a previous value (0 to start).
@@ -36,4 +36,4 @@ class StateHasher {
 //! The hash of one span (StateHasher with a single update).
 std::uint64_t state_hash(std::span<const std::byte> bytes);
 
-}  // namespace hysim::scenarios
+}  // namespace hysim::base
