@@ -39,6 +39,11 @@ if(NOT TARGET CLI11::CLI11)
   hysim_missing("CLI11" libcli11-dev)
 endif()
 
+find_package(nlohmann_json 3.10 QUIET)
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  hysim_missing("nlohmann-json 3" nlohmann-json3-dev)
+endif()
+
 find_package(tomlplusplus QUIET)
 if(NOT TARGET tomlplusplus::tomlplusplus)
   hysim_missing("toml++" libtomlplusplus-dev)

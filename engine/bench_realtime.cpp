@@ -4,16 +4,17 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
 #include <vector>
 
+#include "base/json.hpp"
 #include "engine/bench_cases.hpp"
 #include "engine/cli_number.hpp"
 #include "engine/input.hpp"
-#include "engine/json.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/simulation.hpp"
 #include "engine/tick_protection.hpp"
@@ -203,49 +204,45 @@ int run_command(const RealtimeBenchOptions& o, bool json) {
   const TickStats& t = r->tick;
   const TickStats& b = r->baseline;
   if (json) {
-    JsonWriter j;
-    j.begin_object()
-        .field("seconds", o.seconds)
-        .field("tick_ms", o.tick_ms)
-        .field("ticks", t.ticks)
-        .field("wakeups", t.lateness.count())
-        .field("late_fraction", t.late_fraction())
-        .field("late_wakeups", t.late_wakeups)
-        .field("dropped_ticks", t.dropped_ticks)
-        .field("lateness_p50_us", us(t.lateness.percentile_ns(0.5)))
-        .field("lateness_p99_us", us(t.lateness.percentile_ns(0.99)))
-        .field("lateness_max_us", us(t.lateness.max_ns()))
-        .field("tick_compute_mean_us", r->tick_mean_us)
-        .field("tick_compute_max_us", r->tick_max_us)
-        .field("baseline_wakeups", b.lateness.count())
-        .field("baseline_late_fraction", b.late_fraction())
-        .field("baseline_dropped_ticks", b.dropped_ticks)
-        .field("baseline_lateness_p50_us", us(b.lateness.percentile_ns(0.5)))
-        .field("baseline_lateness_p99_us", us(b.lateness.percentile_ns(0.99)))
-        .field("baseline_lateness_max_us", us(b.lateness.max_ns()))
-        .field("baseline",
-               "bare clock_nanosleep(TIMER_ABSTIME) loop, concurrent with the tick, off its core, "
-               "same scheduling policy")
-        .field("device_samples", r->device_samples)
-        .field("device_to_force_ticks", r->device_to_force_median_ticks)
-        .field("device_to_force_max_ticks", r->device_to_force_max_ticks)
-        .field("device_path",
-               "mock hardware sample -> device I/O thread -> tick -> force command -> device I/O "
-               "thread -> hardware write; median over samples set every 7 ms")
-        .field("tick_cpu", r->tick_cpu)
-        .field("realtime_scheduling", r->realtime_scheduling)
-        .field("memory_locked", r->memory_locked)
-        .field("protection", r->protection)
-        .field("physics_restores", r->blowups)
-        .field("scene", "fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior, kept awake");
+    base::Json j;
+    j["seconds"] = o.seconds;
+    j["tick_ms"] = o.tick_ms;
+    j["ticks"] = t.ticks;
+    j["wakeups"] = t.lateness.count();
+    j["late_fraction"] = t.late_fraction();
+    j["late_wakeups"] = t.late_wakeups;
+    j["dropped_ticks"] = t.dropped_ticks;
+    j["lateness_p50_us"] = us(t.lateness.percentile_ns(0.5));
+    j["lateness_p99_us"] = us(t.lateness.percentile_ns(0.99));
+    j["lateness_max_us"] = us(t.lateness.max_ns());
+    j["tick_compute_mean_us"] = r->tick_mean_us;
+    j["tick_compute_max_us"] = r->tick_max_us;
+    j["baseline_wakeups"] = b.lateness.count();
+    j["baseline_late_fraction"] = b.late_fraction();
+    j["baseline_dropped_ticks"] = b.dropped_ticks;
+    j["baseline_lateness_p50_us"] = us(b.lateness.percentile_ns(0.5));
+    j["baseline_lateness_p99_us"] = us(b.lateness.percentile_ns(0.99));
+    j["baseline_lateness_max_us"] = us(b.lateness.max_ns());
+    j["baseline"] =
+        "bare clock_nanosleep(TIMER_ABSTIME) loop, concurrent with the tick, off its core, "
+        "same scheduling policy";
+    j["device_samples"] = r->device_samples;
+    j["device_to_force_ticks"] = r->device_to_force_median_ticks;
+    j["device_to_force_max_ticks"] = r->device_to_force_max_ticks;
+    j["device_path"] =
+        "mock hardware sample -> device I/O thread -> tick -> force command -> device I/O "
+        "thread -> hardware write; median over samples set every 7 ms";
+    j["tick_cpu"] = r->tick_cpu;
+    j["realtime_scheduling"] = r->realtime_scheduling;
+    j["memory_locked"] = r->memory_locked;
+    j["protection"] = r->protection;
+    j["physics_restores"] = r->blowups;
+    j["scene"] = "fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior, kept awake";
     const std::string load = load_average();
-    j.key("load_average_1min");
-    if (load.empty())
-      j.null();
-    else
-      j.raw(load);
-    j.end_object();
-    std::cout << j.str() << "\n";
+    char* end = nullptr;
+    const double load_1min = std::strtod(load.c_str(), &end);
+    j["load_average_1min"] = load.empty() || *end != '\0' ? base::Json(nullptr) : base::Json(load_1min);
+    std::cout << base::json_text(j) << "\n";
   } else {
     std::cout << r->protection << "\n"
               << "tick: " << t.ticks << " ticks, late fraction " << 100.0 * t.late_fraction() << " %, "

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/json.hpp"
+#include "base/json.hpp"
 
 namespace hysim::engine {
 
@@ -145,29 +145,29 @@ std::vector<Eigen::Vector2d> unroll_surface(const std::vector<Eigen::Vector3d>& 
 
 std::string report_json(const ReportInput& in) {
   const auto& m = in.metrics;
-  JsonWriter w;
-  w.begin_object().field("case", in.case_name).field("seed", in.seed).field("hysim", in.hysim_version);
-  w.field("briefing", in.briefing).field("pathologies", in.pathology_summary);
-  w.key("metrics").begin_object();
-  w.field("duration_s", m.duration_s).field("scope_path_length_mm", m.scope_path_length_m * 1e3);
-  w.field("camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI);
-  w.field("max_force_n", m.max_force_n).field("mean_contact_force_n", m.mean_contact_force_n);
-  w.field("time_above_safety_s", m.time_above_safety_s).field("safety_force_n", in.safety_force_n);
-  w.field("perforation_risk_contacts", m.perforation_risk_contacts)
-      .field("perforation_force_n", in.perforation_force_n);
-  w.field("surface_seen_fraction", m.surface_seen_fraction).field("fluid_used_ml", m.fluid_used_m3 * 1e6);
-  w.key("targets").begin_array();
-  for (const auto& t : m.targets) {
-    w.begin_object().field("name", t.name).field("seen", t.seen);
-    w.key("first_seen_s");
-    if (t.seen)
-      w.value(t.first_seen_s);
-    else
-      w.null();
-    w.end_object();
-  }
-  w.end_array().end_object().end_object();
-  return w.str();
+  base::Json metrics = {{"duration_s", m.duration_s},
+                        {"scope_path_length_mm", m.scope_path_length_m * 1e3},
+                        {"camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI},
+                        {"max_force_n", m.max_force_n},
+                        {"mean_contact_force_n", m.mean_contact_force_n},
+                        {"time_above_safety_s", m.time_above_safety_s},
+                        {"safety_force_n", in.safety_force_n},
+                        {"perforation_risk_contacts", m.perforation_risk_contacts},
+                        {"perforation_force_n", in.perforation_force_n},
+                        {"surface_seen_fraction", m.surface_seen_fraction},
+                        {"fluid_used_ml", m.fluid_used_m3 * 1e6}};
+  base::Json targets = base::Json::array();
+  for (const auto& t : m.targets)
+    targets.push_back(
+        {{"name", t.name}, {"seen", t.seen}, {"first_seen_s", t.seen ? base::Json(t.first_seen_s) : nullptr}});
+  metrics["targets"] = std::move(targets);
+  const base::Json report = {{"case", in.case_name},
+                             {"seed", in.seed},
+                             {"hysim", in.hysim_version},
+                             {"briefing", in.briefing},
+                             {"pathologies", in.pathology_summary},
+                             {"metrics", std::move(metrics)}};
+  return base::json_text(report);
 }
 
 std::string report_html(const ReportInput& in) {

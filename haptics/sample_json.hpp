@@ -1,5 +1,5 @@
 // JSON text for samples and decoded reports (`hysim devices --monitor --json`, `--decode`), with
-// user-boundary units: positions in mm, angles in degrees.
+// user-boundary units: positions in mm, angles in degrees; numbers to 9 significant digits.
 #pragma once
 
 #include <span>
@@ -10,11 +10,6 @@
 #include "haptics/sample.hpp"
 
 namespace hysim::haptics {
-
-//! A JSON string literal (quotes and escapes included).
-std::string json_string(const std::string& text);
-//! A finite number with up to 9 significant digits; null if not finite.
-std::string json_number(double value);
 
 //! {"device":..., "t_ms":..., "connected":..., "position":[x,y,z] (mm), "orientation":[w,x,y,z],
 //!  "buttons":mask, ...rates, lens/oblique (deg), gripper, inflow, outflow}
