@@ -1,4 +1,5 @@
-# Fails if a module's source includes a header of a hysim module it does not declare in DEPENDS.
+# Fails if a module's source includes a header of a hysim module it does not declare in DEPENDS,
+# or if a module other than render includes GLFW or GL.
 # Inputs: HYSIM_DAG_SOURCE_DIR (the tree to scan) and HYSIM_DAG_GRAPH, a list of "module=dep,dep".
 # Used at configure time (include) and as the ctest 'module_dag' (cmake -P), so an include added
 # after configuring is still caught.
@@ -19,6 +20,14 @@ foreach(_mod IN LISTS _modules)
   file(GLOB_RECURSE _files "${HYSIM_DAG_SOURCE_DIR}/${_mod}/*.hpp" "${HYSIM_DAG_SOURCE_DIR}/${_mod}/*.cpp"
        "${HYSIM_DAG_SOURCE_DIR}/${_mod}/*.h")
   foreach(_file IN LISTS _files)
+    # Only render touches the window system and GL (windows, keys, drawing).
+    if(NOT _mod STREQUAL "render")
+      file(STRINGS "${_file}" _gl_includes REGEX "^[ \t]*#[ \t]*include[ \t]*<(GLFW|GL)/")
+      foreach(_line IN LISTS _gl_includes)
+        file(RELATIVE_PATH _rel "${HYSIM_DAG_SOURCE_DIR}" "${_file}")
+        list(APPEND _violations "${_rel}: '${_line}' but only module 'render' may include GLFW or GL")
+      endforeach()
+    endif()
     file(STRINGS "${_file}" _includes REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"][a-z]+/")
     foreach(_line IN LISTS _includes)
       string(REGEX MATCH "[<\"]([a-z]+)/" _hit "${_line}")

@@ -565,6 +565,21 @@ void Renderer::present() {
 }
 
 bool Renderer::window_open() const { return impl_->open; }
+
+bool Renderer::key_down(Key key) const {
+  // GLFW's code of each Key, in the enum's order.
+  static constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP, GLFW_KEY_DOWN, GLFW_KEY_W,
+                                     GLFW_KEY_S,    GLFW_KEY_Q,     GLFW_KEY_A,  GLFW_KEY_E,    GLFW_KEY_D,
+                                     GLFW_KEY_I,    GLFW_KEY_K,     GLFW_KEY_L,  GLFW_KEY_J,    GLFW_KEY_SPACE};
+  static_assert(std::size(kGlfwKey) == static_cast<std::size_t>(Key::space) + 1);
+  if (!impl_->options.window) return false;
+  return glfwGetKey(impl_->window, kGlfwKey[static_cast<std::size_t>(key)]) == GLFW_PRESS;
+}
+
+void Renderer::set_title(const std::string& title) {
+  if (impl_->options.window) glfwSetWindowTitle(impl_->window, title.c_str());
+}
+
 int Renderer::width() const { return impl_->options.width; }
 int Renderer::height() const { return impl_->options.height; }
 

@@ -42,6 +42,9 @@ struct Style {
 
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
+//! Keys a window reports as held (the session's keyboard layout is the engine's, docs/session.md).
+enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space };
+
 struct RendererOptions {
   int width = 640;      //!< [px] output frame, [64, 4096]
   int height = 480;     //!< [px]
@@ -77,6 +80,10 @@ class Renderer {
   void present();
   //! False once the user closed the window; always true offscreen.
   bool window_open() const;
+  //! Window mode: whether `key` is held, as of the last present() (which polls events). Offscreen: false.
+  bool key_down(Key key) const;
+  //! Window mode: the window's title. Offscreen: no-op.
+  void set_title(const std::string& title);
 
   int width() const;
   int height() const;

@@ -42,7 +42,13 @@ add_test(NAME module_dag_catches_violation
                  "-DHYSIM_DAG_GRAPH=${dag_graph_arg}" -P ${PROJECT_SOURCE_DIR}/cmake/CheckModuleDag.cmake)
 set_tests_properties(module_dag_catches_violation PROPERTIES
   PASS_REGULAR_EXPRESSION "physics/leaf.hpp: .* module 'physics' does not declare 'render'")
-set_tests_properties(module_dag module_dag_catches_violation PROPERTIES LABELS engine)
+add_test(NAME module_dag_catches_glfw_outside_render
+         COMMAND ${CMAKE_COMMAND} -DHYSIM_DAG_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/engine/dag_fixture
+                 "-DHYSIM_DAG_GRAPH=${dag_graph_arg}" -P ${PROJECT_SOURCE_DIR}/cmake/CheckModuleDag.cmake)
+set_tests_properties(module_dag_catches_glfw_outside_render PROPERTIES
+  PASS_REGULAR_EXPRESSION "engine/window.cpp: .* only module 'render' may include GLFW or GL")
+set_tests_properties(module_dag module_dag_catches_violation module_dag_catches_glfw_outside_render PROPERTIES
+  LABELS engine)
 
 # The command line, as a user calls it.
 add_test(NAME cli_version COMMAND hysim --version)

@@ -1,0 +1,91 @@
+#include "engine/session_input.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+#include "haptics/device_handler.hpp"
+#include "haptics/profile.hpp"
+#include "haptics/scripted_device.hpp"
+
+namespace hysim::engine {
+
+haptics::DeviceSample keyboard_sample(const render::Renderer& window, haptics::DeviceSample previous) {
+  using render::Key;
+  auto key = [&](Key k) { return window.key_down(k) ? 1.0 : 0.0; };
+  haptics::DeviceSample s = previous;
+  s.translation_rate = {key(Key::left) - key(Key::right), key(Key::up) - key(Key::down), key(Key::w) - key(Key::s)};
+  s.rotation_rate = {key(Key::e) - key(Key::d), 0.0, key(Key::q) - key(Key::a)};
+  if (window.key_down(Key::i)) s.inflow = std::min(1.0, s.inflow + 0.02);
+  if (window.key_down(Key::k)) s.inflow = std::max(0.0, s.inflow - 0.02);
+  if (window.key_down(Key::l)) s.outflow = std::min(1.0, s.outflow + 0.02);
+  if (window.key_down(Key::j)) s.outflow = std::max(0.0, s.outflow - 0.02);
+  s.gripper = key(Key::space);
+  s.connected = true;
+  return s;
+}
+
+bool have_display() {
+  const char* d = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (d && *d) || (w && *w);
+}
+
+int make_input(const RunOptions& o, bool window, std::unique_ptr<InputSource>& input, KeyboardInput*& keyboard,
+               std::ostream& out, std::ostream& err) {
+  keyboard = nullptr;
+  const std::string& kind = o.input;
+  if (kind.rfind("mock:", 0) == 0) {
+    const auto script = haptics::load_device_script(kind.substr(5));
+    if (!script) {
+      err << "--input " << kind << ": " << script.error().message << "\n";
+      return exit_code(script.error().kind);
+    }
+    input = std::make_unique<ScriptInput>(*script);
+    return 0;
+  }
+  if (kind == "tour") return 0;  // made once the scene is loaded (it plans on the scene)
+  if (kind == "keyboard") {
+    if (!window) {
+      err << "--input keyboard: needs a window (drop --headless, and have a display)\n";
+      return exit_code(ErrorKind::bad_input);
+    }
+    auto k = std::make_unique<KeyboardInput>();
+    keyboard = k.get();
+    input = std::move(k);
+    return 0;
+  }
+  if (kind != "auto" && kind != "hid" && kind != "falcon") {
+    err << "--input " << kind << ": unknown input (allowed: auto, tour, keyboard, mock:SCRIPT, hid, falcon)\n";
+    return exit_code(ErrorKind::bad_input);
+  }
+  haptics::DeviceHandler handler(haptics::load_profile_dir(haptics::default_profile_dir()));
+  if (!o.falcon_firmware.empty()) handler.set_falcon_firmware(o.falcon_firmware);
+  auto endoscope = handler.open_role(haptics::Role::endoscope);
+  auto instrument = handler.open_role(haptics::Role::instrument);
+  const bool none =
+      endoscope->state() == haptics::DeviceState::absent && instrument->state() == haptics::DeviceState::absent;
+  if (none && kind != "auto") {
+    err << "--input " << kind << ": no device found (see `hysim devices` for permissions and udev rules)\n";
+    return exit_code(ErrorKind::device);
+  }
+  if (none) {
+    if (window) {
+      auto k = std::make_unique<KeyboardInput>();
+      keyboard = k.get();
+      input = std::move(k);
+      out << "hysim: no device connected: keyboard (" << kKeyHelp << ")\n";
+    } else {
+      out << "hysim: no device connected: built-in inspection tour\n";  // made with the scene
+    }
+    return 0;
+  }
+  // The instrument device may be the endoscope itself (one device serving both roles).
+  if (endoscope->state() == haptics::DeviceState::absent) std::swap(endoscope, instrument);
+  endoscope->start();
+  instrument->start();
+  input = std::make_unique<DeviceInput>(std::move(endoscope), std::move(instrument));
+  return 0;
+}
+
+}  // namespace hysim::engine

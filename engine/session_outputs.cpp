@@ -1,0 +1,100 @@
+#include "engine/session_outputs.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "base/output_files.hpp"
+#include "engine/report.hpp"
+#include "engine/session_view.hpp"
+#include "render/image.hpp"
+#include "render/renderer.hpp"
+
+namespace hysim::engine {
+
+namespace {
+
+// An output that could not be written fails the session (exit 1), whatever the renderer's or the
+// file system's error kind: the session itself ran.
+constexpr int kExitFailure = 1;
+
+int write_screenshot(const std::string& path, const Simulation& sim, const std::string& briefing, std::ostream& out,
+                     std::ostream& err) {
+  auto renderer = render::Renderer::create({.width = 640, .height = 480, .window = false});
+  if (!renderer) {
+    err << "--screenshot " << path << ": " << renderer.error().message << "\n";
+    return kExitFailure;
+  }
+  const Snapshot s = sim.make_snapshot();
+  const SessionMeshView mesh(sim.scene());
+  auto& r = *renderer.value();
+  if (auto st = r.upload(mesh.view(s)); !st) {
+    err << "--screenshot " << path << ": " << st.error().message << "\n";
+    return kExitFailure;
+  }
+  if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), {}, overlay_of(s, briefing)); !st) {
+    err << "--screenshot " << path << ": " << st.error().message << "\n";
+    return kExitFailure;
+  }
+  base::OutputSet png;
+  if (auto st = render::save_png(r.read_pixels(), png.stage(path).string()); !st) {
+    err << "--screenshot " << path << ": " << st.error().message << "\n";
+    return kExitFailure;
+  }
+  if (const auto error = png.commit()) {
+    err << "--screenshot: " << *error << "\n";
+    return kExitFailure;
+  }
+  out << "hysim: screenshot " << path << "\n";
+  return 0;
+}
+
+ReportInput report_input(const LoadedSession& l, const std::string& case_name, const SightTracker& sight) {
+  ReportInput in;
+  in.case_name = case_name;
+  in.briefing = l.session.briefing;
+  in.seed = l.session.seed;
+  in.hysim_version = build_version();
+  in.pathology_summary = l.sim->scene().summary;
+  in.metrics = l.sim->metrics().metrics();
+  sight.apply(in.metrics);
+  in.trace = l.sim->metrics().trace();
+  const auto& mesh = l.sim->scene().mesh;
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (!l.sim->scene().cavity_triangle[t]) continue;
+    const auto& tri = mesh.triangles[t];
+    in.surface_centroids_m.push_back((mesh.vertices_m[tri[0]] + mesh.vertices_m[tri[1]] + mesh.vertices_m[tri[2]]) /
+                                     3.0);
+    in.surface_seen.push_back(sight.map().seen()[t]);
+  }
+  in.safety_force_n = l.sim->options().metrics.safety_force_n;
+  in.perforation_force_n = l.sim->options().metrics.perforation_force_n;
+  return in;
+}
+
+}  // namespace
+
+int finish(LoadedSession& l, const std::string& case_name, const SightTracker& sight, const std::string& report,
+           const std::string& screenshot, std::ostream& out, std::ostream& err) {
+  int rc = 0;
+  const auto in = report_input(l, case_name, sight);
+  const auto& m = in.metrics;
+  out << "hysim: " << l.sim->ticks() << " ticks (" << l.sim->time_s() << " s simulated); path "
+      << m.scope_path_length_m * 1e3 << " mm; max force " << m.max_force_n << " N; cavity seen "
+      << 100.0 * m.surface_seen_fraction << " %; physics restores " << l.sim->state().blowups << ", asleep "
+      << (l.sim->ticks()
+              ? 100.0 * static_cast<double>(l.sim->state().asleep_ticks) / static_cast<double>(l.sim->ticks())
+              : 0.0)
+      << " % of ticks\n";
+  if (!report.empty()) {
+    if (const auto st = write_report(report, in); !st) {
+      err << st.error().message << "\n";
+      rc = kExitFailure;
+    } else {
+      out << "hysim: report " << (std::filesystem::path(report) / "report.html").string() << "\n";
+    }
+  }
+  if (!screenshot.empty()) rc = std::max(rc, write_screenshot(screenshot, *l.sim, l.session.briefing, out, err));
+  return rc;
+}
+
+}  // namespace hysim::engine
