@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
+#include "base/expected.hpp"
 #include "engine/cli.hpp"
 #include "engine/tick_clock.hpp"
-#include "base/expected.hpp"
 
 namespace hysim::engine {
 

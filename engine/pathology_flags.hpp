@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "pathology/designer.hpp"
 #include "base/expected.hpp"
+#include "pathology/designer.hpp"
 
 namespace hysim::engine {
 

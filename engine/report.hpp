@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/metrics.hpp"
 #include "base/expected.hpp"
+#include "engine/metrics.hpp"
 
 namespace hysim::engine {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "pathology/mesh.hpp"
 #include "base/expected.hpp"
+#include "pathology/mesh.hpp"
 #include "physics/model.hpp"
 
 namespace hysim::pathology {

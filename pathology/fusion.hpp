@@ -8,10 +8,10 @@
 #include <optional>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "pathology/designer.hpp"
 #include "pathology/mesh.hpp"
 #include "pathology/uterus.hpp"
-#include "base/expected.hpp"
 
 namespace hysim::pathology {
 

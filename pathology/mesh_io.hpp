@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "pathology/mesh.hpp"
 #include "base/expected.hpp"
+#include "pathology/mesh.hpp"
 
 namespace hysim::pathology {
 

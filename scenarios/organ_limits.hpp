@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "pathology/uterus.hpp"
 #include "base/expected.hpp"
+#include "pathology/uterus.hpp"
 
 namespace hysim::scenarios {
 

@@ -16,8 +16,8 @@
 #include <variant>
 #include <vector>
 
-#include "haptics/sample.hpp"
 #include "base/expected.hpp"
+#include "haptics/sample.hpp"
 
 namespace hysim::scenarios {
 

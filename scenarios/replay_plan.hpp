@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "haptics/sample.hpp"
 #include "base/expected.hpp"
+#include "haptics/sample.hpp"
 #include "scenarios/recording.hpp"
 
 namespace hysim::scenarios {
