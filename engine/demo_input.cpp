@@ -19,7 +19,7 @@ constexpr double kSerosaKeepM = 3.0e-3;     // the demonstration stays this far 
 constexpr double kPhaseTimeoutS = 6.0;      // a move that cannot arrive is given up
 constexpr int kMaxRounds = 8;               // rasters in a row that found nothing to cut
 constexpr int kMaxCollectRounds = 6;
-constexpr int kMaxFutilePasses = 24;        // passes in a row that removed nothing: the loop cannot reach the rest
+constexpr int kMaxFutilePasses = 12;        // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
 constexpr double kStripDepthM = 3.0e-3;
 constexpr double kPressN = 0.25;            // a sheath pressing harder than this is standing too close
@@ -122,7 +122,12 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
     const double top = g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m;
     z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : std::max(0.25e-3, top - 1.5e-3);
   }
-  if (futile_passes_ > kMaxFutilePasses) return false;
+  if (futile_passes_ > kMaxFutilePasses) {
+    // The loop cannot reach what this raster planned: a new raster, one strip deeper.
+    futile_passes_ = 0;
+    ++empty_sweeps_;
+    raster_index_ = raster_count_;
+  }
   for (int round = 0; round < 2; ++round) {
     if (raster_index_ >= raster_count_) {
       // Strips from the top down: a raster takes at most kStripDepthM below the top of what is left.

@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "base/expected.hpp"
 #include "pathology/designer.hpp"
-#include "physics/expected.hpp"
 
 namespace hysim::engine {
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/json.hpp"
+#include "base/json.hpp"
 
 namespace hysim::engine {
 
@@ -145,56 +145,52 @@ std::vector<Eigen::Vector2d> unroll_surface(const std::vector<Eigen::Vector3d>& 
 
 std::string report_json(const ReportInput& in) {
   const auto& m = in.metrics;
-  JsonWriter w;
-  w.begin_object().field("case", in.case_name).field("seed", in.seed).field("hysim", in.hysim_version);
-  w.field("briefing", in.briefing).field("pathologies", in.pathology_summary);
-  w.key("metrics").begin_object();
-  w.field("duration_s", m.duration_s).field("scope_path_length_mm", m.scope_path_length_m * 1e3);
-  w.field("camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI);
-  w.field("max_force_n", m.max_force_n).field("mean_contact_force_n", m.mean_contact_force_n);
-  w.field("time_above_safety_s", m.time_above_safety_s).field("safety_force_n", in.safety_force_n);
-  w.field("perforation_risk_contacts", m.perforation_risk_contacts)
-      .field("perforation_force_n", in.perforation_force_n);
-  w.field("surface_seen_fraction", m.surface_seen_fraction).field("fluid_used_ml", m.fluid_used_m3 * 1e6);
-  w.key("targets").begin_array();
-  for (const auto& t : m.targets) {
-    w.begin_object().field("name", t.name).field("seen", t.seen);
-    w.key("first_seen_s");
-    if (t.seen)
-      w.value(t.first_seen_s);
-    else
-      w.null();
-    w.end_object();
-  }
-  w.end_array().end_object();
+  base::Json metrics = {{"duration_s", m.duration_s},
+                        {"scope_path_length_mm", m.scope_path_length_m * 1e3},
+                        {"camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI},
+                        {"max_force_n", m.max_force_n},
+                        {"mean_contact_force_n", m.mean_contact_force_n},
+                        {"time_above_safety_s", m.time_above_safety_s},
+                        {"safety_force_n", in.safety_force_n},
+                        {"perforation_risk_contacts", m.perforation_risk_contacts},
+                        {"perforation_force_n", in.perforation_force_n},
+                        {"surface_seen_fraction", m.surface_seen_fraction},
+                        {"fluid_used_ml", m.fluid_used_m3 * 1e6}};
+  base::Json targets = base::Json::array();
+  for (const auto& t : m.targets)
+    targets.push_back(
+        {{"name", t.name}, {"seen", t.seen}, {"first_seen_s", t.seen ? base::Json(t.first_seen_s) : nullptr}});
+  metrics["targets"] = std::move(targets);
+  const base::Json report = {{"case", in.case_name},
+                             {"seed", in.seed},
+                             {"hysim", in.hysim_version},
+                             {"briefing", in.briefing},
+                             {"pathologies", in.pathology_summary},
+                             {"metrics", std::move(metrics)}};
+  base::Json report_with = report;
   if (in.resection) {
     const ResectionReport& r = *in.resection;
-    w.key("resection").begin_object();
-    w.key("pathologies").begin_array();
+    base::Json pathologies = base::Json::array();
     for (const auto& p : r.pathologies)
-      w.begin_object()
-          .field("name", p.name)
-          .field("removed_fraction", p.removed_fraction)
-          .field("target_fraction", p.target_fraction)
-          .field("residual_base_mm3", p.residual_base_m3 * 1e9)
-          .field("residual_stalk_mm", p.residual_height_m * 1e3)
-          .field("peduncle_cut", p.peduncle_cut)
-          .field("taken_out", p.taken_out)
-          .end_object();
-    w.end_array();
-    w.field("healthy_removed_mm3", r.healthy_removed_m3 * 1e9).field("cuts", r.cuts);
-    w.field("chips_left", r.chips_left).field("chips_out", r.chips_out).field("perforations", r.perforations);
-    w.key("time_to_complete_s");
-    if (r.time_to_complete_s)
-      w.value(*r.time_to_complete_s);
-    else
-      w.null();
-    w.end_object();
+      pathologies.push_back({{"name", p.name},
+                             {"removed_fraction", p.removed_fraction},
+                             {"target_fraction", p.target_fraction},
+                             {"residual_base_mm3", p.residual_base_m3 * 1e9},
+                             {"residual_stalk_mm", p.residual_height_m * 1e3},
+                             {"peduncle_cut", p.peduncle_cut},
+                             {"taken_out", p.taken_out}});
+    report_with["resection"] = {{"pathologies", std::move(pathologies)},
+                                {"healthy_removed_mm3", r.healthy_removed_m3 * 1e9},
+                                {"cuts", r.cuts},
+                                {"chips_left", r.chips_left},
+                                {"chips_out", r.chips_out},
+                                {"perforations", r.perforations},
+                                {"time_to_complete_s", r.time_to_complete_s ? base::Json(*r.time_to_complete_s) : nullptr}};
   }
-  w.key("complications").begin_array();
-  for (const auto& c : in.complications) w.begin_object().field("kind", c.kind).field("t_s", c.t_s).end_object();
-  w.end_array().end_object();
-  return w.str();
+  base::Json complications = base::Json::array();
+  for (const auto& c : in.complications) complications.push_back({{"kind", c.kind}, {"t_s", c.t_s}});
+  report_with["complications"] = std::move(complications);
+  return base::json_text(report_with);
 }
 
 std::string report_html(const ReportInput& in) {

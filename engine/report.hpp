@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "engine/metrics.hpp"
-#include "physics/expected.hpp"
 
 namespace hysim::engine {
 

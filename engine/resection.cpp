@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "engine/report.hpp"
-#include "scenarios/checksum.hpp"
+#include "base/checksum.hpp"
 
 namespace hysim::engine {
 
@@ -595,11 +595,11 @@ void Resection::fill_report(ResectionReport& r, std::vector<ReportedComplication
 std::uint64_t Resection::hash(std::uint64_t seed) const {
   std::uint64_t h = seed;
   const auto fold = [&h](std::span<const std::byte> bytes) {
-    const std::uint64_t x = scenarios::state_hash(bytes);
+    const std::uint64_t x = base::state_hash(bytes);
     std::byte both[16];
     std::memcpy(both, &h, 8);
     std::memcpy(both + 8, &x, 8);
-    h = scenarios::state_hash(std::span<const std::byte>(both, 16));
+    h = base::state_hash(std::span<const std::byte>(both, 16));
   };
   for (const auto& b : bodies_) {
     fold(std::as_bytes(std::span(b.grid.cell)));

@@ -17,7 +17,7 @@
 #include "pathology/fusion.hpp"
 #include "pathology/mesh.hpp"
 #include "physics/cut_volume.hpp"
-#include "physics/expected.hpp"
+#include "base/expected.hpp"
 #include "physics/model.hpp"
 #include "physics/state.hpp"
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 
+#include "base/expected.hpp"
 #include "pathology/mesh.hpp"
-#include "physics/expected.hpp"
 
 namespace hysim::pathology {
 

@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
+#include "base/expected.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/mesh_view.hpp"
-#include "render/result.hpp"
 
 namespace hysim::render {
 
@@ -42,6 +42,9 @@ struct Style {
 
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
+//! Keys a window reports as held (the session's keyboard layout is the engine's, docs/session.md).
+enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space };
+
 struct RendererOptions {
   int width = 640;      //!< [px] output frame, [64, 4096]
   int height = 480;     //!< [px]
@@ -54,17 +57,17 @@ class Renderer {
  public:
   //! A renderer with its own GL context; an error (never a crash) when no OpenGL 3.3 core context
   //! can be had (no display, GL too old) or the options are out of range.
-  static Result<std::unique_ptr<Renderer>> create(const RendererOptions& options);
+  static Expected<std::unique_ptr<Renderer>> create(const RendererOptions& options);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   //! Copies the mesh to the GPU (call once per frame with the current snapshot; the spans are not
   //! kept). Normals are recomputed (area-weighted) unless the view carries them.
-  RenderStatus upload(const MeshView& mesh);
+  Status upload(const MeshView& mesh);
 
   //! Draws the last uploaded mesh in the current view mode into the output frame.
-  RenderStatus draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
+  Status draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
 
   //! The output frame, top row first.
   Image read_pixels() const;
@@ -77,6 +80,10 @@ class Renderer {
   void present();
   //! False once the user closed the window; always true offscreen.
   bool window_open() const;
+  //! Window mode: whether `key` is held, as of the last present() (which polls events). Offscreen: false.
+  bool key_down(Key key) const;
+  //! Window mode: the window's title. Offscreen: no-op.
+  void set_title(const std::string& title);
 
   int width() const;
   int height() const;

@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "base/expected.hpp"
 #include "pathology/uterus.hpp"
-#include "physics/expected.hpp"
 
 namespace hysim::scenarios {
 

@@ -16,8 +16,8 @@
 #include <variant>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "haptics/sample.hpp"
-#include "physics/expected.hpp"
 
 namespace hysim::scenarios {
 

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "haptics/sample.hpp"
-#include "physics/expected.hpp"
 #include "scenarios/recording.hpp"
 
 namespace hysim::scenarios {

@@ -384,3 +384,46 @@ TEST(ResectionSession, TheDemonstrationNeedsAResectCase) {
 
 }  // namespace
 }  // namespace hysim::engine
+
+namespace hysim::engine {
+namespace {
+
+// The demonstration on the library's resect cases (seed 1), against the targets: at least
+// 95 % removed of every polyp and FIGO 0/1 myoma, 80 % of a FIGO 2, with no complication. The
+// polyp cases run always; the myoma cases take minutes in the sanitizer build and run with
+// HYSIM_DEMO_LIBRARY=full (docs/resection.md has the measured results).
+struct LibraryCase {
+  const char* file;
+  double target;
+  bool myoma;
+};
+
+double removed_percent(const std::string& out) {
+  const auto at = out.find(": removed ");
+  return at == std::string::npos ? -1.0 : std::stod(out.substr(at + 10));
+}
+
+TEST(ResectionSession, TheDemonstrationResectsTheLibraryCases) {
+  const bool full = std::getenv("HYSIM_DEMO_LIBRARY") && std::string(std::getenv("HYSIM_DEMO_LIBRARY")) == "full";
+  const LibraryCase cases[] = {{"resect-polyp-pedunculated.toml", 95.0, false},
+                               {"resect-polyp-sessile.toml", 95.0, false},
+                               {"resect-myoma-figo0.toml", 95.0, true},
+                               {"resect-myoma-figo1.toml", 95.0, true},
+                               {"resect-myoma-figo2.toml", 80.0, true}};
+  for (const auto& c : cases) {
+    if (c.myoma && !full) continue;
+    RunOptions o;
+    o.case_path = std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/" + c.file;
+    o.seed = 1;
+    o.input = "demo";
+    std::ostringstream out, err;
+    o.headless = true;
+    ASSERT_EQ(run_session(o, out, err), 0) << c.file << ": " << err.str();
+    EXPECT_GE(removed_percent(out.str()), c.target) << c.file << "\n" << out.str();
+    EXPECT_EQ(out.str().find("hysim: complication:"), std::string::npos) << c.file << "\n" << out.str();
+    EXPECT_EQ(out.str().find("complete no"), std::string::npos) << c.file << "\n" << out.str();
+  }
+}
+
+}  // namespace
+}  // namespace hysim::engine
