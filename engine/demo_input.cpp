@@ -41,7 +41,7 @@ Vec3 tool_y(const ScopePose& pose) {
 
 }  // namespace
 
-DemoInput::DemoInput(const Simulation& sim) : sim_(sim) {}
+DemoInput::DemoInput(const Simulation& sim) : sim_(sim), trace_(std::getenv("HYSIM_DEMO_TRACE") != nullptr) {}
 
 DemoInput::Aim DemoInput::standing_off(const Aim& aim) const {
   const double room = sim_.scene().scope.max_extension_m - 1e-3 - aim.extension_m;
@@ -237,7 +237,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
   std::uint32_t buttons = 0;
   const double canal_m = sc.start_insertion_m - kStartPastInternalOsM;
   const auto start = [&](Phase p) {
-    if (std::getenv("HYSIM_DEMO_TRACE"))
+    if (trace_)
       std::fprintf(stderr, "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u, path %.1f mm, force %.2f N)\n", t_s,
                    static_cast<int>(phase_), static_cast<int>(p), static_cast<int>(r.instrument()), body_,
                    body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left(),

@@ -58,6 +58,7 @@ class DemoInput final : public InputSource {
   Aim standing_off(const Aim& aim) const;
 
   const Simulation& sim_;
+  bool trace_ = false;  // HYSIM_DEMO_TRACE set: each phase change is printed to stderr
   Phase phase_ = Phase::choose;
   Phase after_ = Phase::choose;  // what follows a settle or a switch
   Instrument wanted_ = Instrument::loop_electrode;
