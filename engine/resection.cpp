@@ -78,6 +78,24 @@ bool fit_sphere(const std::vector<Vector3d>& pts, Vector3d& centre, double& radi
   return true;
 }
 
+// Removes the body's pathology cells above layer k (they leave as a piece or a chip); adds their
+// current world centres to sum and returns how many there were.
+std::uint32_t take_above(CutBody& b, int k, Vector3d& sum) {
+  std::uint32_t cells = 0;
+  for (int kk = k + 1; kk < b.grid.nz; ++kk)
+    for (int j = 0; j < b.grid.ny; ++j)
+      for (int i = 0; i < b.grid.nx; ++i) {
+        const std::size_t idx = b.grid.index(i, j, kk);
+        if (b.grid.tissue(idx) != physics::CutTissue::pathology || !b.grid.solid(idx)) continue;
+        b.grid.cell[idx] |= physics::kCutRemoved;
+        --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
+        ++b.grid.removed_pathology;
+        ++cells;
+        sum += b.to_current(b.grid.to_world(b.grid.local_centre(i, j, kk)));
+      }
+  return cells;
+}
+
 // Semi-implicit (backward Euler) step of a damped spring body: stable for any stiffness.
 void spring_step(Vector3d& x, Vector3d& v, const Vector3d& force, double mass, double k, double c, double h) {
   v = (v + h * (force - k * x) / mass) / (1.0 + h * c / mass + h * h * k / mass);
@@ -399,17 +417,7 @@ void Resection::check_severed(CutBody& b, double t_s) {
   const double free_cells = static_cast<double>(b.grid.pathology_cells - b.grid.removed_pathology) - static_cast<double>(below);
   if (free_cells < kFreePieceFraction * b.grid.pathology_cells) {
     // A small piece cut off is a chip of this stroke; the body stays on its base.
-    for (int kk = k + 1; kk < b.grid.nz; ++kk)
-      for (int j = 0; j < b.grid.ny; ++j)
-        for (int i = 0; i < b.grid.nx; ++i) {
-          const std::size_t idx = b.grid.index(i, j, kk);
-          if (b.grid.tissue(idx) != physics::CutTissue::pathology || !b.grid.solid(idx)) continue;
-          b.grid.cell[idx] |= physics::kCutRemoved;
-          --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
-          ++b.grid.removed_pathology;
-          ++stroke_cells_;
-          stroke_sum_m_ += b.to_current(b.grid.to_world(b.grid.local_centre(i, j, kk)));
-        }
+    stroke_cells_ += take_above(b, k, stroke_sum_m_);
     return;
   }
   detach(b, k, t_s, false);
@@ -419,18 +427,7 @@ void Resection::detach(CutBody& b, int k, double t_s, bool held) {
   const auto index = static_cast<std::size_t>(&b - bodies_.data());
   // The free part leaves the grid as one piece, floating where it was.
   Vector3d sum = Vector3d::Zero();
-  std::uint32_t cells = 0;
-  for (int kk = k + 1; kk < b.grid.nz; ++kk)
-    for (int j = 0; j < b.grid.ny; ++j)
-      for (int i = 0; i < b.grid.nx; ++i) {
-        const std::size_t idx = b.grid.index(i, j, kk);
-        if (b.grid.tissue(idx) != physics::CutTissue::pathology || !b.grid.solid(idx)) continue;
-        b.grid.cell[idx] |= physics::kCutRemoved;
-        --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
-        ++b.grid.removed_pathology;
-        ++cells;
-        sum += b.to_current(b.grid.to_world(b.grid.local_centre(i, j, kk)));
-      }
+  const std::uint32_t cells = take_above(b, k, sum);
   b.attached = false;
   b.grasped = false;
   b.peduncle_cut = true;

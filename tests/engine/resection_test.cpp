@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/bench_cases.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/session.hpp"
 #include "scenarios/case.hpp"
@@ -37,20 +38,8 @@ stalk_width_mm = 5
 stalk_length_mm = 4
 )";
 
-constexpr const char* kFigo1 = R"(format = 1
-title = "t"
-briefing = "b"
-[task]
-kind = "resect"
-[organ]
-ap_depth_mm = 20
-[[pathology]]
-type = "myoma"
-figo = 1
-location = "anterior"
-diameter_mm = 12
-intramural_fraction = 0.35
-)";
+// The FIGO 1 case is the resection bench scene (engine/bench_cases.hpp).
+const char* const kFigo1 = kResectBenchCase;
 
 constexpr const char* kPolyp = R"(format = 1
 title = "t"
