@@ -2,9 +2,9 @@
 // and the plain SoA double loop), the per-tick time of the default scene with a myoma and with a
 // polyp by phase, substeps per region, and the myoma/polyp force-displacement curves, as one JSON
 // object (--json) or a short report.
-#include <cstdio>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -14,9 +14,9 @@
 #include "engine/bench_realtime.hpp"
 #include "engine/cli_number.hpp"
 #include "engine/commands.hpp"
+#include "engine/demo_input.hpp"
 #include "engine/probe_site.hpp"
 #include "engine/scene_setup.hpp"
-#include "engine/demo_input.hpp"
 #include "physics/bench.hpp"
 #include "physics/lattice.hpp"
 #include "physics/probe.hpp"

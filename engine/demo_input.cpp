@@ -9,21 +9,22 @@ namespace hysim::engine {
 
 namespace {
 
-constexpr double kCutSpeedMPerS = 0.015;    // loop travel while cutting (a stroke of 1.5 cm a second)
-constexpr double kMoveSpeedMPerS = 0.030;   // loop travel while placing it
-constexpr double kRasterStepXM = 3.0e-3;    // across the loop (4.4 mm wide)
-constexpr double kRasterStepYM = 1.6e-3;    // down the loop (2.2 mm deep)
-constexpr double kScanStepM = 0.25e-3;      // along a pass, planning
-constexpr double kScanReachM = 0.030;       // planned either side of the raster point
-constexpr double kSerosaKeepM = 3.0e-3;     // the demonstration stays this far from the serosa
-constexpr double kPhaseTimeoutS = 6.0;      // a move that cannot arrive is given up
-constexpr int kMaxRounds = 8;               // rasters in a row that found nothing to cut
+constexpr double kCutSpeedMPerS = 0.015;   // loop travel while cutting (a stroke of 1.5 cm a second)
+constexpr double kMoveSpeedMPerS = 0.030;  // loop travel while placing it
+constexpr double kRasterStepXM = 3.0e-3;   // across the loop (4.4 mm wide)
+constexpr double kRasterStepYM = 1.6e-3;   // down the loop (2.2 mm deep)
+constexpr double kScanStepM = 0.25e-3;     // along a pass, planning
+constexpr double kScanReachM = 0.030;      // planned either side of the raster point
+constexpr double kSerosaKeepM = 3.0e-3;    // the demonstration stays this far from the serosa
+constexpr double kPhaseTimeoutS = 6.0;     // a move that cannot arrive is given up
+constexpr int kMaxRounds = 8;              // rasters in a row that found nothing to cut
 constexpr int kMaxCollectRounds = 6;
-constexpr int kMaxFutilePasses = 12;        // passes in a row that removed nothing: the loop cannot reach the rest
+constexpr int kMaxFutilePasses = 12;  // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
 constexpr double kStripDepthM = 3.0e-3;
-constexpr double kPressN = 0.25;            // a sheath pressing harder than this is standing too close
-constexpr double kMaxStandoffM = 0.012;     // how deep one raster of strips goes below the top        // the scope backs off this far between passes
+constexpr double kPressN = 0.25;  // a sheath pressing harder than this is standing too close
+constexpr double kMaxStandoffM =
+    0.012;  // how deep one raster of strips goes below the top        // the scope backs off this far between passes
 
 double clamp1(double v) { return std::clamp(v, -1.0, 1.0); }
 
@@ -94,7 +95,8 @@ double DemoInput::neck_z_m(const CutBody& b) const {
   const auto& g = b.grid;
   int widest = g.base_layer;
   for (int k = g.base_layer; k < g.nz; ++k)
-    if (g.layer_pathology[static_cast<std::size_t>(k)] > g.layer_pathology[static_cast<std::size_t>(widest)]) widest = k;
+    if (g.layer_pathology[static_cast<std::size_t>(k)] > g.layer_pathology[static_cast<std::size_t>(widest)])
+      widest = k;
   int neck = g.base_layer;
   for (int k = g.base_layer; k <= widest; ++k)
     if (g.layer_pathology[static_cast<std::size_t>(k)] <= g.layer_pathology[static_cast<std::size_t>(neck)]) neck = k;
@@ -238,10 +240,12 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
   const double canal_m = sc.start_insertion_m - kStartPastInternalOsM;
   const auto start = [&](Phase p) {
     if (trace_)
-      std::fprintf(stderr, "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u, path %.1f mm, force %.2f N)\n", t_s,
-                   static_cast<int>(phase_), static_cast<int>(p), static_cast<int>(r.instrument()), body_,
-                   body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left(),
-                   sim_.metrics().metrics().scope_path_length_m * 1e3, sim_.state().device_force_n.norm());
+      std::fprintf(
+          stderr,
+          "demo %.3f s: phase %d -> %d (instrument %d, body %zu, removed %.4f, chips %u, path %.1f mm, force %.2f N)\n",
+          t_s, static_cast<int>(phase_), static_cast<int>(p), static_cast<int>(r.instrument()), body_,
+          body_ < r.bodies().size() ? r.bodies()[body_].removed_fraction() : 1.0, r.chips_left(),
+          sim_.metrics().metrics().scope_path_length_m * 1e3, sim_.state().device_force_n.norm());
     phase_ = p;
     phase_start_s_ = t_s;
   };
@@ -288,7 +292,8 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         Vec3 head = b.to_current(b.grid.to_world(b.vertex_local_m[0]));
         double best = -1e30;
         for (std::uint32_t i = 0; i < b.vertex_count; ++i)
-          if (b.vertex_local_m[i].z() > best) best = b.vertex_local_m[i].z(), head = b.to_current(b.grid.to_world(b.vertex_local_m[i]));
+          if (b.vertex_local_m[i].z() > best)
+            best = b.vertex_local_m[i].z(), head = b.to_current(b.grid.to_world(b.vertex_local_m[i]));
         work_aim_ = aim_at(head, 0.004, rc.jaw_length_m);
         pass_.start = work_aim_;
         after_ = Phase::grasp;
@@ -338,8 +343,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
     case Phase::retreat: {
       // Loop in and the scope back before going across, so the loop never drags through tissue.
       const bool in_sheath = move_extension(0.0, kMoveSpeedMPerS);
-      if (in_sheath && drive_to(back_, e, 4.0)) start(Phase::approach);
-      else if (timed_out()) start(Phase::approach);
+      if (in_sheath && drive_to(back_, e, 4.0))
+        start(Phase::approach);
+      else if (timed_out())
+        start(Phase::approach);
       break;
     }
     case Phase::approach: {
@@ -352,8 +359,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       const Aim aim = standing_off(pass_.start);
       const bool there = drive_to(aim, e);
       const bool out = move_extension(aim.extension_m, kMoveSpeedMPerS);
-      if (there && out) start(after_);
-      else if (timed_out()) start(Phase::choose);
+      if (there && out)
+        start(after_);
+      else if (timed_out())
+        start(Phase::choose);
       break;
     }
     case Phase::cut_in:
@@ -367,8 +376,10 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       drive_to(standing_off(pass_.start), e);
       if (move_extension(standing_off(pass_.start).extension_m, kCutSpeedMPerS)) {
         // A pass that removed nothing does not count as progress (the raster gives up after a few).
-        if (total_removed(r) > removed_before_) empty_sweeps_ = futile_passes_ = 0;
-        else ++futile_passes_;
+        if (total_removed(r) > removed_before_)
+          empty_sweeps_ = futile_passes_ = 0;
+        else
+          ++futile_passes_;
         start(Phase::choose);
       }
       break;

@@ -26,18 +26,18 @@ class DemoInput final : public InputSource {
 
  private:
   enum class Phase : std::uint8_t {
-    choose,      // pick the next thing to do
-    switch_to,   // press the switch until the wanted instrument is on
-    retreat,     // loop in, scope back from the tissue
-    approach,    // across to the next pass, still backed off
-    move,        // drive the scope to the planned pose, pedal off
-    cut_in,      // pedal on, loop out along the pass
-    cut_out,     // pedal on, loop back
-    grasp,       // close the jaws
-    pull,        // a grasped polyp: draw back until its base tears
-    withdraw,    // jaws closed, tip back into the cervical canal
-    release,     // open the jaws in the canal
-    settle,      // wait (chips drifting to the sheath)
+    choose,     // pick the next thing to do
+    switch_to,  // press the switch until the wanted instrument is on
+    retreat,    // loop in, scope back from the tissue
+    approach,   // across to the next pass, still backed off
+    move,       // drive the scope to the planned pose, pedal off
+    cut_in,     // pedal on, loop out along the pass
+    cut_out,    // pedal on, loop back
+    grasp,      // close the jaws
+    pull,       // a grasped polyp: draw back until its base tears
+    withdraw,   // jaws closed, tip back into the cervical canal
+    release,    // open the jaws in the canal
+    settle,     // wait (chips drifting to the sheath)
     done,
   };
   struct Aim {
@@ -62,24 +62,24 @@ class DemoInput final : public InputSource {
   Phase phase_ = Phase::choose;
   Phase after_ = Phase::choose;  // what follows a settle or a switch
   Instrument wanted_ = Instrument::loop_electrode;
-  std::size_t body_ = 0;           // the pathology being resected
-  int raster_index_ = 0;           // next raster line to try
+  std::size_t body_ = 0;  // the pathology being resected
+  int raster_index_ = 0;  // next raster line to try
   int raster_count_ = 0;
   int raster_columns_ = 1;
-  int empty_sweeps_ = 0;           // raster rounds since a pass last removed something
-  int futile_passes_ = 0;          // passes in a row that removed nothing
+  int empty_sweeps_ = 0;   // raster rounds since a pass last removed something
+  int futile_passes_ = 0;  // passes in a row that removed nothing
   Vec3 raster_centre_m_{0, 0, 0};
   Vec3 raster_x_{1, 0, 0}, raster_y_{0, 1, 0};
   double raster_half_m_ = 0.0;
-  double floor_z_m_ = -1e9;        // this raster's lowest reach (grid frame z)
+  double floor_z_m_ = -1e9;  // this raster's lowest reach (grid frame z)
   Pass pass_;
   double extension_m_ = 0.0;       // commanded extension (rate-limited here)
   double standoff_m_ = 0.0;        // scope held back (and instrument out) by this much
   double work_insertion_m_ = 0.0;  // where the scope works from, to come back after a withdrawal
   Aim work_aim_;
-  Aim back_;                       // where a retreat goes
+  Aim back_;                          // where a retreat goes
   std::uint64_t removed_before_ = 0;  // pathology cells removed when the pass began
-  bool pressing_ = false;          // the switch button is down this tick
+  bool pressing_ = false;             // the switch button is down this tick
   double phase_start_s_ = 0.0;
   int collect_rounds_ = 0;
   bool finished_ = false;

@@ -179,13 +179,14 @@ std::string report_json(const ReportInput& in) {
                              {"residual_stalk_mm", p.residual_height_m * 1e3},
                              {"peduncle_cut", p.peduncle_cut},
                              {"taken_out", p.taken_out}});
-    report_with["resection"] = {{"pathologies", std::move(pathologies)},
-                                {"healthy_removed_mm3", r.healthy_removed_m3 * 1e9},
-                                {"cuts", r.cuts},
-                                {"chips_left", r.chips_left},
-                                {"chips_out", r.chips_out},
-                                {"perforations", r.perforations},
-                                {"time_to_complete_s", r.time_to_complete_s ? base::Json(*r.time_to_complete_s) : nullptr}};
+    report_with["resection"] = {
+        {"pathologies", std::move(pathologies)},
+        {"healthy_removed_mm3", r.healthy_removed_m3 * 1e9},
+        {"cuts", r.cuts},
+        {"chips_left", r.chips_left},
+        {"chips_out", r.chips_out},
+        {"perforations", r.perforations},
+        {"time_to_complete_s", r.time_to_complete_s ? base::Json(*r.time_to_complete_s) : nullptr}};
   }
   base::Json complications = base::Json::array();
   for (const auto& c : in.complications) complications.push_back({{"kind", c.kind}, {"t_s", c.t_s}});
@@ -234,9 +235,10 @@ std::string report_html(const ReportInput& in) {
     h << "</table><h2>Resection</h2><table><tr><th>pathology</th><th>removed</th><th>residual base</th><th>stalk "
          "left</th><th>cut off its base</th></tr>";
     for (const auto& rp : r.pathologies)
-      h << "<tr><td>" << html_escape(rp.name) << "</td><td" << (rp.removed_fraction < rp.target_fraction ? " class='bad'" : "")
-        << ">" << num(100 * rp.removed_fraction, 1) << " % (target " << num(100 * rp.target_fraction, 0) << " %)</td><td>"
-        << num(rp.residual_base_m3 * 1e9, 1) << " mm³</td><td>" << num(rp.residual_height_m * 1e3, 1) << " mm</td><td>"
+      h << "<tr><td>" << html_escape(rp.name) << "</td><td"
+        << (rp.removed_fraction < rp.target_fraction ? " class='bad'" : "") << ">" << num(100 * rp.removed_fraction, 1)
+        << " % (target " << num(100 * rp.target_fraction, 0) << " %)</td><td>" << num(rp.residual_base_m3 * 1e9, 1)
+        << " mm³</td><td>" << num(rp.residual_height_m * 1e3, 1) << " mm</td><td>"
         << (rp.peduncle_cut ? (rp.taken_out ? "yes, taken out" : "yes, still in the cavity") : "no") << "</td></tr>";
     h << "</table><table><tr><th>metric</th><th>value</th></tr>";
     row("Healthy tissue removed", num(r.healthy_removed_m3 * 1e9, 1) + " mm³", r.healthy_removed_m3 > 0);
@@ -249,7 +251,8 @@ std::string report_html(const ReportInput& in) {
   }
   if (!in.complications.empty()) {
     h << "</table><h2>Complications</h2><table><tr><th>complication</th><th>at</th></tr>";
-    for (const auto& c : in.complications) h << "<tr><td class='bad'>" << html_escape(c.kind) << "</td><td>" << num(c.t_s, 1) << " s</td></tr>";
+    for (const auto& c : in.complications)
+      h << "<tr><td class='bad'>" << html_escape(c.kind) << "</td><td>" << num(c.t_s, 1) << " s</td></tr>";
   }
   h << "</table><h2>Plots</h2><figure>"
     << svg_line_plot(t, f, "time [s]", "contact force [N]",

@@ -6,8 +6,8 @@
 #include <limits>
 #include <numbers>
 
-#include "engine/report.hpp"
 #include "base/checksum.hpp"
+#include "engine/report.hpp"
 
 namespace hysim::engine {
 
@@ -123,7 +123,9 @@ double CutBody::residual_height_m() const {
 }
 
 Matrix3d CutBody::rotation() const { return rotation_of(rotation_rad); }
-Vector3d CutBody::to_current(const Vector3d& rest_m) const { return pivot_m + offset_m + rotation() * (rest_m - pivot_m); }
+Vector3d CutBody::to_current(const Vector3d& rest_m) const {
+  return pivot_m + offset_m + rotation() * (rest_m - pivot_m);
+}
 Vector3d CutBody::to_rest(const Vector3d& world_m) const {
   return pivot_m + rotation().transpose() * (world_m - pivot_m - offset_m);
 }
@@ -182,9 +184,9 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
     if (myoma) {
       std::vector<Vector3d> upper;
       for (std::uint32_t i = 0; i < p.vertex_count; ++i)
-        if (local[i].z() >= top - 0.75 * p.params.myoma.diameter_m) upper.push_back(mesh.vertices_m[p.first_vertex + i]);
-      if (!fit_sphere(upper, centre, radius))
-        return fail(ErrorKind::internal, b.name + ": no sphere fits its surface");
+        if (local[i].z() >= top - 0.75 * p.params.myoma.diameter_m)
+          upper.push_back(mesh.vertices_m[p.first_vertex + i]);
+      if (!fit_sphere(upper, centre, radius)) return fail(ErrorKind::internal, b.name + ": no sphere fits its surface");
       for (const Vector3d& q : upper) bump = std::max(bump, std::abs((q - centre).norm() - radius));
       bump = std::min(bump, 1.5e-3);
     }
@@ -214,7 +216,8 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
     auto grid = physics::build_cut_grid(spec, mesh.vertices_m, mesh.triangles, classify);
     if (!grid) return prefixed(b.name + ": its cut volume cannot be built: ", grid.error());
     b.grid = std::move(*grid);
-    if (b.grid.pathology_cells == 0) return fail(b.name + ": its cut volume holds no tissue (allowed: a pathology of at least one 0.5 mm cell)");
+    if (b.grid.pathology_cells == 0)
+      return fail(b.name + ": its cut volume holds no tissue (allowed: a pathology of at least one 0.5 mm cell)");
     b.vertex_local_m = std::move(local);
     b.vertex_exposed.assign(p.vertex_count, 0);
     b.vertex_anchored.assign(p.vertex_count, 0);
@@ -375,8 +378,10 @@ void Resection::cut(const ResectionTickInput& in) {
     if (mine.total() == 0 && wall.total() == 0) continue;
     stroke_cells_ += mine.total() + wall.total();
     // The chip forms where the cut was (world): body cells move with the body, wall cells stay.
-    stroke_sum_m_ += static_cast<double>(mine.total()) * b.to_current(b.grid.to_world(mine.centroid_sum_local_m / std::max(1u, mine.total())));
-    if (wall.total() > 0) stroke_sum_m_ += static_cast<double>(wall.total()) * b.grid.to_world(wall.centroid_sum_local_m / wall.total());
+    stroke_sum_m_ += static_cast<double>(mine.total()) *
+                     b.to_current(b.grid.to_world(mine.centroid_sum_local_m / std::max(1u, mine.total())));
+    if (wall.total() > 0)
+      stroke_sum_m_ += static_cast<double>(wall.total()) * b.grid.to_world(wall.centroid_sum_local_m / wall.total());
     if (wall.min_serosa_distance_m < config_.serosa_margin_m && !stroke_perforated_) {
       stroke_perforated_ = true;
       ++perforations_;
@@ -414,7 +419,8 @@ void Resection::check_severed(CutBody& b, double t_s) {
   if (k < 0) return;
   std::uint64_t below = 0;
   for (int j = 0; j <= k; ++j) below += b.grid.layer_pathology[static_cast<std::size_t>(j)];
-  const double free_cells = static_cast<double>(b.grid.pathology_cells - b.grid.removed_pathology) - static_cast<double>(below);
+  const double free_cells =
+      static_cast<double>(b.grid.pathology_cells - b.grid.removed_pathology) - static_cast<double>(below);
   if (free_cells < kFreePieceFraction * b.grid.pathology_cells) {
     // A small piece cut off is a chip of this stroke; the body stays on its base.
     stroke_cells_ += take_above(b, k, stroke_sum_m_);
@@ -437,8 +443,10 @@ void Resection::detach(CutBody& b, int k, double t_s, bool held) {
     const double volume = cells * b.grid.cell_volume_m3();
     const Chip piece{sum / cells, volume, std::cbrt(3.0 * volume / (4.0 * std::numbers::pi)), held,
                      static_cast<std::uint8_t>(std::min<std::size_t>(index, 254))};
-    if (chip_count_ < kMaxChips) chips_[chip_count_++] = piece;
-    else chips_[kMaxChips - 1] = piece;
+    if (chip_count_ < kMaxChips)
+      chips_[chip_count_++] = piece;
+    else
+      chips_[kMaxChips - 1] = piece;
   }
   settle_surface(b);
   // A myoma cut off its base floats and can be resected no further (seed paper, Table 1).
@@ -489,7 +497,8 @@ void Resection::grasp_and_extract(const ResectionTickInput& in) {
   if (!any) {
     // Closing: the jaws take every chip within reach of its surface, or else the nearest body.
     for (std::size_t c = 0; c < chip_count_; ++c)
-      if ((chips_[c].position_m - jaw).norm() - chips_[c].radius_m <= config_.grasp_reach_m) chips_[c].grasped = any = true;
+      if ((chips_[c].position_m - jaw).norm() - chips_[c].radius_m <= config_.grasp_reach_m)
+        chips_[c].grasped = any = true;
     if (!any) {
       double best = config_.grasp_reach_m;
       CutBody* take = nullptr;
@@ -520,8 +529,10 @@ void Resection::grasp_and_extract(const ResectionTickInput& in) {
   if (in.insertion_m >= internal_os_insertion_m_) return;
   for (std::size_t c = 0; c < chip_count_;) {
     if (chips_[c].grasped) {
-      if (chips_[c].piece_of < bodies_.size()) bodies_[chips_[c].piece_of].out = true;
-      else ++chips_out_;
+      if (chips_[c].piece_of < bodies_.size())
+        bodies_[chips_[c].piece_of].out = true;
+      else
+        ++chips_out_;
       chips_[c] = chips_[--chip_count_];
     } else {
       ++c;
@@ -546,9 +557,7 @@ void Resection::note(ComplicationKind kind, double t_s, std::size_t body) {
     complications_[complication_count_++] = {kind, t_s, static_cast<std::uint8_t>(std::min<std::size_t>(body, 255))};
 }
 
-std::uint32_t Resection::chips_left() const {
-  return static_cast<std::uint32_t>(chip_count_);
-}
+std::uint32_t Resection::chips_left() const { return static_cast<std::uint32_t>(chip_count_); }
 
 double Resection::healthy_removed_m3() const {
   double v = 0.0;
@@ -569,7 +578,8 @@ void Resection::check_complete(double t_s) {
   complete_t_s_ = t_s;
 }
 
-void Resection::fill_report(ResectionReport& r, std::vector<ReportedComplication>& complications, double end_t_s) const {
+void Resection::fill_report(ResectionReport& r, std::vector<ReportedComplication>& complications,
+                            double end_t_s) const {
   for (const auto& b : bodies_)
     r.pathologies.push_back({.name = b.name,
                              .removed_fraction = b.removed_fraction(),
@@ -600,9 +610,11 @@ std::uint64_t Resection::hash(std::uint64_t seed) const {
   };
   for (const auto& b : bodies_) {
     fold(std::as_bytes(std::span(b.grid.cell)));
-    const double s[] = {b.offset_m.x(),      b.offset_m.y(),      b.offset_m.z(),     b.rotation_rad.x(),
-                        b.rotation_rad.y(),  b.rotation_rad.z(),  b.velocity_m_s.x(), b.velocity_m_s.y(),
-                        b.velocity_m_s.z(),  static_cast<double>(b.attached + 2 * b.grasped + 4 * b.out)};
+    const double s[] = {b.offset_m.x(),     b.offset_m.y(),
+                        b.offset_m.z(),     b.rotation_rad.x(),
+                        b.rotation_rad.y(), b.rotation_rad.z(),
+                        b.velocity_m_s.x(), b.velocity_m_s.y(),
+                        b.velocity_m_s.z(), static_cast<double>(b.attached + 2 * b.grasped + 4 * b.out)};
     fold(std::as_bytes(std::span(s)));
   }
   for (std::size_t c = 0; c < chip_count_; ++c) {
@@ -610,8 +622,9 @@ std::uint64_t Resection::hash(std::uint64_t seed) const {
                         chips_[c].volume_m3, static_cast<double>(chips_[c].grasped)};
     fold(std::as_bytes(std::span(s)));
   }
-  const std::uint32_t counters[] = {static_cast<std::uint32_t>(instrument_), pedal_, grasp_, cuts_, perforations_,
-                                    chips_out_, static_cast<std::uint32_t>(chip_count_)};
+  const std::uint32_t counters[] = {
+      static_cast<std::uint32_t>(instrument_), pedal_, grasp_, cuts_, perforations_, chips_out_,
+      static_cast<std::uint32_t>(chip_count_)};
   fold(std::as_bytes(std::span(counters)));
   return h;
 }

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "engine/scope.hpp"
 #include "haptics/sample.hpp"
 #include "pathology/designer.hpp"
 #include "pathology/fusion.hpp"
 #include "pathology/mesh.hpp"
 #include "physics/cut_volume.hpp"
-#include "base/expected.hpp"
 #include "physics/model.hpp"
 #include "physics/state.hpp"
 
@@ -34,49 +34,49 @@ inline constexpr std::uint32_t kGraspBit = 1u << 3;
 inline constexpr std::uint32_t kSwitchBit = 1u << 4;
 
 struct ResectionConfig {
-  double loop_radius_m = 2.2e-3;     //!< wire loop radius (a 4.4 mm loop, as drawn) [m]
-  double wire_radius_m = 0.18e-3;    //!< [m]
-  double channel_offset_m = 2.4e-3;  //!< working channel below the shaft axis (image down) [m]
-  double loop_ahead_m = 3.0e-3;      //!< loop centre ahead of the instrument stem's end [m]
-  double cell_m = 0.5e-3;            //!< cut grid cell [m]
-  double serosa_margin_m = 1.0e-3;   //!< a cut this close to the serosa is a perforation [m]
-  double grasp_reach_m = 3.0e-3;     //!< the grasper takes what is this close to its jaws [m]
-  double jaw_length_m = 2.8e-3;      //!< grasper jaws ahead of the stem's end [m]
-  double chip_drift_m_per_s = 0.010;      //!< chip speed toward the sheath at full outflow [m/s]
-  double chip_hold_off_m = 4.0e-3;        //!< chips gather this far ahead of the sheath [m]
-  double polyp_tear_force_n = 1.5;        //!< pull at which a grasped polyp's base tears [N]
-  double grasp_stiffness_n_per_m = 400.0;  //!< grasper to the grasped point [N/m]
+  double loop_radius_m = 2.2e-3;                 //!< wire loop radius (a 4.4 mm loop, as drawn) [m]
+  double wire_radius_m = 0.18e-3;                //!< [m]
+  double channel_offset_m = 2.4e-3;              //!< working channel below the shaft axis (image down) [m]
+  double loop_ahead_m = 3.0e-3;                  //!< loop centre ahead of the instrument stem's end [m]
+  double cell_m = 0.5e-3;                        //!< cut grid cell [m]
+  double serosa_margin_m = 1.0e-3;               //!< a cut this close to the serosa is a perforation [m]
+  double grasp_reach_m = 3.0e-3;                 //!< the grasper takes what is this close to its jaws [m]
+  double jaw_length_m = 2.8e-3;                  //!< grasper jaws ahead of the stem's end [m]
+  double chip_drift_m_per_s = 0.010;             //!< chip speed toward the sheath at full outflow [m/s]
+  double chip_hold_off_m = 4.0e-3;               //!< chips gather this far ahead of the sheath [m]
+  double polyp_tear_force_n = 1.5;               //!< pull at which a grasped polyp's base tears [N]
+  double grasp_stiffness_n_per_m = 400.0;        //!< grasper to the grasped point [N/m]
   double myoma_base_stiffness_n_per_m = 2000.0;  //!< myoma held by its base: 0.5 mm a newton [N/m]
   double polyp_base_stiffness_n_per_m = 1000.0;  //!< a polyp gives 1 mm a newton on its stalk [N/m]
-  double fluid_drag_n_s_per_m = 0.05;     //!< a free body's drag in the distension fluid [N·s/m]
+  double fluid_drag_n_s_per_m = 0.05;            //!< a free body's drag in the distension fluid [N·s/m]
 };
 
 //! One pathology as a body that can be cut (the myoma or polyp of the scene, by index).
 struct CutBody {
   pathology::PathologyType type = pathology::PathologyType::myoma;
-  int figo = 0;               //!< myoma FIGO type (0, 1, 2); -1 for a polyp
-  bool pedunculated = false;  //!< on a stalk (FIGO 0 myoma or pedunculated polyp)
-  std::string name;           //!< "myoma 1 (fundus)"
-  physics::CutGrid grid;      //!< its tissue and the wall under it, frame at its base point
+  int figo = 0;                   //!< myoma FIGO type (0, 1, 2); -1 for a polyp
+  bool pedunculated = false;      //!< on a stalk (FIGO 0 myoma or pedunculated polyp)
+  std::string name;               //!< "myoma 1 (fundus)"
+  physics::CutGrid grid;          //!< its tissue and the wall under it, frame at its base point
   double target_fraction = 0.95;  //!< removed fraction that completes it (FIGO 2: 0.80)
   // Its surface: mesh vertices [first, first + count) with their positions in the grid frame at
   // rest (moved onto what remains when a cut exposes them).
   std::uint32_t first_vertex = 0, vertex_count = 0;
   std::vector<Eigen::Vector3d> vertex_local_m;
-  std::vector<std::uint8_t> vertex_exposed;  //!< 1: moved by a cut
-  std::vector<std::uint8_t> vertex_anchored; //!< 1: sprung to the wall (its rim): never moved by a cut
-  std::uint8_t surface_group = 0;            //!< physics triangle group of its surface
+  std::vector<std::uint8_t> vertex_exposed;   //!< 1: moved by a cut
+  std::vector<std::uint8_t> vertex_anchored;  //!< 1: sprung to the wall (its rim): never moved by a cut
+  std::uint8_t surface_group = 0;             //!< physics triangle group of its surface
   // Body state: rotation vector and offset about its base point (rest: zero).
   Eigen::Vector3d pivot_m = Eigen::Vector3d::Zero();  //!< base point (world, at rest) [m]
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero(), velocity_m_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_rad = Eigen::Vector3d::Zero(), angular_velocity_rad_s = Eigen::Vector3d::Zero();
   double mass_kg = 1e-3, inertia_kg_m2 = 1e-9, base_stiffness_n_per_m = 1000.0;
-  bool attached = true;          //!< held by its base (else its free piece is a Chip)
-  bool grasped = false;          //!< held in the grasper while still on its base
-  bool out = false;              //!< its free piece was taken out through the cervix
-  bool peduncle_cut = false;     //!< cut off (or torn) from its base
-  double detached_t_s = -1.0;    //!< when it came free [s]
-  int severed_k = -1;  //!< the grid layer it came free at
+  bool attached = true;                                     //!< held by its base (else its free piece is a Chip)
+  bool grasped = false;                                     //!< held in the grasper while still on its base
+  bool out = false;                                         //!< its free piece was taken out through the cervix
+  bool peduncle_cut = false;                                //!< cut off (or torn) from its base
+  double detached_t_s = -1.0;                               //!< when it came free [s]
+  int severed_k = -1;                                       //!< the grid layer it came free at
   Eigen::Vector3d grasp_local_m = Eigen::Vector3d::Zero();  //!< grasped point, grid frame
   double removed_fraction() const;
   double residual_base_m3() const;
@@ -93,7 +93,7 @@ struct CutBody {
 struct Chip {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  //!< its centre [m]
   double volume_m3 = 0.0;
-  double radius_m = 0.0;         //!< of the sphere of its volume [m]
+  double radius_m = 0.0;  //!< of the sphere of its volume [m]
   bool grasped = false;
   std::uint8_t piece_of = 0xff;  //!< the body it is the free piece of; 0xff: a strip
 };

@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "base/output_files.hpp"
-#include "engine/drive_headless.hpp"
 #include "engine/demo_input.hpp"
+#include "engine/drive_headless.hpp"
 #include "engine/drive_window.hpp"
 #include "engine/input.hpp"
 #include "engine/interrupt.hpp"

@@ -94,7 +94,8 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
     for (const auto& p : r.pathologies)
       out << "hysim: resection: " << p.name << ": removed " << 100.0 * p.removed_fraction << " % (target "
           << 100.0 * p.target_fraction << " %), residual base " << p.residual_base_m3 * 1e9 << " mm3"
-          << (p.peduncle_cut ? (p.taken_out ? ", cut off and taken out" : ", cut off, still in the cavity") : "") << "\n";
+          << (p.peduncle_cut ? (p.taken_out ? ", cut off and taken out" : ", cut off, still in the cavity") : "")
+          << "\n";
     out << "hysim: resection: " << r.cuts << " cuts, healthy tissue removed " << r.healthy_removed_m3 * 1e9
         << " mm3, chips out " << r.chips_out << ", left " << r.chips_left << ", perforations " << r.perforations
         << ", complete " << (r.time_to_complete_s ? "at " + std::to_string(*r.time_to_complete_s) + " s" : "no")

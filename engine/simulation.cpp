@@ -81,9 +81,9 @@ void Simulation::tick(const TickInputs& in) {
   tool.shape_count = 0;
   tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3::Zero(), options_.scope_radius_m};
   if (scene_.resection)
-    tool.shape_count += static_cast<std::size_t>(scene_.resection->instrument_shapes(
-        scope_state_.extension_m, tool.shapes.data() + tool.shape_count,
-        static_cast<int>(tool.shapes.size() - tool.shape_count)));
+    tool.shape_count += static_cast<std::size_t>(
+        scene_.resection->instrument_shapes(scope_state_.extension_m, tool.shapes.data() + tool.shape_count,
+                                            static_cast<int>(tool.shapes.size() - tool.shape_count)));
   else if (scope_state_.extension_m > 1e-4)
     tool.shapes[tool.shape_count++] = {Vec3::Zero(), Vec3(0, 0, scope_state_.extension_m),
                                        options_.instrument_radius_m};
