@@ -21,6 +21,7 @@
 
 #include "base/number.hpp"
 #include "base/output_files.hpp"
+#include "pathology/ply_check.hpp"
 
 namespace hysim::pathology {
 
@@ -268,7 +269,7 @@ Status read_off(const std::filesystem::path& path, TriangleMesh& mesh) {
 
 // A binary STL states its triangle count in bytes 80-83 and is exactly 84 + 50 per triangle long;
 // an ASCII one starts with "solid" (some binary writers put "solid" in the header too, so the size
-// decides). An ASCII PLY's header counts its vertices and faces, one line each after end_header.
+// decides).
 Status check_stl_count(const std::filesystem::path& path, std::uintmax_t bytes) {
   std::ifstream in(path, std::ios::binary);
   std::array<unsigned char, 84> head{};
@@ -287,80 +288,6 @@ Status check_stl_count(const std::filesystem::path& path, std::uintmax_t bytes) 
               " bytes (allowed: a complete STL file)");
 }
 
-// The PLY header is checked line by line before OpenMesh sees it: OpenMesh 9's header parser
-// loops forever on a header whose end_header is damaged. A header is "ply", a format line, then
-// element / property / comment / obj_info lines, and end_header, within kMaxPlyHeaderBytes.
-// An ASCII PLY's element counts are then checked against the lines after end_header.
-constexpr std::size_t kMaxPlyHeaderBytes = 64 * 1024;
-
-bool is_ply_type(const std::string& t) {
-  static const char* kTypes[] = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
-                                 "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
-  return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes);
-}
-
-Status check_ply_header_and_counts(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  std::uint64_t expected = 0, number = 0, after = 0;
-  std::size_t header_bytes = 0;
-  bool ascii = false, have_format = false, header = true;
-  std::vector<std::string> elements;
-  const auto bad = [&](const std::string& what) {
-    return fail(quoted(path) + ":" + std::to_string(number) + ": " + what +
-                " (allowed: a PLY header of 'ply', 'format ascii|binary_little_endian|binary_big_endian 1.0', "
-                "element, property, comment and obj_info lines, then 'end_header')");
-  };
-  while (header && std::getline(in, line)) {
-    ++number;
-    header_bytes += line.size() + 1;
-    if (header_bytes > kMaxPlyHeaderBytes)
-      return bad("no end_header in the first " + std::to_string(kMaxPlyHeaderBytes) + " bytes");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    for (const char c : line)
-      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') return bad("a control character in the header");
-    std::istringstream line_words(line);
-    std::vector<std::string> words;
-    for (std::string w; line_words >> w;) words.push_back(w);
-    const std::string w = words.empty() ? std::string() : words[0];
-    if (number == 1) {
-      if (words.size() != 1 || w != "ply") return bad("the file does not start with 'ply'");
-      continue;
-    }
-    if (w == "format") {
-      if (have_format || words.size() != 3 || words[2] != "1.0" ||
-          (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian"))
-        return bad("format line '" + line.substr(0, 60) + "'");
-      ascii = words[1] == "ascii";
-      have_format = true;
-    } else if (w == "element") {
-      const auto n = base::parse_unsigned(words.size() == 3 ? words[2] : std::string());
-      if (!have_format || words.size() != 3 || !n) return bad("element line '" + line.substr(0, 60) + "'");
-      expected += n.value;
-      elements.push_back(words[1]);
-    } else if (w == "property") {
-      const bool scalar = words.size() == 3 && is_ply_type(words[1]);
-      const bool list = words.size() == 5 && words[1] == "list" && is_ply_type(words[2]) && is_ply_type(words[3]);
-      if (elements.empty() || (!scalar && !list)) return bad("property line '" + line.substr(0, 60) + "'");
-    } else if (w == "end_header") {
-      if (words.size() != 1 || !have_format) return bad("end_header before any format line");
-      const auto has = [&](const char* e) { return std::find(elements.begin(), elements.end(), e) != elements.end(); };
-      if (!has("vertex") || !has("face")) return bad("the header has no 'element vertex' or no 'element face'");
-      header = false;
-    } else if (w != "comment" && w != "obj_info") {
-      return bad("unknown header line '" + line.substr(0, 40) + "'");
-    }
-  }
-  if (header) return bad("the header has no end_header");
-  if (!ascii) return Status::ok();  // binary: OpenMesh reads by the counts and fails short
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++after;
-  if (after < expected)
-    return fail(quoted(path) + ": the header counts " + std::to_string(expected) +
-                " vertex and face lines, the file has " + std::to_string(after) + " (allowed: a complete PLY file)");
-  return Status::ok();
-}
-
 }  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
@@ -376,7 +303,8 @@ Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
     return fail(quoted(path) + ": the file is " + std::to_string(bytes) + " bytes (allowed: at most " +
                 std::to_string(kMaxMeshBytes) + ")");
   // OBJ and OFF are read here, every line checked; OpenMesh 9's readers of them hang, assert or
-  // reserve unchecked counts on hostile files. PLY (header checked first) and STL go to OpenMesh.
+  // reserve unchecked counts on hostile files. PLY (header and body checked first, pathology/ply_check.hpp) and STL go
+  // to OpenMesh.
   if (*format == MeshFormat::obj || *format == MeshFormat::off) {
     TriangleMesh mesh;
     if (auto s = *format == MeshFormat::obj ? read_obj(path, mesh) : read_off(path, mesh); !s) return s.error();
@@ -387,7 +315,7 @@ Expected<TriangleMesh> read_mesh(const std::filesystem::path& path) {
   if (*format == MeshFormat::stl)
     if (auto s = check_stl_count(path, bytes); !s) return s.error();
   if (*format == MeshFormat::ply)
-    if (auto s = check_ply_header_and_counts(path); !s) return s.error();
+    if (auto s = check_ply_file(path); !s) return s.error();
   OmMesh om;
   OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
   bool read = false;

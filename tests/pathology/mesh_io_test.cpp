@@ -171,5 +171,68 @@ TEST_F(MeshIo, ReadErrorsNameTheFileAndTheProblem) {
   expect_error(dir_ / "folder.ply", "not a regular file");
 }
 
+// The PLY body is walked as the header declares it before OpenMesh reads it: OpenMesh trusts a
+// list's length and pushes that many corners (the fuzzer's face of 31111111111111111 corners ran
+// it out of memory).
+TEST_F(MeshIo, PlyBodiesAreCheckedAgainstTheirHeader) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string vertices = "0 0 0\n80 0 0\n0 50 0\n0 0 50\n";
+  const auto expect_error = [&](const std::string& name, const std::string& body, const std::string& what) {
+    std::ofstream(dir_ / name, std::ios::binary) << head << vertices << body;
+    auto r = read_mesh(dir_ / name);
+    ASSERT_FALSE(r.has_value()) << name;
+    EXPECT_NE(r.error().message.find(name + "':"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
+  };
+  expect_error("long.ply", "3 0 1 3\n31111111111111111 0 3 2\n3 1 2 3\n3 0 2 1\n",
+               "ply':15: face 1: 'vertex_indices' has length '31111111111111111' (allowed: 0 to 255");
+  expect_error("short_line.ply", "3 0 1 3\n3 0 3\n3 1 2 3\n3 0 2 1\n", "ply':15: face 1: the line ends before");
+  expect_error("extra.ply", "3 0 1 3\n3 0 3 2 1\n3 1 2 3\n3 0 2 1\n", "the line has 5 values, the header declares 4");
+  expect_error("word.ply", "3 0 1 3\n3 0 x 2\n3 1 2 3\n3 0 2 1\n", "'vertex_indices' value 'x' is not an integer");
+  expect_error("corner.ply", "3 0 1 3\n3 0 4 2\n3 1 2 3\n3 0 2 1\n", "corner '4' is not a vertex (allowed: 0 to 3)");
+  expect_error("few.ply", "3 0 1 3\n", "the header counts 8 vertex and face lines, the file has 5");
+  std::ofstream(dir_ / "coord.ply", std::ios::binary) << head << "0 0 0\n80 0 nan\n";
+  auto r = read_mesh(dir_ / "coord.ply");
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("coord.ply':11: vertex 1: 'z' value 'nan' is not a finite number"),
+            std::string::npos)
+      << r.error().message;
+
+  // Binary: a list length beyond the allowed, and a file that ends inside an element.
+  const auto binary = [&](const std::string& name, std::uint32_t corners, bool truncate) {
+    const bool uchar = corners < 256;
+    std::ofstream out(dir_ / name, std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+           "property float z\nelement face 1\nproperty list "
+        << (uchar ? "uchar" : "uint") << " int vertex_indices\nend_header\n";
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    const auto count = static_cast<unsigned char>(corners);
+    if (uchar)
+      out.write(reinterpret_cast<const char*>(&count), 1);
+    else
+      out.write(reinterpret_cast<const char*>(&corners), sizeof corners);
+    const std::int32_t face[3] = {0, 1, 2};
+    out.write(reinterpret_cast<const char*>(face), truncate ? 8 : sizeof face);
+  };
+  binary("huge.ply", 0x7fffffffu, false);
+  r = read_mesh(dir_ / "huge.ply");
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("face 0's 'vertex_indices' has length 2147483647 (allowed: 0 to 255)"),
+            std::string::npos)
+      << r.error().message;
+  binary("cut.ply", 3, true);
+  r = read_mesh(dir_ / "cut.ply");
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("the file ends inside face 0's 'vertex_indices'"), std::string::npos)
+      << r.error().message;
+  binary("whole.ply", 3, false);
+  r = read_mesh(dir_ / "whole.ply");
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->triangles.size(), 1u);
+}
+
 }  // namespace
 }  // namespace hysim::pathology
