@@ -17,10 +17,14 @@ constexpr double kScanStepM = 0.25e-3;     // along a pass, planning
 constexpr double kScanReachM = 0.030;      // planned either side of the raster point
 constexpr double kSerosaKeepM = 3.0e-3;    // the demonstration stays this far from the serosa
 constexpr double kPhaseTimeoutS = 6.0;     // a move that cannot arrive is given up
-constexpr int kMaxRounds = 8;              // rasters in a row that found nothing to cut
+constexpr int kMaxRounds = 8;              // strips below the top a raster may reach at most
 constexpr int kMaxCollectRounds = 6;
 constexpr int kMaxFutilePasses = 12;  // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
+constexpr double kSimulatedChunkM = 5.0e-3;  // a planned pass is tried on a copy in sweeps this long
+// A planned pass may cut off at most this share of the body as a chip (the resection takes more
+// as the body coming free: engine/resection.cpp, kFreePieceFraction 0.15).
+constexpr double kFreeMargin = 0.03;
 constexpr double kStripDepthM = 3.0e-3;
 constexpr double kPressN = 0.25;  // a sheath pressing harder than this is standing too close
 constexpr double kMaxStandoffM =
@@ -42,7 +46,10 @@ Vec3 tool_y(const ScopePose& pose) {
 
 }  // namespace
 
-DemoInput::DemoInput(const Simulation& sim) : sim_(sim), trace_(std::getenv("HYSIM_DEMO_TRACE") != nullptr) {}
+DemoInput::DemoInput(const Simulation& sim) : sim_(sim), trace_(std::getenv("HYSIM_DEMO_TRACE") != nullptr) {
+  // Each peduncle's neck, from the body as it was before any cut.
+  for (const auto& b : sim_.resection()->bodies()) necks_m_.push_back(neck_z_m(b));
+}
 
 DemoInput::Aim DemoInput::standing_off(const Aim& aim) const {
   const double room = sim_.scene().scope.max_extension_m - 1e-3 - aim.extension_m;
@@ -103,6 +110,28 @@ double DemoInput::neck_z_m(const CutBody& b) const {
   return g.spec.min_local_m.z() + (neck + 1) * g.spec.cell_m;
 }
 
+bool DemoInput::cuts_off_a_piece(const CutBody& b, const physics::LoopPose& near_local,
+                                 const physics::LoopPose& far_local) {
+  // The pass run on a copy of the grid (the copy reuses its storage), as the resection sweeps it.
+  scratch_ = b.grid;
+  const Vec3 span = far_local.centre_m - near_local.centre_m;
+  const int chunks = 1 + static_cast<int>(span.norm() / kSimulatedChunkM);
+  physics::LoopPose from = near_local;
+  for (int c = 1; c <= chunks; ++c) {
+    physics::LoopPose to = near_local;
+    to.centre_m = near_local.centre_m + span * (static_cast<double>(c) / chunks);
+    physics::sweep_loop(scratch_, from, to, physics::CutTarget::pathology_only);
+    from = to;
+  }
+  const int k = physics::severed_layer(scratch_, scratch_.base_layer);
+  if (k < 0) return false;
+  std::uint64_t below = 0;
+  for (int j = 0; j <= k; ++j) below += scratch_.layer_pathology[static_cast<std::size_t>(j)];
+  const double free_cells =
+      static_cast<double>(scratch_.pathology_cells - scratch_.removed_pathology) - static_cast<double>(below);
+  return free_cells >= kFreeMargin * scratch_.pathology_cells;
+}
+
 bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
   const Resection& r = *sim_.resection();
   const ResectionConfig& rc = r.config();
@@ -112,34 +141,28 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
   double z_keep = -1e9;
   if (b.type == pathology::PathologyType::polyp) z_keep = 0.0;
   if (b.pedunculated) {
-    const double neck = neck_z_m(b);
+    const double neck = necks_m_[static_cast<std::size_t>(&b - sim_.resection()->bodies().data())];
     std::uint64_t above = 0;
     for (int k = 0; k < g.nz; ++k)
       if (g.spec.min_local_m.z() + k * g.spec.cell_m >= neck) above += g.layer_pathology[static_cast<std::size_t>(k)];
-    // With the head gone, the peduncle goes from the top down, 1.5 mm a pass, so that no cut
-    // frees what is left above it.
-    int highest = g.base_layer;
-    for (int k = g.base_layer; k < g.nz; ++k)
-      if (g.layer_pathology[static_cast<std::size_t>(k)] > 0) highest = k;
-    const double top = g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m;
-    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : std::max(0.25e-3, top - 1.5e-3);
+    // With the head gone, the peduncle goes too, down to the wall (no pass may cut off a piece).
+    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : 0.25e-3;
   }
   if (futile_passes_ > kMaxFutilePasses) {
-    // The loop cannot reach what this raster planned: a new raster, one strip deeper.
+    // The loop cannot reach what this raster planned: on to a new raster.
     futile_passes_ = 0;
-    ++empty_sweeps_;
     raster_index_ = raster_count_;
   }
-  for (int round = 0; round < 2; ++round) {
+  for (int round = 0; round < kMaxRounds + 2; ++round) {
     if (raster_index_ >= raster_count_) {
-      // Strips from the top down: a raster takes at most kStripDepthM below the top of what is left.
+      // A raster that took little (under 1 % of the pathology) lets the next reach one strip deeper.
+      if (raster_count_ > 0 && g.removed_pathology - raster_removed_start_ < g.pathology_cells / 100) ++depth_;
+      if (depth_ > kMaxRounds) return false;
+      raster_removed_start_ = g.removed_pathology;
       int highest = -1;
       for (int k = 0; k < g.nz; ++k)
         if (g.layer_pathology[static_cast<std::size_t>(k)] > 0) highest = k;
-      // A raster that found nothing reachable (empty_sweeps_ counts them) reaches one strip deeper.
-      floor_z_m_ = highest < 0 ? 0.0
-                               : g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m -
-                                     kStripDepthM * (1 + std::min(empty_sweeps_, kMaxRounds));
+      const double top_z_m = g.spec.min_local_m.z() + (highest + 1) * g.spec.cell_m;
       // A new raster over what is left: centred on it, across the shaft aimed at its centre.
       Vec3 sum = Vec3::Zero();
       std::uint64_t n = 0;
@@ -149,7 +172,7 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
             const std::size_t idx = g.index(i, j, k);
             if (g.tissue(idx) == physics::CutTissue::pathology && g.solid(idx)) sum += g.local_centre(i, j, k), ++n;
           }
-      if (n < 4 || ++empty_sweeps_ > kMaxRounds) return false;
+      if (n < 4) return false;
       raster_centre_m_ = b.to_current(g.to_world(sum / static_cast<double>(n)));
       const Aim centre = aim_at(raster_centre_m_, 0.005, rc.loop_ahead_m);
       ScopeState st = sim_.scope_state();
@@ -158,6 +181,17 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
       const ScopePose pose = scope_pose(sc, st);
       raster_y_ = tool_y(pose);
       raster_x_ = raster_y_.cross(pose.shaft_dir.normalized());
+      // Strips from the top down: a raster reaches at most (1 + depth_) strips below the top of
+      // what is left. A pass runs along the shaft, so where the shaft runs along the body's axis
+      // (a fundal myoma seen end on) one pass goes through it and a strip is as deep as the body.
+      const Vec3 axis = b.rotation() * g.spec.axes.col(2);
+      const double end_on = std::abs(axis.dot(pose.shaft_dir.normalized()));
+      const double strip_m = kStripDepthM + end_on * (top_z_m - g.spec.min_local_m.z());
+      floor_z_m_ = highest < 0 ? 0.0 : top_z_m - strip_m * (1 + depth_);
+      if (trace_)
+        std::fprintf(stderr,
+                     "demo plan: new raster, %llu cells left, depth %d, end-on %.2f, floor %.2f mm, keep %.2f mm\n",
+                     static_cast<unsigned long long>(n), depth_, end_on, floor_z_m_ * 1e3, z_keep * 1e3);
       double half = 0.0;
       for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
@@ -189,16 +223,18 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
       const physics::LoopPose origin = r.loop_pose(base, 0.0);  // loop at extension 0, insertion 0
       const Vec3 s = base.shaft_dir.normalized();
       const double lambda_p = (p - origin.centre_m).dot(s);
+      // The loop at lam along the shaft from its origin, in the grid frame.
+      const auto local_at = [&](double lam) {
+        physics::LoopPose local = origin;
+        local.centre_m = g.to_local(b.to_rest(origin.centre_m + lam * s));
+        local.normal = g.spec.axes.transpose() * (b.rotation().transpose() * origin.normal);
+        local.down = g.spec.axes.transpose() * (b.rotation().transpose() * origin.down);
+        return local;
+      };
       double first = -1.0, last = -1.0;
       std::uint32_t cells = 0;
       for (double lam = std::max(0.0, lambda_p - kScanReachM); lam <= lambda_p + kScanReachM; lam += kScanStepM) {
-        physics::LoopPose w = origin;
-        w.centre_m = origin.centre_m + lam * s;
-        physics::LoopPose local = w;
-        local.centre_m = g.to_local(b.to_rest(w.centre_m));
-        local.normal = g.spec.axes.transpose() * (b.rotation().transpose() * w.normal);
-        local.down = g.spec.axes.transpose() * (b.rotation().transpose() * w.down);
-        const physics::LoopCount count = physics::count_under_loop(g, local);
+        const physics::LoopCount count = physics::count_under_loop(g, local_at(lam));
         const bool safe = 3 * count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
                           count.min_z_m >= std::max(z_keep, floor_z_m_);
         if (count.pathology > 0 && safe) {
@@ -210,6 +246,10 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
         }
       }
       if (first < 0 || cells < 8) continue;
+      // A pass that would cut off a piece of the body (a layer emptied under tissue) is shortened
+      // from its far end until it does not.
+      while (last >= first && cuts_off_a_piece(b, local_at(first), local_at(last))) last -= 1.0e-3;
+      if (last < first) continue;
       // Start a millimetre before the tissue, the loop 3 mm out of the sheath.
       pass.start = at;
       pass.start.extension_m = 0.003;
@@ -277,7 +317,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       const CutBody& b = bodies[body_];
       if (!b.attached || (b.removed_fraction() >= b.target_fraction && r.chips_left() == 0)) {
         ++body_;
-        raster_count_ = raster_index_ = empty_sweeps_ = futile_passes_ = 0;
+        raster_count_ = raster_index_ = depth_ = futile_passes_ = 0;
         collect_rounds_ = 0;
         break;
       }
@@ -326,7 +366,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
         start(Phase::switch_to);
       } else {
         ++body_;
-        raster_count_ = raster_index_ = empty_sweeps_ = futile_passes_ = 0;
+        raster_count_ = raster_index_ = depth_ = futile_passes_ = 0;
         collect_rounds_ = 0;
       }
       break;
@@ -377,7 +417,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       if (move_extension(standing_off(pass_.start).extension_m, kCutSpeedMPerS)) {
         // A pass that removed nothing does not count as progress (the raster gives up after a few).
         if (total_removed(r) > removed_before_)
-          empty_sweeps_ = futile_passes_ = 0;
+          futile_passes_ = 0;
         else
           ++futile_passes_;
         start(Phase::choose);
@@ -419,6 +459,16 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       }
       break;
     case Phase::done:
+      if (done_s_ < 0 && trace_)
+        for (const auto& b : bodies) {
+          std::fprintf(stderr, "demo left (layer z mm: cells):");
+          for (int k = 0; k < b.grid.nz; ++k)
+            if (b.grid.layer_pathology[static_cast<std::size_t>(k)] > 0)
+              std::fprintf(stderr, " %.1f:%u", (b.grid.spec.min_local_m.z() + (k + 0.5) * b.grid.spec.cell_m) * 1e3,
+                           static_cast<unsigned>(b.grid.layer_pathology[static_cast<std::size_t>(k)]));
+          std::fprintf(stderr, " (base layer %d, neck %.1f mm)\n", b.grid.base_layer,
+                       necks_m_[static_cast<std::size_t>(&b - bodies.data())] * 1e3);
+        }
       if (done_s_ < 0) done_s_ = t_s;
       if (t_s - done_s_ > 1.0) finished_ = true;
       break;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/input.hpp"
 #include "engine/resection.hpp"
@@ -52,6 +53,9 @@ class DemoInput final : public InputSource {
   //! at target_m with the instrument out by extension_m.
   Aim aim_at(const Vec3& target_m, double extension_m, double ahead_m) const;
   bool plan_pass(const CutBody& body, Pass& pass);
+  //! Whether the pass of the loop from near to far (grid frame) would empty a layer of the body
+  //! under more than a chip's worth of tissue, cutting it off its base.
+  bool cuts_off_a_piece(const CutBody& body, const physics::LoopPose& near_local, const physics::LoopPose& far_local);
   bool drive_to(const Aim& aim, haptics::DeviceSample& s, double tolerance_scale = 1.0) const;
   double neck_z_m(const CutBody& body) const;
   //! The aim with the scope stood off from the tissue (see standoff_m_).
@@ -66,13 +70,16 @@ class DemoInput final : public InputSource {
   int raster_index_ = 0;  // next raster line to try
   int raster_count_ = 0;
   int raster_columns_ = 1;
-  int empty_sweeps_ = 0;   // raster rounds since a pass last removed something
-  int futile_passes_ = 0;  // passes in a row that removed nothing
+  int depth_ = 0;                           // strips below the top (beyond the first) a raster may reach
+  std::uint64_t raster_removed_start_ = 0;  // pathology cells removed when this raster began
+  int futile_passes_ = 0;                   // passes in a row that removed nothing
   Vec3 raster_centre_m_{0, 0, 0};
   Vec3 raster_x_{1, 0, 0}, raster_y_{0, 1, 0};
   double raster_half_m_ = 0.0;
   double floor_z_m_ = -1e9;  // this raster's lowest reach (grid frame z)
   Pass pass_;
+  physics::CutGrid scratch_;       // a pass tried out before it is made
+  std::vector<double> necks_m_;    // per body: its peduncle's narrowest layer before any cut (grid frame z)
   double extension_m_ = 0.0;       // commanded extension (rate-limited here)
   double standoff_m_ = 0.0;        // scope held back (and instrument out) by this much
   double work_insertion_m_ = 0.0;  // where the scope works from, to come back after a withdrawal

@@ -38,9 +38,12 @@ const char* to_string(ComplicationKind kind) {
 
 namespace {
 
-constexpr double kTissueDensityKgM3 = 1050.0;
-// A piece cut off a body smaller than this share of it is a chip, not the body coming free.
-constexpr double kFreePieceFraction = 0.05;  // physics/material.hpp: 1030-1100 kg/m^3
+constexpr double kTissueDensityKgM3 = 1050.0;  // physics/material.hpp: 1030-1100 kg/m^3
+// A piece cut off a body is the body coming free (for a myoma a complication: seed paper, Table 1)
+// when it holds at least this share of the body's volume at load. The paper's warning is the myoma
+// left whole and floating; a smaller fragment cut off near the end is a chip of the stroke, grasped
+// out like the strips.
+constexpr double kFreePieceFraction = 0.15;
 
 Matrix3d rotation_of(const Vector3d& r) {
   const double a = r.norm();
@@ -87,9 +90,7 @@ std::uint32_t take_above(CutBody& b, int k, Vector3d& sum) {
       for (int i = 0; i < b.grid.nx; ++i) {
         const std::size_t idx = b.grid.index(i, j, kk);
         if (b.grid.tissue(idx) != physics::CutTissue::pathology || !b.grid.solid(idx)) continue;
-        b.grid.cell[idx] |= physics::kCutRemoved;
-        --b.grid.layer_pathology[static_cast<std::size_t>(kk)];
-        ++b.grid.removed_pathology;
+        b.grid.remove(idx, kk);
         ++cells;
         sum += b.to_current(b.grid.to_world(b.grid.local_centre(i, j, kk)));
       }
@@ -609,7 +610,9 @@ std::uint64_t Resection::hash(std::uint64_t seed) const {
     h = base::state_hash(std::span<const std::byte>(both, 16));
   };
   for (const auto& b : bodies_) {
-    fold(std::as_bytes(std::span(b.grid.cell)));
+    // The grid by what was removed from it (kept as cells go, so no scan of the grid here).
+    const std::uint64_t removed[] = {b.grid.removed_hash, b.grid.removed_pathology, b.grid.removed_wall};
+    fold(std::as_bytes(std::span(removed)));
     const double s[] = {b.offset_m.x(),     b.offset_m.y(),
                         b.offset_m.z(),     b.rotation_rad.x(),
                         b.rotation_rad.y(), b.rotation_rad.z(),

@@ -98,8 +98,11 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
           << "\n";
     out << "hysim: resection: " << r.cuts << " cuts, healthy tissue removed " << r.healthy_removed_m3 * 1e9
         << " mm3, chips out " << r.chips_out << ", left " << r.chips_left << ", perforations " << r.perforations
-        << ", complete " << (r.time_to_complete_s ? "at " + std::to_string(*r.time_to_complete_s) + " s" : "no")
-        << "\n";
+        << ", complete ";
+    if (r.time_to_complete_s)
+      out << "at " << *r.time_to_complete_s << " s\n";
+    else
+      out << "no\n";
     for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
   }
   if (!report.empty()) {

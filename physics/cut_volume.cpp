@@ -55,8 +55,8 @@ CellBox box_around(const CutGrid& grid, const Vec3& c, double reach) {
   const Vec3 lo = (c - Vec3::Constant(reach) - grid.spec.min_local_m) / h;
   const Vec3 hi = (c + Vec3::Constant(reach) - grid.spec.min_local_m) / h;
   const auto fl = [](double v) { return static_cast<int>(std::floor(std::clamp(v, -1e6, 1e6))); };
-  return {std::max(0, fl(lo.x())), std::min(grid.nx - 1, fl(hi.x())), std::max(0, fl(lo.y())),
-          std::min(grid.ny - 1, fl(hi.y())), std::max(0, fl(lo.z())), std::min(grid.nz - 1, fl(hi.z()))};
+  return {std::max(0, fl(lo.x())),           std::min(grid.nx - 1, fl(hi.x())), std::max(0, fl(lo.y())),
+          std::min(grid.ny - 1, fl(hi.y())), std::max(0, fl(lo.z())),           std::min(grid.nz - 1, fl(hi.z()))};
 }
 
 // The half disc's test on a cell centre offset q from the loop centre.
@@ -98,20 +98,25 @@ Expected<CutGrid> build_cut_grid(const CutGridSpec& spec, std::span<const Vec3> 
   std::vector<std::array<int, 4>> span_of(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     for (const auto v : triangles[t])
-      if (v >= local.size()) return fail(ErrorKind::bad_input, "cut grid triangle " + std::to_string(t) + " names a missing vertex");
+      if (v >= local.size())
+        return fail(ErrorKind::bad_input, "cut grid triangle " + std::to_string(t) + " names a missing vertex");
     const Vec3 &a = local[triangles[t][0]], &b = local[triangles[t][1]], &c = local[triangles[t][2]];
-    const auto xr = column_range(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}), spec.min_local_m.x(), g.nx);
-    const auto yr = column_range(std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), spec.min_local_m.y(), g.ny);
+    const auto xr =
+        column_range(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}), spec.min_local_m.x(), g.nx);
+    const auto yr =
+        column_range(std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), spec.min_local_m.y(), g.ny);
     span_of[t] = {xr[0], xr[1], yr[0], yr[1]};
     for (int j = yr[0]; j <= yr[1]; ++j)
-      for (int i = xr[0]; i <= xr[1]; ++i) ++start[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j + 1];
+      for (int i = xr[0]; i <= xr[1]; ++i)
+        ++start[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j + 1];
   }
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   std::vector<std::uint32_t> binned(start.back()), fill(start.begin(), start.end() - 1);
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int j = span_of[t][2]; j <= span_of[t][3]; ++j)
       for (int i = span_of[t][0]; i <= span_of[t][1]; ++i)
-        binned[fill[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j]++] = static_cast<std::uint32_t>(t);
+        binned[fill[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j]++] =
+            static_cast<std::uint32_t>(t);
 
   // Parity along each column. The line is offset from the cell centres by a few nanometres so that
   // it passes through no vertex or edge of a mesh built on round numbers.
@@ -169,16 +174,17 @@ CutSweep sweep_loop(CutGrid& grid, const LoopPose& from, const LoopPose& to, Cut
               (kind == CutTissue::wall && target == CutTarget::pathology_only))
             continue;
           if (!under_disc(grid.local_centre(i, j, k) - c, n, d, r, wire)) continue;
-          grid.cell[idx] = static_cast<std::uint8_t>(v | kCutRemoved);
+          grid.remove(idx, k);
           const Vec3 centre = grid.local_centre(i, j, k);
           out.centroid_sum_local_m += centre;
           if (kind == CutTissue::pathology) {
-            ++out.pathology, ++grid.removed_pathology;
-            --grid.layer_pathology[static_cast<std::size_t>(k)];
+            ++out.pathology;
           } else {
-            ++out.wall, ++grid.removed_wall;
-            const float serosa = grid.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(grid.nx) * j];
-            if (std::isfinite(serosa)) out.min_serosa_distance_m = std::min(out.min_serosa_distance_m, centre.z() - serosa);
+            ++out.wall;
+            const float serosa =
+                grid.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(grid.nx) * j];
+            if (std::isfinite(serosa))
+              out.min_serosa_distance_m = std::min(out.min_serosa_distance_m, centre.z() - serosa);
           }
           if (out.hi[0] < out.lo[0]) out.lo = out.hi = {i, j, k};
           out.lo = {std::min(out.lo[0], i), std::min(out.lo[1], j), std::min(out.lo[2], k)};
@@ -209,8 +215,10 @@ LoopCount count_under_loop(const CutGrid& grid, const LoopPose& pose) {
           ++out.pathology;
         } else {
           ++out.wall;
-          const float serosa = grid.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(grid.nx) * j];
-          if (std::isfinite(serosa)) out.min_serosa_distance_m = std::min(out.min_serosa_distance_m, centre.z() - serosa);
+          const float serosa =
+              grid.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(grid.nx) * j];
+          if (std::isfinite(serosa))
+            out.min_serosa_distance_m = std::min(out.min_serosa_distance_m, centre.z() - serosa);
         }
       }
   return out;

@@ -27,27 +27,49 @@ inline constexpr std::uint8_t kCutRemoved = 0x80;  //!< set on a tissue cell onc
 inline constexpr std::size_t kMaxCutCells = 8u << 20;
 
 struct CutGridSpec {
-  Vec3 origin_m = Vec3::Zero();                     //!< world position of the grid frame's origin [m]
+  Vec3 origin_m = Vec3::Zero();                        //!< world position of the grid frame's origin [m]
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  //!< columns: the frame's unit x, y, z in world
-  Vec3 min_local_m = Vec3::Zero();                  //!< [m] lower corner of the box, in the frame
-  Vec3 max_local_m = Vec3::Zero();                  //!< [m] upper corner
-  double cell_m = 0.5e-3;                           //!< cubic cell edge [m], (0, 5 mm]
+  Vec3 min_local_m = Vec3::Zero();                     //!< [m] lower corner of the box, in the frame
+  Vec3 max_local_m = Vec3::Zero();                     //!< [m] upper corner
+  double cell_m = 0.5e-3;                              //!< cubic cell edge [m], (0, 5 mm]
 };
 
 //! Shape: nx·ny·nz cells, x fastest; cell (i, j, k) is centred at min_local + (i+½, j+½, k+½)·cell.
 struct CutGrid {
   CutGridSpec spec;
   int nx = 0, ny = 0, nz = 0;
-  std::vector<std::uint8_t> cell;                //!< CutTissue | kCutRemoved, nx·ny·nz
-  std::vector<std::uint32_t> layer_pathology;    //!< per k: pathology cells not removed, nz
-  std::vector<float> serosa_local_z_m;           //!< per column (i, j): frame z of the wall's far side [m], nx·ny (NaN: none)
-  std::uint32_t pathology_cells = 0;             //!< pathology cells at load
-  int base_layer = 0;                            //!< lowest layer holding pathology at load
-  std::uint32_t removed_pathology = 0;           //!< pathology cells removed so far
-  std::uint32_t removed_wall = 0;                //!< wall cells removed so far
+  std::vector<std::uint8_t> cell;              //!< CutTissue | kCutRemoved, nx·ny·nz
+  std::vector<std::uint32_t> layer_pathology;  //!< per k: pathology cells not removed, nz
+  std::vector<float> serosa_local_z_m;  //!< per column (i, j): frame z of the wall's far side [m], nx·ny (NaN: none)
+  std::uint32_t pathology_cells = 0;    //!< pathology cells at load
+  int base_layer = 0;                   //!< lowest layer holding pathology at load
+  std::uint32_t removed_pathology = 0;  //!< pathology cells removed so far
+  std::uint32_t removed_wall = 0;       //!< wall cells removed so far
+  std::uint64_t removed_hash = 0;       //!< sum of cell_mix(index) over the removed cells: which ones, order-free
+
+  //! Marks a solid cell of layer k removed and keeps the counts and removed_hash.
+  void remove(std::size_t c, int k) {
+    if (tissue(c) == CutTissue::pathology) {
+      ++removed_pathology;
+      --layer_pathology[static_cast<std::size_t>(k)];
+    } else {
+      ++removed_wall;
+    }
+    cell[c] = static_cast<std::uint8_t>(cell[c] | kCutRemoved);
+    removed_hash += cell_mix(c);
+  }
+  //! A cell index mixed to 64 well-spread bits (the splitmix64 finaliser).
+  static std::uint64_t cell_mix(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  }
 
   std::size_t index(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(nx) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
   }
   double cell_volume_m3() const { return spec.cell_m * spec.cell_m * spec.cell_m; }
   Vec3 local_centre(int i, int j, int k) const {
@@ -69,7 +91,8 @@ using CutClassifier = std::function<CutTissue(const Vec3& world_m)>;
 //! column; the classifier then names each tissue cell pathology or wall. Refused (bad_input) when
 //! the box is empty, the cell size out of range or the grid larger than kMaxCutCells.
 Expected<CutGrid> build_cut_grid(const CutGridSpec& spec, std::span<const Vec3> vertices_m,
-                                 std::span<const std::array<std::uint32_t, 3>> triangles, const CutClassifier& classify);
+                                 std::span<const std::array<std::uint32_t, 3>> triangles,
+                                 const CutClassifier& classify);
 
 //! The loop electrode at one instant: a half disc of wire (radius r) in the plane normal to the
 //! shaft, on the side `down` of its centre, of thickness 2·wire.
@@ -83,10 +106,10 @@ struct LoopPose {
 
 //! What one sweep removed.
 struct CutSweep {
-  std::uint32_t pathology = 0;         //!< pathology cells removed
-  std::uint32_t wall = 0;              //!< wall cells removed
-  Vec3 centroid_sum_local_m = Vec3::Zero();  //!< sum of the removed cells' frame centres [m]
-  double min_serosa_distance_m = 1e30;       //!< least distance of a removed wall cell to the serosa along z [m]
+  std::uint32_t pathology = 0;                     //!< pathology cells removed
+  std::uint32_t wall = 0;                          //!< wall cells removed
+  Vec3 centroid_sum_local_m = Vec3::Zero();        //!< sum of the removed cells' frame centres [m]
+  double min_serosa_distance_m = 1e30;             //!< least distance of a removed wall cell to the serosa along z [m]
   std::array<int, 3> lo{0, 0, 0}, hi{-1, -1, -1};  //!< cell box of the removed cells (hi < lo: none)
   std::uint32_t total() const { return pathology + wall; }
 };

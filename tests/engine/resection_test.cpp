@@ -193,7 +193,8 @@ TEST(Resection, AFigo1MyomaCutLevelWithTheWallLeavesTheWallIntact) {
   int n_cells = 0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      if (g.tissue(g.index(i, j, k)) == physics::CutTissue::pathology) centre += g.local_centre(i, j, k).head<2>(), ++n_cells;
+      if (g.tissue(g.index(i, j, k)) == physics::CutTissue::pathology)
+        centre += g.local_centre(i, j, k).head<2>(), ++n_cells;
   ASSERT_GT(n_cells, 20);
   centre /= n_cells;
   double inside = 1e9;  // distance from the centre to the nearest cell of this layer that is not myoma
@@ -215,6 +216,43 @@ TEST(Resection, AFigo1MyomaCutLevelWithTheWallLeavesTheWallIntact) {
   EXPECT_GT(g.removed_pathology, 0u);
   EXPECT_EQ(g.removed_wall, 0u);
   EXPECT_EQ(r.perforations(), 0u);
+}
+
+// A scripted cut ends in these exact bits on every build (the physics' known hash, extended to
+// cutting): three strokes down through the FIGO 1 myoma and a switch to the cold loop for a fourth
+// that cuts nothing. A change here means the cut computes something else: if that is intended,
+// update the constant and say why in the commit. The grid's running hash of removed cells is
+// checked against a recount from the cells themselves.
+TEST(Resection, AScriptedCutReachesItsKnownHash) {
+  SessionScene scene = scene_of(kFigo1);
+  Resection& r = *scene.resection;
+  physics::State st = physics::make_state(scene.model);
+  const CutBody& b = r.bodies()[0];
+  const auto& g = b.grid;
+  const Vector3d n = -g.spec.axes.col(2), d = g.spec.axes.col(0);
+  const Vector3d top = b.grid.to_world(Vector3d(0, 0, g.spec.max_local_m.z()));
+  double t = 0;
+  for (int s = 0; s < 3; ++s) {
+    const Vector3d side = (s - 1) * 2.0e-3 * g.spec.axes.col(1);
+    stroke(r, st, top + side, top + side + 8e-3 * n, n, d, kCutPedalBit, t);
+  }
+  switch_instrument(r, st, t);
+  stroke(r, st, top, top + 8e-3 * n, n, d, kCutPedalBit, t);
+  ASSERT_EQ(r.instrument(), Instrument::cold_loop);
+  EXPECT_GT(g.removed_pathology, 100u);
+  std::uint64_t recount = 0;
+  std::uint32_t pathology = 0, wall = 0;
+  for (std::size_t c = 0; c < g.cell.size(); ++c)
+    if ((g.cell[c] & physics::kCutRemoved) != 0) {
+      recount += physics::CutGrid::cell_mix(c);
+      (g.tissue(c) == physics::CutTissue::pathology ? pathology : wall) += 1;
+    }
+  EXPECT_EQ(recount, g.removed_hash);
+  EXPECT_EQ(pathology, g.removed_pathology);
+  EXPECT_EQ(wall, g.removed_wall);
+  EXPECT_EQ(r.cuts(), 3u);
+  EXPECT_EQ(r.hash(0), 0xc0aa0f3677690cceull)
+      << std::hex << r.hash(0) << std::dec << " removed " << g.removed_pathology << " + " << g.removed_wall;
 }
 
 TEST(Resection, ACutPastTheSerosaIsAPerforationAndOneShortOfItIsNot) {
@@ -273,8 +311,10 @@ TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
     r.before_step(in, scene.model, st);
     const double force = b.base_stiffness_n_per_m * b.offset_m.norm();  // what the base holds this tick
     r.after_step(in, st);
-    if (!b.attached) force_at_tear = force;
-    else force_before = force;
+    if (!b.attached)
+      force_at_tear = force;
+    else
+      force_before = force;
   }
   ASSERT_FALSE(b.attached) << "never tore";
   EXPECT_TRUE(b.peduncle_cut);
@@ -347,9 +387,9 @@ TEST(ResectionSession, TheDemonstrationWithCuttingReplaysBitForBit) {
   EXPECT_NE(first.out.find("hysim: resection: polyp 1"), std::string::npos) << first.out;
   std::ifstream json(dir / "report" / "report.json");
   const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"resection\"", "\"removed_fraction\"", "\"residual_base_mm3\"", "\"peduncle_cut\"",
-                          "\"healthy_removed_mm3\"", "\"cuts\"", "\"chips_left\"", "\"perforations\"",
-                          "\"time_to_complete_s\"", "\"complications\""})
+  for (const char* key :
+       {"\"resection\"", "\"removed_fraction\"", "\"residual_base_mm3\"", "\"peduncle_cut\"", "\"healthy_removed_mm3\"",
+        "\"cuts\"", "\"chips_left\"", "\"perforations\"", "\"time_to_complete_s\"", "\"complications\""})
     EXPECT_NE(text.find(key), std::string::npos) << key;
   std::ostringstream out, err;
   ReplayOptions replay;
