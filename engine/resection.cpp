@@ -296,6 +296,7 @@ void Resection::before_step(const ResectionTickInput& in, const physics::Model& 
 void Resection::move_bodies(const ResectionTickInput& in, const physics::Model& model, const physics::State& state) {
   const double h = in.dt_s;
   const Vector3d jaw = jaw_point(in.pose, in.extension_m);
+  held_force_n_.setZero();
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     CutBody& b = bodies_[k];
     if (!b.attached) continue;
@@ -311,7 +312,9 @@ void Resection::move_bodies(const ResectionTickInput& in, const physics::Model& 
     if (!b.attached) continue;  // its free piece is a chip; the wound bed stays at rest
     const Vector3d grasp_world = b.to_current(b.grid.to_world(b.grasp_local_m));
     if (b.grasped) {
-      force += config_.grasp_stiffness_n_per_m * (jaw - grasp_world);
+      const Vector3d pull = config_.grasp_stiffness_n_per_m * (jaw - grasp_world);
+      force += pull;
+      held_force_n_ -= pull;
       at = grasp_world;
     }
     const Vector3d before = b.offset_m, turned = b.rotation_rad;

@@ -164,6 +164,9 @@ class Resection {
   double removed_volume_m3() const;
   double time_to_complete_s() const { return complete_t_s_; }
   const ResectionConfig& config() const { return config_; }
+  //! The pull on the instrument (and so on the device) of what the grasper holds on its base: a
+  //! polyp being extruded, until it tears [N]. Zero when nothing is held on a base.
+  const Eigen::Vector3d& held_force_n() const { return held_force_n_; }
   //! The report's resection section and complications (chips left at the end count as one).
   void fill_report(ResectionReport& report, std::vector<ReportedComplication>& complications, double end_t_s) const;
   //! Folds the resection state into a hash (cells, bodies, chips, instrument, counters).
@@ -203,7 +206,8 @@ class Resection {
   std::uint32_t cuts_ = 0, perforations_ = 0, chips_out_ = 0;
   double internal_os_insertion_m_ = 0.03;
   double complete_t_s_ = -1.0;
-  std::vector<std::uint8_t> dirty_;  //!< per body: its surface must be put in the state
+  std::vector<std::uint8_t> dirty_;                         //!< per body: its surface must be put in the state
+  Eigen::Vector3d held_force_n_ = Eigen::Vector3d::Zero();  //!< see held_force_n()
 };
 
 }  // namespace hysim::engine

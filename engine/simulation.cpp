@@ -100,7 +100,8 @@ void Simulation::tick(const TickInputs& in) {
   const double outflow = in.endoscope.connected ? in.endoscope.outflow : 0.0;
   distension_.tick(inflow, outflow, dt);
   state_.cavity_pressure_pa = distension_.pressure_pa();
-  physics::step(scene_.model, state_, dt);
+  const physics::StepStatus stepped = physics::step(scene_.model, state_, dt);
+  if (scene_.resection && stepped == physics::StepStatus::ok) add_held_force();
 
   // The camera rides on the god-object proxy: where the tissue stops the scope's tip, the view stops
   // too (the commanded pose may be inside the wall, which shows black backfaces). Where nothing
@@ -124,6 +125,17 @@ void Simulation::tick(const TickInputs& in) {
                     .pressure_pa = distension_.pressure_pa(),
                     .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0});
   ++ticks_;
+}
+
+void Simulation::add_held_force() {
+  // What the grasper holds on its base pulls the device back, within the device's limit like the
+  // contact force; a tick the physics undid sends nothing (checked by the caller).
+  const Vec3 held = scene_.resection->held_force_n();
+  if (!held.allFinite() || held.squaredNorm() == 0.0) return;
+  Vec3 f = state_.device_force_n + held;
+  const double fmax = std::max(0.0, state_.haptic.max_force_n);
+  if (f.norm() > fmax) f *= fmax / f.norm();
+  state_.device_force_n = f;
 }
 
 std::uint64_t Simulation::state_hash() const {

@@ -32,8 +32,8 @@ struct SessionScene {
   std::vector<std::uint8_t> cavity_triangle;  //!< 1: triangle of the cavity surface (coverage)
   physics::Model model;                       //!< nodes [0, mesh.vertex_count()) are the mesh vertices
   std::vector<SceneTarget> targets;
-  ScopeConfig scope;    //!< fulcrum at the external os, entry axis, anterior
-  std::string summary;  //!< one line per pathology, for reports
+  ScopeConfig scope;                   //!< fulcrum at the external os, entry axis, anterior
+  std::string summary;                 //!< one line per pathology, for reports
   std::optional<Resection> resection;  //!< a resect case: its bodies, instruments and chips
 };
 
@@ -102,6 +102,8 @@ class Simulation {
   const SimulationOptions& options() const { return options_; }
 
  private:
+  //! Adds the pull of what the grasper holds on its base to the device force (see Resection::held_force_n).
+  void add_held_force();
   SessionScene scene_;
   SimulationOptions options_;
   physics::State state_;

@@ -298,6 +298,7 @@ TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
   const Vector3d axis = b.grid.spec.axes.col(2);
   const Vector3d start = b.grid.to_world(b.vertex_local_m[tip]);
   double force_at_tear = -1.0, force_before = 0.0;
+  Vector3d held = Vector3d::Zero(), held_before = Vector3d::Zero();
   for (int i = 0; i < 4000 && b.attached; ++i, t += 1e-3) {
     ResectionTickInput in;
     in.controls = true;
@@ -310,11 +311,28 @@ TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
     in.t_s = t;
     r.before_step(in, scene.model, st);
     const double force = b.base_stiffness_n_per_m * b.offset_m.norm();  // what the base holds this tick
+    held = r.held_force_n();
     r.after_step(in, st);
     if (!b.attached)
       force_at_tear = force;
     else
-      force_before = force;
+      force_before = force, held_before = held;
+  }
+  // The pull reaches the hand: the instrument is drawn back towards the base by what the base
+  // holds (the grasp spring in series with it), and let go of once the polyp tears.
+  EXPECT_NEAR(held_before.norm(), force_before, 0.05);
+  EXPECT_LT(held_before.dot(axis), -0.95 * held_before.norm());
+  {
+    ResectionTickInput in;
+    in.controls = true;
+    in.buttons = kGraspBit;
+    in.pose.shaft_dir = -axis;
+    in.pose.up = axis.unitOrthogonal();
+    in.pose.tip_m = start + axis * 0.04 - r.config().jaw_length_m * in.pose.shaft_dir;
+    in.insertion_m = 0.05;
+    in.t_s = t;
+    r.before_step(in, scene.model, st);
+    EXPECT_EQ(r.held_force_n().norm(), 0.0);
   }
   ASSERT_FALSE(b.attached) << "never tore";
   EXPECT_TRUE(b.peduncle_cut);
