@@ -19,6 +19,7 @@ constexpr double kSerosaKeepM = 3.0e-3;    // the demonstration stays this far f
 constexpr double kPhaseTimeoutS = 6.0;     // a move that cannot arrive is given up
 constexpr int kMaxRounds = 8;              // strips below the top a raster may reach at most
 constexpr int kMaxCollectRounds = 6;
+constexpr int kShaveDepth = 3;        // from this raster depth on, the base is shaved level with the wall
 constexpr int kMaxFutilePasses = 12;  // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
 constexpr double kSimulatedChunkM = 5.0e-3;  // a planned pass is tried on a copy in sweeps this long
@@ -132,22 +133,25 @@ bool DemoInput::cuts_off_a_piece(const CutBody& b, const physics::LoopPose& near
   return free_cells >= kFreeMargin * scratch_.pathology_cells;
 }
 
+double DemoInput::keep_z_m(const CutBody& b) const {
+  // Where the loop may go: off the wall, and above a peduncle until the head above it is gone.
+  if (b.type == pathology::PathologyType::polyp && !b.pedunculated) return 0.0;
+  if (!b.pedunculated) return -1e9;
+  const auto& g = b.grid;
+  const double keep = necks_m_[static_cast<std::size_t>(&b - sim_.resection()->bodies().data())] + 1.0e-3;
+  std::uint64_t above = 0;
+  for (int k = 0; k < g.nz; ++k)
+    if (g.spec.min_local_m.z() + k * g.spec.cell_m >= keep) above += g.layer_pathology[static_cast<std::size_t>(k)];
+  // With the head gone, the peduncle goes too, down to the wall (no pass may cut off a piece).
+  return !stalk_phase_ && static_cast<double>(above) > 0.03 * g.pathology_cells ? keep : 0.25e-3;
+}
+
 bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
   const Resection& r = *sim_.resection();
   const ResectionConfig& rc = r.config();
   const ScopeConfig& sc = sim_.scene().scope;
   const auto& g = b.grid;
-  // Where the loop may go: off the wall, and above a peduncle until the head above it is gone.
-  double z_keep = -1e9;
-  if (b.type == pathology::PathologyType::polyp) z_keep = 0.0;
-  if (b.pedunculated) {
-    const double neck = necks_m_[static_cast<std::size_t>(&b - sim_.resection()->bodies().data())];
-    std::uint64_t above = 0;
-    for (int k = 0; k < g.nz; ++k)
-      if (g.spec.min_local_m.z() + k * g.spec.cell_m >= neck) above += g.layer_pathology[static_cast<std::size_t>(k)];
-    // With the head gone, the peduncle goes too, down to the wall (no pass may cut off a piece).
-    z_keep = static_cast<double>(above) > 0.03 * g.pathology_cells ? neck + 1.0e-3 : 0.25e-3;
-  }
+  double z_keep = keep_z_m(b);
   if (futile_passes_ > kMaxFutilePasses) {
     // The loop cannot reach what this raster planned: on to a new raster.
     futile_passes_ = 0;
@@ -157,7 +161,13 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
     if (raster_index_ >= raster_count_) {
       // A raster that took little (under 1 % of the pathology) lets the next reach one strip deeper.
       if (raster_count_ > 0 && g.removed_pathology - raster_removed_start_ < g.pathology_cells / 100) ++depth_;
-      if (depth_ > kMaxRounds) return false;
+      if (depth_ > kMaxRounds) {
+        if (!b.pedunculated || stalk_phase_) return false;
+        // The head is gone as far as the loop takes it above the neck: now the peduncle.
+        stalk_phase_ = true;
+        depth_ = 0;
+        z_keep = keep_z_m(b);
+      }
       raster_removed_start_ = g.removed_pathology;
       int highest = -1;
       for (int k = 0; k < g.nz; ++k)
@@ -231,11 +241,15 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
         local.down = g.spec.axes.transpose() * (b.rotation().transpose() * origin.down);
         return local;
       };
+      // The loop keeps to the myoma (at most a quarter of its cut in the wall) until only what
+      // sits on the wall is left (deep rasters): that is shaved level with it, as much wall as
+      // myoma in a pass, the serosa still kept at kSerosaKeepM.
+      const std::uint32_t wall_share = depth_ < kShaveDepth ? 3 : 1;
       double first = -1.0, last = -1.0;
       std::uint32_t cells = 0;
       for (double lam = std::max(0.0, lambda_p - kScanReachM); lam <= lambda_p + kScanReachM; lam += kScanStepM) {
         const physics::LoopCount count = physics::count_under_loop(g, local_at(lam));
-        const bool safe = 3 * count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
+        const bool safe = wall_share * count.wall <= count.pathology && count.min_serosa_distance_m > kSerosaKeepM &&
                           count.min_z_m >= std::max(z_keep, floor_z_m_);
         if (count.pathology > 0 && safe) {
           if (first < 0) first = lam;
@@ -318,6 +332,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       if (!b.attached || (b.removed_fraction() >= b.target_fraction && r.chips_left() == 0)) {
         ++body_;
         raster_count_ = raster_index_ = depth_ = futile_passes_ = 0;
+        stalk_phase_ = false;
         collect_rounds_ = 0;
         break;
       }
@@ -367,6 +382,7 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
       } else {
         ++body_;
         raster_count_ = raster_index_ = depth_ = futile_passes_ = 0;
+        stalk_phase_ = false;
         collect_rounds_ = 0;
       }
       break;

@@ -53,6 +53,8 @@ class DemoInput final : public InputSource {
   //! at target_m with the instrument out by extension_m.
   Aim aim_at(const Vec3& target_m, double extension_m, double ahead_m) const;
   bool plan_pass(const CutBody& body, Pass& pass);
+  //! The lowest frame z the loop may reach on this body (the wall, a peduncle kept for last).
+  double keep_z_m(const CutBody& body) const;
   //! Whether the pass of the loop from near to far (grid frame) would empty a layer of the body
   //! under more than a chip's worth of tissue, cutting it off its base.
   bool cuts_off_a_piece(const CutBody& body, const physics::LoopPose& near_local, const physics::LoopPose& far_local);
@@ -70,6 +72,7 @@ class DemoInput final : public InputSource {
   int raster_index_ = 0;  // next raster line to try
   int raster_count_ = 0;
   int raster_columns_ = 1;
+  bool stalk_phase_ = false;                // a pedunculated body's head is done: its peduncle is cut now
   int depth_ = 0;                           // strips below the top (beyond the first) a raster may reach
   std::uint64_t raster_removed_start_ = 0;  // pathology cells removed when this raster began
   int futile_passes_ = 0;                   // passes in a row that removed nothing
