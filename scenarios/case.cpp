@@ -273,9 +273,11 @@ class Checker {
   std::vector<Diagnostic>& out_;
 };
 
-constexpr std::array<std::string_view, 7> kRootKeys{"format", "title", "briefing", "seed",
-                                                    "task",   "organ", "pathology"};
-constexpr std::array<std::string_view, 2> kTaskKeys{"kind", "time_limit_s"};
+constexpr std::array<std::string_view, 8> kRootKeys{"format", "title", "briefing",  "seed",
+                                                    "task",   "organ", "pathology", "fluid"};
+constexpr std::array<std::string_view, 3> kTaskKeys{"kind", "time_limit_s", "energy"};
+constexpr std::array<std::string_view, 4> kFluidKeys{"medium", "mean_arterial_pressure_mmhg", "deficit_warning_ml",
+                                                     "deficit_stop_ml"};
 constexpr std::array<std::string_view, 3> kTaskKinds{"inspect", "find-and-identify", "resect"};
 constexpr std::array<std::string_view, 5> kPolypOnly{"length_mm", "width_mm", "widths_mm", "base", "split_tip"};
 constexpr std::array<std::string_view, 3> kMyomaOnly{"diameter_mm", "figo", "intramural_fraction"};
@@ -623,6 +625,59 @@ bool organ_ok(Checker& check, const CaseSpec& spec, const toml::table& organ) {
 
 }  // namespace
 
+// [fluid]: the medium (by default the first the energy may use), the mean arterial pressure and
+// the deficit limits (by default the guideline's for the medium, which also bound them).
+void parse_fluid(Checker& check, const toml::table& root, CaseSpec& spec, bool energy_known) {
+  FluidSpec& fluid = spec.fluid;
+  fluid.medium = default_medium(spec.energy);
+  const toml::node* node = root.get("fluid");
+  const toml::table* table = node ? node->as_table() : nullptr;
+  if (node && !table) {
+    check.error(*node, "fluid", "expected a table [fluid], got " + std::string(type_name(*node)),
+                "[fluid] with medium = " + join_quoted(kMediumNames));
+    return;
+  }
+  const toml::node* medium = table ? table->get("medium") : nullptr;
+  if (table) check.check_keys(*table, "fluid", kFluidKeys);
+  if (medium) {
+    const auto m = check.choice(*medium, "fluid.medium", kMediumNames);
+    if (!m) return;
+    fluid.medium = *medium_from_name(*m);
+    if (energy_known && !compatible(fluid.medium, spec.energy)) {
+      std::vector<std::string_view> allowed;
+      for (const auto name : kMediumNames)
+        if (compatible(*medium_from_name(name), spec.energy)) allowed.push_back(name);
+      check.error(*medium, "fluid.medium",
+                  in_quotes(*m) + " cannot be used with energy " + in_quotes(to_string(spec.energy)) +
+                      (spec.energy == Energy::monopolar ? " (monopolar current needs an electrolyte-free medium)"
+                                                        : " (bipolar current needs saline)"),
+                  join_quoted(allowed));
+    }
+  }
+  fluid.warning_ml = guideline_warning_ml(fluid.medium);
+  fluid.stop_ml = guideline_stop_ml(fluid.medium);
+  if (!table) return;
+  if (const auto* map = table->get("mean_arterial_pressure_mmhg"))
+    if (const auto v = check.number(*map, "fluid.mean_arterial_pressure_mmhg",
+                                    Limit{kMinMeanArterialPressureMmHg, kMaxMeanArterialPressureMmHg}, "mmHg"))
+      fluid.mean_arterial_pressure_mmhg = *v;
+  const Limit limit{kMinDeficitLimitMl, guideline_stop_ml(fluid.medium)};
+  const toml::node* stop = table->get("deficit_stop_ml");
+  if (stop)
+    if (const auto v = check.number(*stop, "fluid.deficit_stop_ml", limit, "mL")) fluid.stop_ml = *v;
+  if (const auto* warning = table->get("deficit_warning_ml")) {
+    if (const auto v = check.number(*warning, "fluid.deficit_warning_ml", limit, "mL")) {
+      fluid.warning_ml = *v;
+      if (fluid.warning_ml >= fluid.stop_ml)
+        check.error(*warning, "fluid.deficit_warning_ml",
+                    "warns at " + num(fluid.warning_ml) + " mL, not below the stop level " + num(fluid.stop_ml) + " mL",
+                    "less than fluid.deficit_stop_ml");
+    }
+  } else if (fluid.warning_ml >= fluid.stop_ml) {
+    fluid.warning_ml = 0.75 * fluid.stop_ml;  // a lowered stop level warns at three quarters of it
+  }
+}
+
 CaseLoad parse_case(std::string_view text, std::string_view file) {
   CaseLoad load;
   Checker check(std::string(file), load.diagnostics);
@@ -683,6 +738,7 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
   }
 
   spec.time_limit_s = kDefaultTimeLimitS;
+  bool energy_known = true;  // false: a misspelt energy, so the medium is not checked against it
   if (const auto* node = root.get("task")) {
     if (const auto* task = node->as_table()) {
       check.check_keys(*task, "task", kTaskKeys);
@@ -696,12 +752,20 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
       }
       if (const auto* limit = task->get("time_limit_s"))
         if (const auto t = check.number(*limit, "task.time_limit_s", kTimeLimitS, "s")) spec.time_limit_s = *t;
+      spec.energy = default_energy(spec.task == TaskKind::resect);
+      if (const auto* energy = task->get("energy")) {
+        const auto e = check.choice(*energy, "task.energy", kEnergyNames);
+        if (e) spec.energy = *energy_from_name(*e);
+        energy_known = e.has_value();
+      }
     } else {
       check.error(*node, "task", "expected a table [task], got " + std::string(type_name(*node)), "[task] kind = ...");
     }
   } else {
     check.missing(root, "", "task", "a [task] table", "[task] with kind = " + join_quoted(kTaskKinds));
   }
+
+  parse_fluid(check, root, spec, energy_known);
 
   if (const auto* node = root.get("organ")) {
     if (const auto* organ = node->as_table()) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenarios/diagnostic.hpp"
+#include "scenarios/fluid.hpp"
 #include "scenarios/pathology_params.hpp"
 
 namespace hysim::scenarios {
@@ -79,6 +80,8 @@ struct CaseSpec {
   std::string briefing;
   TaskKind task = TaskKind::inspect;
   double time_limit_s = 0.0;                         //!< [s]
+  Energy energy = Energy::cold;                      //!< [task] energy: the current the instruments cut with
+  FluidSpec fluid;                                   //!< [fluid]: medium, mean arterial pressure, deficit limits
   std::optional<std::uint64_t> seed;                 //!< fixed seed: every session of this case is the same
   std::vector<std::pair<std::string, Range>> organ;  //!< parameters the case sets (by table name)
   std::vector<PathologySpec> pathologies;

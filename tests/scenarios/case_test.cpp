@@ -94,6 +94,39 @@ TEST(CaseValidation, MinimalCaseIsValidAndDefaultsApply) {
   EXPECT_TRUE(load.spec->organ.empty());
 }
 
+// The medium follows the energy when the case names none, the limits follow the medium (the
+// AAGL 2013 levels: 1000 mL for electrolyte-free media, 2500 mL for saline; the warning at the
+// level for the elderly or with comorbidity), and a lowered stop level warns at three quarters.
+TEST(CaseValidation, FluidDefaultsFollowTheEnergyAndTheMedium) {
+  const auto fluid_of = [](const std::string& task, const std::string& fluid) {
+    const std::string text = "format = 1\ntitle = \"t\"\nbriefing = \"b\"\n[task]\n" + task + "\n" + fluid +
+                             "\n[[pathology]]\ntype = \"polyp\"\n";
+    auto load = parse_case(text, "f.toml");
+    EXPECT_TRUE(load.ok()) << (load.ok() ? "" : load.diagnostics[0].message);
+    return load.ok() ? *load.spec : CaseSpec{};
+  };
+  CaseSpec c = fluid_of("kind = \"resect\"", "");
+  EXPECT_EQ(c.energy, Energy::monopolar);
+  EXPECT_EQ(c.fluid.medium, Medium::glycine_1_5);
+  EXPECT_EQ(c.fluid.mean_arterial_pressure_mmhg, 93.0);
+  EXPECT_EQ(c.fluid.warning_ml, 750.0);
+  EXPECT_EQ(c.fluid.stop_ml, 1000.0);
+  c = fluid_of("kind = \"inspect\"", "");
+  EXPECT_EQ(c.energy, Energy::cold);
+  EXPECT_EQ(c.fluid.medium, Medium::saline);
+  EXPECT_EQ(c.fluid.stop_ml, 2500.0);
+  EXPECT_EQ(c.fluid.warning_ml, 1500.0);
+  c = fluid_of("kind = \"resect\"\nenergy = \"bipolar\"", "[fluid]\nmean_arterial_pressure_mmhg = 70");
+  EXPECT_EQ(c.fluid.medium, Medium::saline);
+  EXPECT_EQ(c.fluid.mean_arterial_pressure_mmhg, 70.0);
+  c = fluid_of("kind = \"resect\"", "[fluid]\nmedium = \"mannitol-5\"\ndeficit_stop_ml = 600");
+  EXPECT_EQ(c.fluid.medium, Medium::mannitol_5);
+  EXPECT_EQ(c.fluid.stop_ml, 600.0);
+  EXPECT_EQ(c.fluid.warning_ml, 450.0);
+  c = fluid_of("kind = \"resect\"\nenergy = \"cold\"", "[fluid]\nmedium = \"sorbitol-3\"");
+  EXPECT_EQ(c.fluid.medium, Medium::sorbitol_3);
+}
+
 TEST(CaseValidation, SeedsAsIntegerOrString) {
   const auto with_seed = [](const std::string& seed) {
     return parse_case(std::string(kMinimal) + "seed = " + seed + "\n", "s.toml");
