@@ -262,8 +262,17 @@ bool DemoInput::plan_pass(const CutBody& b, Pass& pass) {
       if (first < 0 || cells < 8) continue;
       // A pass that would cut off a piece of the body (a layer emptied under tissue) is shortened
       // from its far end until it does not.
-      while (last >= first && cuts_off_a_piece(b, local_at(first), local_at(last))) last -= 1.0e-3;
-      if (last < first) continue;
+      if (cuts_off_a_piece(b, local_at(first), local_at(last))) {
+        // Bisected to 0.5 mm: the longest pass from `first` that cuts off nothing.
+        double ok = first - 1.0, bad = last;
+        if (!cuts_off_a_piece(b, local_at(first), local_at(first))) ok = first;
+        while (ok >= first && bad - ok > 0.5e-3) {
+          const double mid = 0.5 * (ok + bad);
+          (cuts_off_a_piece(b, local_at(first), local_at(mid)) ? bad : ok) = mid;
+        }
+        if (ok < first) continue;
+        last = ok;
+      }
       // Start a millimetre before the tissue, the loop 3 mm out of the sheath.
       pass.start = at;
       pass.start.extension_m = 0.003;

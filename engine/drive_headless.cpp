@@ -24,7 +24,8 @@ int drive_headless(Simulation& sim, InputSource& input, bool realtime, int tick_
   TickClock clock(period_ns, 5, monotonic_ns());
   TickCost cost;
   std::string paused;
-  for (std::uint64_t i = 0; i < ticks && !hooks.mismatch_tick && !interrupted() && !input.finished();) {
+  for (std::uint64_t i = 0;
+       i < ticks && !hooks.mismatch_tick && !interrupted() && !input.finished() && !sim.stopped();) {
     int due = 1;
     if (realtime) {
       sleep_until_ns(clock.next_deadline_ns());

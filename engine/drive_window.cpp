@@ -37,7 +37,8 @@ int drive_window(Simulation& sim, InputSource& input, KeyboardInput* keyboard, c
     protection = guard.summary();
     started.store(true, std::memory_order_release);
     TickClock clock(period_ns, 5, monotonic_ns());
-    while (!stop.load(std::memory_order_relaxed) && sim.ticks() < ticks && !hooks.mismatch_tick && !input.finished()) {
+    while (!stop.load(std::memory_order_relaxed) && sim.ticks() < ticks && !hooks.mismatch_tick && !input.finished() &&
+           !sim.stopped()) {
       sleep_until_ns(clock.next_deadline_ns());
       const int due = clock.due(monotonic_ns());
       for (int k = 0; k < due && sim.ticks() < ticks; ++k) {

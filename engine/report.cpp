@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "base/json.hpp"
+#include "physics/step.hpp"
 
 namespace hysim::engine {
 
@@ -188,6 +189,21 @@ std::string report_json(const ReportInput& in) {
         {"perforations", r.perforations},
         {"time_to_complete_s", r.time_to_complete_s ? base::Json(*r.time_to_complete_s) : nullptr}};
   }
+  const FluidReport& f = in.fluid;
+  const auto optional_s = [](const std::optional<double>& t) { return t ? base::Json(*t) : base::Json(nullptr); };
+  report_with["fluid"] = {{"medium", f.medium},
+                          {"deficit_ml", f.deficit_m3 * 1e6},
+                          {"absorbed_ml", f.absorbed_m3 * 1e6},
+                          {"absorbed_opened_ml", f.absorbed_opened_m3 * 1e6},
+                          {"leaked_ml", f.leaked_m3 * 1e6},
+                          {"warning_ml", f.warning_m3 * 1e6},
+                          {"stop_ml", f.stop_m3 * 1e6},
+                          {"warning_t_s", optional_s(f.warning_t_s)},
+                          {"stop_t_s", optional_s(f.stop_t_s)},
+                          {"mean_arterial_pressure_mmhg", f.mean_arterial_pressure_pa / physics::kPaPerMmHg},
+                          {"peak_pressure_mmhg", f.peak_pressure_pa / physics::kPaPerMmHg},
+                          {"mean_pressure_mmhg", f.mean_pressure_pa / physics::kPaPerMmHg},
+                          {"above_map_fraction", f.above_map_fraction}};
   base::Json complications = base::Json::array();
   for (const auto& c : in.complications) complications.push_back({{"kind", c.kind}, {"t_s", c.t_s}});
   report_with["complications"] = std::move(complications);

@@ -36,8 +36,22 @@ struct ResectionReport {
   std::optional<double> time_to_complete_s;  //!< every target reached and nothing left inside [s]
 };
 
+//! The distension fluid over the session, as the report states it (docs/fluid.md).
+struct FluidReport {
+  std::string medium;                      //!< "glycine-1.5", ...
+  double deficit_m3 = 0.0;                 //!< inflow - outflow at the end [m^3]
+  double absorbed_m3 = 0.0;                //!< into the patient: always-open path and opened sinuses [m^3]
+  double absorbed_opened_m3 = 0.0;         //!< of which through sinuses the resection opened [m^3]
+  double leaked_m3 = 0.0;                  //!< out through a perforation [m^3]
+  double warning_m3 = 0.0, stop_m3 = 0.0;  //!< the case's deficit levels [m^3]
+  double mean_arterial_pressure_pa = 0.0;  //!< the patient's [Pa]
+  double peak_pressure_pa = 0.0, mean_pressure_pa = 0.0;
+  double above_map_fraction = 0.0;              //!< share of the session above the mean arterial pressure [-]
+  std::optional<double> warning_t_s, stop_t_s;  //!< when the deficit passed each level [s]
+};
+
 struct ReportedComplication {
-  std::string kind;  //!< "perforation", "myoma_detached", "chips_left"
+  std::string kind;  //!< "perforation", "myoma_detached", "chips_left", "fluid_overload"
   double t_s = 0.0;
 };
 
@@ -54,6 +68,7 @@ struct ReportInput {
   double safety_force_n = 1.0;
   double perforation_force_n = 2.5;
   std::optional<ResectionReport> resection;  //!< a resect case
+  FluidReport fluid;
   std::vector<ReportedComplication> complications;
 };
 

@@ -137,6 +137,7 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
                                      const ResectionConfig& config) {
   Resection r;
   r.config_ = config;
+  if (!config.electrode) r.instrument_ = Instrument::cold_loop;
   r.internal_os_insertion_m_ = internal_os_insertion_m;
   for (std::size_t k = 0; k < pathologies.size(); ++k) {
     const auto& p = pathologies[k];
@@ -279,6 +280,7 @@ void Resection::read_controls(const ResectionTickInput& in) {
   const bool switch_now = (in.buttons & kSwitchBit) != 0;
   if (switch_now && !switch_down_) {
     instrument_ = static_cast<Instrument>((static_cast<int>(instrument_) + 1) % kInstrumentCount);
+    if (instrument_ == Instrument::loop_electrode && !config_.electrode) instrument_ = Instrument::cold_loop;
     for (std::size_t c = 0; c < chip_count_; ++c) chips_[c].grasped = false;
     for (auto& b : bodies_) b.grasped = false;
   }
@@ -562,6 +564,12 @@ void Resection::note(ComplicationKind kind, double t_s, std::size_t body) {
 }
 
 std::uint32_t Resection::chips_left() const { return static_cast<std::uint32_t>(chip_count_); }
+
+double Resection::opened_area_m2() const {
+  double area = 0.0;
+  for (const auto& b : bodies_) area += b.grid.removed_wall * b.grid.spec.cell_m * b.grid.spec.cell_m;
+  return area;
+}
 
 double Resection::healthy_removed_m3() const {
   double v = 0.0;

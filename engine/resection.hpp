@@ -49,6 +49,7 @@ struct ResectionConfig {
   double myoma_base_stiffness_n_per_m = 2000.0;  //!< myoma held by its base: 0.5 mm a newton [N/m]
   double polyp_base_stiffness_n_per_m = 1000.0;  //!< a polyp gives 1 mm a newton on its stalk [N/m]
   double fluid_drag_n_s_per_m = 0.05;            //!< a free body's drag in the distension fluid [N·s/m]
+  bool electrode = true;  //!< the case has current (monopolar or bipolar); false: the cold loop and grasper only
 };
 
 //! One pathology as a body that can be cut (the myoma or polyp of the scene, by index).
@@ -161,6 +162,9 @@ class Resection {
   //! Chips and free pieces still in the cavity.
   std::uint32_t chips_left() const;
   double healthy_removed_m3() const;
+  //! Area of the wound in the wall, where venous sinuses are open: one cell face per wall cell cut
+  //! away, so it grows with the breadth and the depth of the breach [m^2].
+  double opened_area_m2() const;
   double removed_volume_m3() const;
   double time_to_complete_s() const { return complete_t_s_; }
   const ResectionConfig& config() const { return config_; }

@@ -283,7 +283,9 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     std::vector<std::string> names;
     for (std::size_t t = 2; t < out.targets.size(); ++t) names.push_back(out.targets[t].name);
     const double canal_m = (canal_length_mm(session)) * 1e-3;
-    auto resection = Resection::build(out.mesh, out.model, scene.pathologies, names, canal_m);
+    ResectionConfig config;
+    config.electrode = options.energy != scenarios::Energy::cold;
+    auto resection = Resection::build(out.mesh, out.model, scene.pathologies, names, canal_m, config);
     if (!resection) return {std::nullopt, resection.error()};
     out.resection = std::move(*resection);
   }

@@ -23,6 +23,8 @@ int load_session(const std::string& file, const std::string& text, std::optional
   const auto t0 = std::chrono::steady_clock::now();
   SimulationOptions options = sim_options;
   options.resect = loaded.spec.task == scenarios::TaskKind::resect;
+  options.energy = loaded.spec.energy;
+  options.fluid = loaded.spec.fluid;
   auto drawn = draw_session_scene(loaded.spec, chosen, options);
   if (!drawn.setup.scene) {
     err << file << " (seed " << chosen << "): " << drawn.first_error << "\n";

@@ -1,11 +1,14 @@
 #include "engine/session_outputs.hpp"
 
+#include "physics/step.hpp"
+
 #include <algorithm>
 #include <filesystem>
 
 #include "base/output_files.hpp"
 #include "engine/report.hpp"
 #include "engine/session_view.hpp"
+#include "physics/step.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 
@@ -48,6 +51,26 @@ int write_screenshot(const std::string& path, const Simulation& sim, const std::
   return 0;
 }
 
+FluidReport fluid_report(const Simulation& sim) {
+  const Distension& d = sim.distension();
+  const FluidMonitor& m = sim.fluid_monitor();
+  FluidReport f;
+  f.medium = std::string(scenarios::to_string(m.spec().medium));
+  f.deficit_m3 = d.totals().deficit_m3();
+  f.absorbed_m3 = d.totals().absorbed_m3;
+  f.absorbed_opened_m3 = d.totals().absorbed_opened_m3;
+  f.leaked_m3 = d.totals().leaked_m3;
+  f.warning_m3 = m.spec().warning_ml * 1e-6;
+  f.stop_m3 = m.spec().stop_ml * 1e-6;
+  f.mean_arterial_pressure_pa = d.config().mean_arterial_pressure_pa;
+  f.peak_pressure_pa = m.peak_pressure_pa();
+  f.mean_pressure_pa = m.mean_pressure_pa();
+  f.above_map_fraction = m.above_map_fraction();
+  f.warning_t_s = m.warned_t_s();
+  f.stop_t_s = m.stopped_t_s();
+  return f;
+}
+
 ReportInput report_input(const LoadedSession& l, const std::string& case_name, const SightTracker& sight) {
   ReportInput in;
   in.case_name = case_name;
@@ -60,6 +83,8 @@ ReportInput report_input(const LoadedSession& l, const std::string& case_name, c
     in.resection.emplace();
     r->fill_report(*in.resection, in.complications, l.sim->time_s());
   }
+  in.fluid = fluid_report(*l.sim);
+  if (const auto& t = l.sim->fluid_monitor().stopped_t_s()) in.complications.push_back({"fluid_overload", *t});
   sight.apply(in.metrics);
   in.trace = l.sim->metrics().trace();
   const auto& mesh = l.sim->scene().mesh;
@@ -103,8 +128,19 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
       out << "at " << *r.time_to_complete_s << " s\n";
     else
       out << "no\n";
-    for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
   }
+  const FluidReport& f = in.fluid;
+  if (in.resection || f.stop_t_s)
+    out << "hysim: fluid: " << f.medium << ", deficit " << f.deficit_m3 * 1e6 << " mL (absorbed " << f.absorbed_m3 * 1e6
+        << " mL, through a perforation " << f.leaked_m3 * 1e6 << " mL), warning at " << f.warning_m3 * 1e6
+        << " mL, stop at " << f.stop_m3 * 1e6 << " mL; pressure peak " << f.peak_pressure_pa / physics::kPaPerMmHg
+        << " mmHg, mean " << f.mean_pressure_pa / physics::kPaPerMmHg << " mmHg, above the mean arterial pressure ("
+        << f.mean_arterial_pressure_pa / physics::kPaPerMmHg << " mmHg) " << 100.0 * f.above_map_fraction
+        << " % of the time\n";
+  if (f.stop_t_s)
+    out << "hysim: stopped: the fluid deficit passed the stop level (" << f.stop_m3 * 1e6 << " mL of " << f.medium
+        << ") at " << *f.stop_t_s << " s\n";
+  for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
   if (!report.empty()) {
     if (const auto st = write_report(report, in); !st) {
       err << st.error().message << "\n";

@@ -18,7 +18,14 @@ Simulation::Simulation(SessionScene scene, const SimulationOptions& options)
     : scene_(std::move(scene)),
       options_(options),
       state_(physics::make_state(scene_.model)),
-      distension_(DistensionConfig{}, physics::mmhg_to_pa(options.initial_pressure_mmhg)),
+      distension_(
+          [&] {
+            DistensionConfig d;
+            d.mean_arterial_pressure_pa = physics::mmhg_to_pa(options.fluid.mean_arterial_pressure_mmhg);
+            return d;
+          }(),
+          physics::mmhg_to_pa(options.initial_pressure_mmhg)),
+      fluid_monitor_(options.fluid),
       metrics_(
           [&] {
             MetricsConfig m = options.metrics;
@@ -98,7 +105,9 @@ void Simulation::tick(const TickInputs& in) {
   // Distension from the valves, then the physics tick under that pressure.
   const double inflow = in.endoscope.connected ? in.endoscope.inflow : 0.0;
   const double outflow = in.endoscope.connected ? in.endoscope.outflow : 0.0;
-  distension_.tick(inflow, outflow, dt);
+  const Resection* cutting = resection();
+  distension_.tick(inflow, outflow, dt, cutting ? cutting->opened_area_m2() : 0.0,
+                   cutting && cutting->perforations() > 0);
   state_.cavity_pressure_pa = distension_.pressure_pa();
   const physics::StepStatus stepped = physics::step(scene_.model, state_, dt);
   if (scene_.resection && stepped == physics::StepStatus::ok) add_held_force();
@@ -125,6 +134,7 @@ void Simulation::tick(const TickInputs& in) {
                     .pressure_pa = distension_.pressure_pa(),
                     .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0});
   ++ticks_;
+  fluid_monitor_.observe(distension_, time_s());
 }
 
 void Simulation::add_held_force() {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/distension.hpp"
+#include "engine/fluid_monitor.hpp"
 #include "engine/metrics.hpp"
 #include "engine/resection.hpp"
 #include "engine/scope.hpp"
@@ -53,6 +54,8 @@ struct SimulationOptions {
   MetricsConfig metrics{};
   bool physics_sleep = true;  //!< an untouched scene at rest skips its integration (docs/physics.md, sleep)
   bool resect = false;        //!< the case's task is resection: pathologies are bodies a cut can reduce
+  scenarios::Energy energy = scenarios::Energy::cold;  //!< the current the loop cuts with (cold: none)
+  scenarios::FluidSpec fluid{};                        //!< medium, mean arterial pressure, deficit limits
 };
 
 //! What the render thread needs of one tick: sized at load, copied without allocation.
@@ -95,6 +98,9 @@ class Simulation {
   const ScopeState& scope_state() const { return scope_state_; }
   const ScopePose& scope_pose_now() const { return pose_; }
   const Distension& distension() const { return distension_; }
+  const FluidMonitor& fluid_monitor() const { return fluid_monitor_; }
+  //! The procedure has ended by a rule of the case (the fluid deficit passed its stop level).
+  bool stopped() const { return fluid_monitor_.stop(); }
   const MetricsRecorder& metrics() const { return metrics_; }
   //! The resection of a resect case; null otherwise.
   const Resection* resection() const { return scene_.resection ? &*scene_.resection : nullptr; }
@@ -110,6 +116,7 @@ class Simulation {
   ScopeState scope_state_;
   ScopePose pose_;
   Distension distension_;
+  FluidMonitor fluid_monitor_;
   MetricsRecorder metrics_;
   Vec3 previous_tip_m_{0, 0, 0};
   std::uint64_t ticks_ = 0;

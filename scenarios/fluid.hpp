@@ -50,10 +50,10 @@ inline constexpr double kMinDeficitLimitMl = 100.0;
 
 //! What a case says of its fluid (all filled in, defaults applied).
 struct FluidSpec {
-  Medium medium = Medium::glycine_1_5;
+  Medium medium = Medium::saline;  //!< the default of a case without current (an inspection)
   double mean_arterial_pressure_mmhg = kDefaultMeanArterialPressureMmHg;
-  double warning_ml = guideline_warning_ml(Medium::glycine_1_5);  //!< deficit at which the HUD warns [mL]
-  double stop_ml = guideline_stop_ml(Medium::glycine_1_5);        //!< deficit at which the procedure stops [mL]
+  double warning_ml = guideline_warning_ml(Medium::saline);  //!< deficit at which the HUD warns [mL]
+  double stop_ml = guideline_stop_ml(Medium::saline);        //!< deficit at which the procedure stops [mL]
 };
 
 }  // namespace hysim::scenarios

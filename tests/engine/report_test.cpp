@@ -36,6 +36,22 @@ TEST(Report, JsonCarriesEveryMetricInUserUnits) {
   EXPECT_NE(json.find("{\"name\":\"right-ostium\",\"seen\":false,\"first_seen_s\":null}"), std::string::npos);
 }
 
+TEST(Report, JsonCarriesTheFluidInMillilitresAndMmHg) {
+  ReportInput in = sample();
+  in.fluid.medium = "sorbitol-3";
+  in.fluid.deficit_m3 = 812.5e-6;
+  in.fluid.absorbed_m3 = 800e-6;
+  in.fluid.warning_m3 = 750e-6;
+  in.fluid.stop_m3 = 1000e-6;
+  in.fluid.warning_t_s = 600.0;
+  in.fluid.mean_arterial_pressure_pa = 90.0 * 133.322387415;
+  const std::string json = report_json(in);
+  for (const char* key :
+       {"\"fluid\":{\"medium\":\"sorbitol-3\"", "\"deficit_ml\":812.5", "\"absorbed_ml\":800.0", "\"warning_ml\":750.0",
+        "\"stop_ml\":1000.0", "\"warning_t_s\":600.0", "\"stop_t_s\":null", "\"mean_arterial_pressure_mmhg\":90.0"})
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+}
+
 TEST(Report, HtmlIsSelfContainedAndEscaped) {
   const std::string html = report_html(sample());
   EXPECT_NE(html.find("<svg"), std::string::npos);
