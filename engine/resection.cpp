@@ -276,7 +276,12 @@ int Resection::instrument_shapes(double extension_m, physics::Capsule* out, int 
 }
 
 void Resection::read_controls(const ResectionTickInput& in) {
-  if (!in.controls) return;  // the instrument device is lost: its controls keep their last state
+  if (!in.controls) {
+    // The instrument device is lost: the current stops at once; the jaws and the switch keep
+    // their last state (a grasper does not open by itself).
+    pedal_ = false;
+    return;
+  }
   const bool switch_now = (in.buttons & kSwitchBit) != 0;
   if (switch_now && !switch_down_) {
     instrument_ = static_cast<Instrument>((static_cast<int>(instrument_) + 1) % kInstrumentCount);

@@ -54,8 +54,9 @@ struct SimulationOptions {
   MetricsConfig metrics{};
   bool physics_sleep = true;  //!< an untouched scene at rest skips its integration (docs/physics.md, sleep)
   bool resect = false;        //!< the case's task is resection: pathologies are bodies a cut can reduce
-  scenarios::Energy energy = scenarios::Energy::cold;  //!< the current the loop cuts with (cold: none)
-  scenarios::FluidSpec fluid{};                        //!< medium, mean arterial pressure, deficit limits
+  scenarios::Energy energy =
+      scenarios::Energy::monopolar;  //!< the current the loop cuts with (the case sets it; cold: none)
+  scenarios::FluidSpec fluid{};      //!< medium, mean arterial pressure, deficit limits
 };
 
 //! What the render thread needs of one tick: sized at load, copied without allocation.

@@ -255,6 +255,31 @@ TEST(Resection, AScriptedCutReachesItsKnownHash) {
       << std::hex << r.hash(0) << std::dec << " removed " << g.removed_pathology << " + " << g.removed_wall;
 }
 
+// The instrument device lost in the middle of a cut: the current stops on that tick, whatever
+// its last buttons said.
+TEST(Resection, TheCurrentStopsWhenTheInstrumentDeviceIsLost) {
+  SessionScene scene = scene_of(kFigo1);
+  Resection& r = *scene.resection;
+  physics::State st = physics::make_state(scene.model);
+  const CutBody& b = r.bodies()[0];
+  const auto& g = b.grid;
+  const Vector3d n = -g.spec.axes.col(2), d = g.spec.axes.col(0);
+  const Vector3d top = b.grid.to_world(Vector3d(0, 0, g.spec.max_local_m.z()));
+  double t = 0;
+  std::uint32_t at_loss = 0;
+  for (int i = 0; i <= 160; ++i, t += 1e-3) {
+    ResectionTickInput in = loop_at(r, top + n * (i * 0.05e-3), n, d, kCutPedalBit, t);
+    in.controls = i < 80;
+    tick(r, st, in);
+    if (i == 79) at_loss = g.removed_pathology;
+    if (i >= 80) {
+      EXPECT_FALSE(r.cutting()) << "tick " << i;
+    }
+  }
+  EXPECT_GT(at_loss, 0u) << "the first half cut";
+  EXPECT_EQ(g.removed_pathology, at_loss);
+}
+
 TEST(Resection, ACutPastTheSerosaIsAPerforationAndOneShortOfItIsNot) {
   SessionScene scene = scene_of(kFigo1);
   Resection& r = *scene.resection;
