@@ -17,6 +17,12 @@ std::string check_mesh_view(const MeshView& mesh) {
     if (!std::isfinite(o.centre_m[0]) || !std::isfinite(o.centre_m[1]) || !std::isfinite(o.centre_m[2]) ||
         !(o.radius_m > 0.0f && o.radius_m < 0.02f))
       return "ostia: centre must be finite and radius in (0, 20) mm";
+  if (mesh.blobs.size() > kMaxBlobs)
+    return "blobs: " + std::to_string(mesh.blobs.size()) + " given, at most " + std::to_string(kMaxBlobs);
+  for (const Blob& b : mesh.blobs)
+    if (!std::isfinite(b.centre_m[0]) || !std::isfinite(b.centre_m[1]) || !std::isfinite(b.centre_m[2]) ||
+        !(b.radius_m > 0.0f && b.radius_m < 0.02f) || static_cast<std::size_t>(b.tissue) >= kTissueCount)
+      return "blobs: centre must be finite, radius in (0, 20) mm and the tissue known";
   for (const float p : mesh.positions_m)
     if (!std::isfinite(p)) return "positions: not finite";
   for (std::size_t i = 0; i < mesh.indices.size(); ++i)

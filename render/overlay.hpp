@@ -1,7 +1,9 @@
-// The head-up display as 2D triangles in pixel coordinates: time, force and pressure gauges and the
-// briefing, drawn by the renderer's overlay pass (text from stb_easy_font; no GL here).
+// The head-up display as 2D triangles in pixel coordinates: time, force and pressure gauges, the
+// briefing, the status lines and an alert, drawn by the renderer's overlay pass (text from
+// stb_easy_font; no GL here).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "render/renderer.hpp"
@@ -28,6 +30,23 @@ struct OverlayVertex {
 
 //! Fraction [0, 1] of a gauge that a value fills (clamped; NaN and non-positive full scale give 0).
 float gauge_fraction(float value, float full_scale);
+
+//! Width [px] of a line of overlay text at `scale`.
+float text_width(const std::string& text, float scale);
+
+//! Text split at '\n' and wrapped at spaces into lines at most max_width_px wide at `scale` (a word
+//! wider than that on its own is cut).
+std::vector<std::string> wrap_lines(const std::string& text, float max_width_px, float scale);
+
+//! One dark backdrop of the overlay with what it holds; text and gauges lie inside their backdrop.
+struct OverlayBox {
+  enum class Part : std::uint8_t { time, briefing, force, pressure, status, alert };
+  Part part;
+  Rect rect;
+};
+
+//! The backdrops the overlay draws in a width x height frame, in drawing order.
+std::vector<OverlayBox> overlay_boxes(const Overlay& overlay, int width, int height);
 
 //! Triangles (3 vertices each) of the overlay, back to front.
 std::vector<OverlayVertex> build_overlay(const Overlay& overlay, int width, int height);

@@ -207,6 +207,15 @@ glm::mat4 shaft_matrix(const EndoscopeCamera& camera) {
   return m;
 }
 
+// GLFW's code of each Key, in the enum's order.
+constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP,    GLFW_KEY_DOWN, GLFW_KEY_W, GLFW_KEY_S,
+                            GLFW_KEY_Q,    GLFW_KEY_A,     GLFW_KEY_E,     GLFW_KEY_D,    GLFW_KEY_I, GLFW_KEY_K,
+                            GLFW_KEY_L,    GLFW_KEY_J,     GLFW_KEY_SPACE, GLFW_KEY_C,    GLFW_KEY_X};
+static_assert(std::size(kGlfwKey) == kKeyCount);
+
+// Blob spheres: coarse (they are a few pixels to a few dozen across), normals outward.
+constexpr int kBlobRings = 8, kBlobSegments = 12;
+
 bool same_instrument(const Instrument& a, const Instrument& b) {
   return a.kind == b.kind && a.extension_m == b.extension_m && a.jaw_opening_deg == b.jaw_opening_deg;
 }
@@ -218,7 +227,9 @@ struct Renderer::Impl {
   GLFWwindow* window = nullptr;
   GLuint scene_program = 0, lens_program = 0, overlay_program = 0;
   GLuint empty_vao = 0, overlay_vao = 0, overlay_vbo = 0;
-  GpuMesh mesh, tool, scope;
+  GpuMesh mesh, tool, scope, blobs;
+  SceneMesh blob_mesh;  // this frame's blobs as spheres, rebuilt on upload (storage reused)
+  std::array<std::uint32_t, kKeyCount> presses{};
   Instrument tool_shape{};
   bool tool_built = false;
   Target scene, output;
@@ -234,6 +245,7 @@ struct Renderer::Impl {
     if (window == nullptr) return;
     glfwMakeContextCurrent(window);
     mesh.destroy();
+    blobs.destroy();
     tool.destroy();
     scope.destroy();
     scene.destroy();
@@ -269,6 +281,10 @@ struct Renderer::Impl {
     glUniform1f(loc(scene_program, "u_alpha"), 1.0f);
     glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(shaft));
     tool.draw();
+    // Free pieces floating in the fluid, opaque: they hide what lies behind them.
+    glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(identity));
+    blobs.draw();
+    glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(shaft));
     if (outside == 1) {
       scope.draw();
       // The organ as a translucent shell so the scope inside stays visible.
@@ -431,6 +447,7 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
                         reinterpret_cast<const void*>(offsetof(OverlayVertex, r)));
   glBindVertexArray(0);
   r.mesh.create();
+  r.blobs.create();
   r.tool.create();
   r.scope.create();
   const SceneMesh scope = scope_mesh();
@@ -441,6 +458,8 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
+    for (std::size_t k = 0; k < kKeyCount; ++k)
+      if (kGlfwKey[k] == key) ++self->presses[k];
     if (key == GLFW_KEY_O) self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
   });
@@ -486,6 +505,16 @@ Status Renderer::upload(const MeshView& view) {
   }
   r.mesh.upload(view.positions_m.data(), normals, tissue, n, view.indices.data(), view.indices.size());
   r.ostia.assign(view.ostia.begin(), view.ostia.end());
+  SceneMesh& b = r.blob_mesh;
+  b.positions_m.clear();
+  b.normals.clear();
+  b.indices.clear();
+  b.tissue.clear();
+  for (const Blob& blob : view.blobs)
+    b.add_ellipsoid(glm::vec3(blob.centre_m[0], blob.centre_m[1], blob.centre_m[2]), glm::vec3(blob.radius_m),
+                    blob.tissue, kBlobRings, kBlobSegments);
+  r.blobs.upload(b.positions_m.data(), b.normals.data(), b.tissue.data(), b.vertex_count(), b.indices.data(),
+                 b.indices.size());
   r.box_min = glm::vec3(0.0f);
   r.box_max = glm::vec3(0.0f);
   for (std::size_t v = 0; v < n; ++v) {
@@ -567,13 +596,12 @@ void Renderer::present() {
 bool Renderer::window_open() const { return impl_->open; }
 
 bool Renderer::key_down(Key key) const {
-  // GLFW's code of each Key, in the enum's order.
-  static constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP, GLFW_KEY_DOWN, GLFW_KEY_W,
-                                     GLFW_KEY_S,    GLFW_KEY_Q,     GLFW_KEY_A,  GLFW_KEY_E,    GLFW_KEY_D,
-                                     GLFW_KEY_I,    GLFW_KEY_K,     GLFW_KEY_L,  GLFW_KEY_J,    GLFW_KEY_SPACE};
-  static_assert(std::size(kGlfwKey) == static_cast<std::size_t>(Key::space) + 1);
   if (!impl_->options.window) return false;
   return glfwGetKey(impl_->window, kGlfwKey[static_cast<std::size_t>(key)]) == GLFW_PRESS;
+}
+
+std::uint32_t Renderer::key_presses(Key key) const {
+  return impl_->options.window ? impl_->presses[static_cast<std::size_t>(key)] : 0;
 }
 
 void Renderer::set_title(const std::string& title) {

@@ -3,8 +3,11 @@
 // All calls on the thread that created it (the GL context is current there). docs/render.md.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/expected.hpp"
 #include "render/camera.hpp"
@@ -30,7 +33,9 @@ struct Overlay {
   float force_max_n = 4.0f;          //!< [N] full scale of the force gauge (device limit)
   float pressure_pa = 0.0f;          //!< [Pa] distension pressure (shown in mmHg)
   float pressure_max_pa = 20000.0f;  //!< [Pa] full scale of the pressure gauge (150 mmHg)
-  std::string briefing;              //!< task briefing, a few lines ('\n' separates lines)
+  std::string briefing;              //!< task briefing, a few lines ('\n' separates lines; long ones wrap)
+  std::vector<std::string> status;   //!< lines above the force gauge (a resection's instrument and progress)
+  std::string alert;                 //!< a warning shown in red above the status lines (empty: none)
 };
 
 //! Scene look that is not per vertex.
@@ -43,7 +48,8 @@ struct Style {
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
 //! Keys a window reports as held (the session's keyboard layout is the engine's, docs/session.md).
-enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space };
+enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space, c, x };
+inline constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::x) + 1;
 
 struct RendererOptions {
   int width = 640;      //!< [px] output frame, [64, 4096]
@@ -82,6 +88,9 @@ class Renderer {
   bool window_open() const;
   //! Window mode: whether `key` is held, as of the last present() (which polls events). Offscreen: false.
   bool key_down(Key key) const;
+  //! Window mode: how many times `key` went down since the window opened (every press counts, however
+  //! short, as of the last present()). Offscreen: 0.
+  std::uint32_t key_presses(Key key) const;
   //! Window mode: the window's title. Offscreen: no-op.
   void set_title(const std::string& title);
 

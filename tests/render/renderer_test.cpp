@@ -92,6 +92,71 @@ TEST(Renderer, PathologyInFrontAppearsInTheCentreInItsTissueColour) {
   }
 }
 
+TEST(Renderer, AChipInFrontHidesTheWallInItsTissueColourWhereItIs) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  const EndoscopeCamera camera = test::phantom_pose();
+  const ImageCircle circle = image_circle(320, 320);
+  const SceneMesh phantom = make_cavity_phantom();
+  const Image empty = render(*r, phantom, camera);
+  // A chip of 2 mm radius 14 mm ahead on the axis covers atan(2/14), 8 degrees about the centre;
+  // the wall far off the axis is untouched.
+  for (const Tissue t : {Tissue::myoma, Tissue::polyp}) {
+    const Blob chip{{camera.tip_m.x, camera.tip_m.y, camera.tip_m.z - 0.014f}, 0.002f, t};
+    MeshView view = phantom.view();
+    view.blobs = std::span<const Blob>(&chip, 1);
+    ASSERT_TRUE(r->upload(view));
+    ASSERT_TRUE(r->draw(camera, {}, {}));
+    const Image with = r->read_pixels();
+    const glm::vec3 centre = test::mean_rgb(with, 160, 160, 0.05f * circle.radius_px);
+    EXPECT_EQ(test::nearest_tissue(centre), t) << "centre rgb " << centre.r << " " << centre.g << " " << centre.b;
+    EXPECT_GT(glm::dot(centre, glm::vec3(1)), 1.2f * glm::dot(test::mean_rgb(empty, 160, 160, 8), glm::vec3(1)));
+    const float off = 0.8f * circle.radius_px;
+    EXPECT_LT(glm::distance(test::mean_rgb(with, 160 + off, 160, 4), test::mean_rgb(empty, 160 + off, 160, 4)), 3.0f);
+  }
+  // The next upload without chips draws none.
+  EXPECT_TRUE(std::isinf(psnr(empty, render(*r, phantom, camera))));
+  // A chip the renderer cannot draw is an error value.
+  const Blob bad{{0, 0, 0}, 0.0f, Tissue::polyp};
+  MeshView view = phantom.view();
+  view.blobs = std::span<const Blob>(&bad, 1);
+  EXPECT_FALSE(r->upload(view));
+}
+
+TEST(Renderer, ResectionStatusAndARedAlertAreDrawnInTheirBoxes) {
+  constexpr int kWidth = 640, kHeight = 480;
+  auto r = make_renderer(kWidth, kHeight);
+  ASSERT_TRUE(r);
+  Overlay overlay;
+  overlay.visible = true;
+  const Image plain = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
+  overlay.status = {"LOOP ELECTRODE  CUT", "EXT 12.0 mm  REMOVED 34.5 %  CHIPS 3"};
+  overlay.alert = "PERFORATION at 01:05: the cut reached the serosa";
+  const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
+  int status_boxes = 0;
+  for (const OverlayBox& b : overlay_boxes(overlay, kWidth, kHeight)) {
+    if (b.part != OverlayBox::Part::status && b.part != OverlayBox::Part::alert) continue;
+    int bright = 0, red = 0, changed = 0;
+    for (int y = static_cast<int>(b.rect.y); y < static_cast<int>(b.rect.y + b.rect.h); ++y)
+      for (int x = static_cast<int>(b.rect.x); x < static_cast<int>(b.rect.x + b.rect.w); ++x) {
+        const std::uint8_t* p = image.at(x, y);
+        bright += test::luma(image, x, y) > 200.0f;
+        red += p[0] > 150 && p[1] < 60 && p[2] < 60;
+        changed += std::abs(test::luma(image, x, y) - test::luma(plain, x, y)) > 10.0f;
+      }
+    const int area = static_cast<int>(b.rect.w * b.rect.h);
+    EXPECT_GT(bright, area / 20) << "text in box at y " << b.rect.y;  // white or light-blue letters
+    if (b.part == OverlayBox::Part::alert) {
+      EXPECT_GT(red, area / 2) << "a red alert";
+    } else {
+      ++status_boxes;
+      EXPECT_LT(red, area / 50);
+      EXPECT_GT(changed, area / 20);
+    }
+  }
+  EXPECT_EQ(status_boxes, 2);
+}
+
 // A small white landmark (a myoma bead) in an otherwise empty scene; its image centroid [px].
 std::optional<glm::vec2> landmark_centroid(Renderer& r, const EndoscopeCamera& camera, const glm::vec3& at) {
   SceneMesh bead;
