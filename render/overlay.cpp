@@ -179,38 +179,63 @@ float text_width(const std::string& text, float scale) {
   return static_cast<float>(stb_easy_font_width(copy.data())) * scale;
 }
 
-std::vector<std::string> wrap_lines(const std::string& text, float max_width_px, float scale) {
+namespace {
+
+// Greedy: words onto the line while it fits; a word alone too wide is cut where it stops fitting.
+std::vector<std::string> wrap_one(const std::string& text, float max_width_px, float scale) {
   std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
+  std::string current;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t word_end = text.find(' ', at);
+    if (word_end == std::string::npos) word_end = text.size();
+    const std::string word = text.substr(at, word_end - at);
+    const std::string joined = current.empty() ? word : current + " " + word;
+    if (text_width(joined, scale) <= max_width_px || (current.empty() && word.empty())) {
+      current = joined;
+    } else if (!current.empty()) {
+      lines.push_back(current);
+      current.clear();
+      continue;  // the word starts the next line
+    } else {
+      std::size_t n = word.size();
+      while (n > 1 && text_width(word.substr(0, n), scale) > max_width_px) --n;
+      lines.push_back(word.substr(0, n));
+      at += n;
+      continue;
+    }
+    at = word_end + 1;
+  }
+  if (!current.empty()) lines.push_back(current);
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> wrap_lines(const std::string& text, float max_width_px, float scale) {
+  // Source lines in order; one too wide is wrapped and the words of its last piece carry on into
+  // the next source line (a paragraph written with line breaks reflows; an empty line ends it).
+  std::vector<std::string> source;
+  for (std::size_t start = 0; start < text.size();) {
     std::size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
-    // Words onto the line while it fits; a word alone too wide is cut where it stops fitting.
-    std::string current;
-    std::size_t at = start;
-    while (at < end) {
-      std::size_t word_end = text.find(' ', at);
-      if (word_end == std::string::npos || word_end > end) word_end = end;
-      const std::string word = text.substr(at, word_end - at);
-      const std::string joined = current.empty() ? word : current + " " + word;
-      if (text_width(joined, scale) <= max_width_px || (current.empty() && word.empty())) {
-        current = joined;
-      } else if (!current.empty()) {
-        lines.push_back(current);
-        current.clear();
-        continue;  // the word starts the next line
-      } else {
-        std::size_t n = word.size();
-        while (n > 1 && text_width(word.substr(0, n), scale) > max_width_px) --n;
-        lines.push_back(word.substr(0, n));
-        at += n;
-        continue;
-      }
-      at = word_end + 1;
-    }
-    if (!current.empty()) lines.push_back(current);
+    source.push_back(text.substr(start, end - start));
     start = end + 1;
   }
+  std::vector<std::string> lines;
+  std::string carry;
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    const std::string line = carry.empty() ? source[i] : source[i].empty() ? carry : carry + " " + source[i];
+    carry.clear();
+    std::vector<std::string> pieces = wrap_one(line, max_width_px, scale);
+    if (pieces.empty()) pieces.emplace_back();  // an empty line stays (a gap between paragraphs)
+    if (pieces.size() > 1 && i + 1 < source.size() && !source[i + 1].empty()) {
+      carry = pieces.back();
+      pieces.pop_back();
+    }
+    lines.insert(lines.end(), pieces.begin(), pieces.end());
+  }
+  if (!carry.empty()) lines.push_back(carry);
   return lines;
 }
 

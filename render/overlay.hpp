@@ -34,8 +34,9 @@ float gauge_fraction(float value, float full_scale);
 //! Width [px] of a line of overlay text at `scale`.
 float text_width(const std::string& text, float scale);
 
-//! Text split at '\n' and wrapped at spaces into lines at most max_width_px wide at `scale` (a word
-//! wider than that on its own is cut).
+//! Text split at '\n' and wrapped at spaces into lines at most max_width_px wide at `scale`; what a
+//! wrapped line leaves over carries on into the next line unless that one is empty (a word wider
+//! than the width on its own is cut).
 std::vector<std::string> wrap_lines(const std::string& text, float max_width_px, float scale);
 
 //! One dark backdrop of the overlay with what it holds; text and gauges lie inside their backdrop.

@@ -77,7 +77,12 @@ TEST(Overlay, WrappingKeepsEveryWordAndHonoursTheWidth) {
     std::replace(expected.begin(), expected.end(), '\n', ' ');
     EXPECT_EQ(words, expected) << width;
   }
-  EXPECT_EQ(wrap_lines(text, 5000.0f, 1.0f).size(), 2u);  // the '\n' still breaks
+  EXPECT_EQ(wrap_lines(text, 5000.0f, 1.0f).size(), 2u);  // lines that fit keep their breaks
+  // What a wrapped line leaves over carries on into the next line, not onto a line of its own,
+  // unless an empty line ends the paragraph.
+  const float two_words = text_width("aaa bbb", 1.0f);
+  EXPECT_EQ(wrap_lines("aaa bbb ccc\nddd", two_words, 1.0f), (std::vector<std::string>{"aaa bbb", "ccc ddd"}));
+  EXPECT_EQ(wrap_lines("aaa bbb ccc\n\nddd", two_words, 1.0f), (std::vector<std::string>{"aaa bbb", "ccc", "", "ddd"}));
   // A word too wide on its own is cut where it stops fitting; nothing is lost.
   const auto cut = wrap_lines("PERFORATION", 20.0f, 1.0f);
   ASSERT_GT(cut.size(), 1u);
