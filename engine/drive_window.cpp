@@ -55,19 +55,14 @@ int drive_window(Simulation& sim, InputSource& input, KeyboardInput* keyboard, c
   });
   while (!started.load(std::memory_order_acquire)) std::this_thread::yield();
   out << protection << "\n";
-  const SessionMeshView mesh(sim.scene());
-  haptics::DeviceSample keys;
-  keys.inflow = 1.0;
-  keys.outflow = 0.3;
+  SessionMeshView mesh(sim.scene());
   while (r.window_open() && !done.load(std::memory_order_acquire) && !interrupted()) {
-    if (keyboard) {
-      keys = keyboard_sample(r, keys);
-      keyboard->publish(keys);
-    }
+    if (keyboard) keyboard->publish(keyboard_state(r));
     buffer.update();
     const Snapshot& s = buffer.read();
     if (auto st = r.upload(mesh.view(s)); !st) err << "hysim: " << st.error().message << "\n";
-    if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), {}, overlay_of(s, briefing)); !st)
+    if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s), overlay_of(s, briefing));
+        !st)
       err << "hysim: " << st.error().message << "\n";
     r.present();
     const std::string reason = input.pause_reason();

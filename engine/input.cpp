@@ -195,11 +195,44 @@ std::string DeviceInput::describe() const {
   return d;
 }
 
+KeyboardConfig keyboard_config(const Simulation& sim) {
+  return {.tick_s = sim.options().tick_s,
+          .resect = sim.resection() != nullptr,
+          .max_extension_m = sim.scene().scope.max_extension_m,
+          .extension_speed_m_per_s = sim.scene().scope.extension_speed_m_per_s};
+}
+
 TickInputs KeyboardInput::next(std::uint64_t, double t) {
+  const KeyState keys = slot_.read();
+  const double dt = config_.tick_s;
+  inflow_ = std::clamp(inflow_ + keys.inflow_rate * kKeyValveSpeedPerS * dt, 0.0, 1.0);
+  outflow_ = std::clamp(outflow_ + keys.outflow_rate * kKeyValveSpeedPerS * dt, 0.0, 1.0);
   TickInputs in;
-  in.endoscope = slot_.read();
-  in.endoscope.connected = true;
-  in.endoscope.time_s = t;
+  auto& e = in.endoscope;
+  e.connected = true;
+  e.time_s = t;
+  e.translation_rate = keys.translation_rate;
+  e.rotation_rate = {keys.extension_rate, 0.0, keys.roll_rate};
+  e.inflow = inflow_;
+  e.outflow = outflow_;
+  e.gripper = keys.grip ? 1.0 : 0.0;
+  if (!config_.resect) return in;
+  // A resection: the instrument's controls as a device script gives them (the simulation reads
+  // the extension from the gripper axis, not from a rate).
+  const double max_m = std::max(config_.max_extension_m, 1e-9);
+  extension_m_ = std::clamp(extension_m_ + keys.extension_rate * config_.extension_speed_m_per_s * dt, 0.0, max_m);
+  e.rotation_rate[0] = 0.0;
+  e.gripper = extension_m_ / max_m;
+  if (keys.pedal) e.buttons |= kCutPedalBit;
+  if (keys.grip) e.buttons |= kGraspBit;
+  // One press: one tick down, then one up (the resection switches on the button's edge).
+  if (switch_down_) {
+    switch_down_ = false;
+  } else if (keys.switch_presses != switches_sent_) {
+    ++switches_sent_;
+    switch_down_ = true;
+    e.buttons |= kSwitchBit;
+  }
   return in;
 }
 

@@ -3,6 +3,7 @@
 // the keyboard, or a recording. The tick thread calls next() once per tick: no allocation, no lock.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -105,16 +106,55 @@ class DeviceInput final : public InputSource {
   std::uint64_t command_sequence_ = 0;
 };
 
-//! Keyboard state written by the window thread, read by the tick thread (lock-free slot).
+//! The keys held in a window and the presses counted, as the window thread last saw them
+//! (engine/session_input.hpp reads them; docs/session.md has the layout).
+struct KeyState {
+  std::array<double, 3> translation_rate{};  //!< tilt x, tilt y, insert: -1, 0 or 1 (arrows, W/S)
+  double roll_rate = 0.0;                    //!< Q/A: roll the lens
+  double extension_rate = 0.0;               //!< E/D: instrument out (+1) or in (-1)
+  double inflow_rate = 0.0;                  //!< I/K: inflow valve opening (+1) or closing (-1)
+  double outflow_rate = 0.0;                 //!< L/J: likewise the outflow
+  bool grip = false;                         //!< Space held: the gripper (a resection: the grasper closes)
+  bool pedal = false;                        //!< C held: the cut pedal (a resection)
+  std::uint32_t switch_presses = 0;          //!< X presses since the window opened (a resection)
+};
+
+//! How the keyboard turns key states into a session's inputs.
+struct KeyboardConfig {
+  double tick_s = 1e-3;                    //!< the session's tick [s]
+  bool resect = false;                     //!< a resect case: instrument controls as docs/haptics.md
+  double max_extension_m = 0.030;          //!< the scope's instrument travel [m]
+  double extension_speed_m_per_s = 0.015;  //!< instrument speed with E or D held [m/s]
+};
+//! The keyboard's configuration for a loaded session.
+KeyboardConfig keyboard_config(const Simulation& sim);
+
+//! Valve travel per second with its key held (fully closed to fully open in one second).
+inline constexpr double kKeyValveSpeedPerS = 1.0;
+
+//! Keyboard state written by the window thread, read by the tick thread (lock-free slot). The keys
+//! act per tick of simulated time, not per rendered frame: the tick integrates the valves and (a
+//! resection) the instrument's extension from the keys held, and turns each counted switch press
+//! into one tick with kSwitchBit down followed by one with it up. A resection's sample is what a
+//! device script gives (docs/haptics.md): gripper = extension 0..1, kCutPedalBit while C is held,
+//! kGraspBit while Space is held, kSwitchBit once per press of X.
 class KeyboardInput final : public InputSource {
  public:
-  //! Window thread: the current key-derived sample (rates, valves, gripper).
-  void publish(const haptics::DeviceSample& sample) { slot_.publish(sample); }
+  explicit KeyboardInput(const KeyboardConfig& config = {}) : config_(config) {}
+  //! Before the session's first tick.
+  void configure(const KeyboardConfig& config) { config_ = config; }
+  //! Window thread: the keys as of this frame.
+  void publish(const KeyState& keys) { slot_.publish(keys); }
   TickInputs next(std::uint64_t tick, double t_s) override;
   std::string describe() const override { return "keyboard and mouse"; }
 
  private:
-  haptics::LatestSlot<haptics::DeviceSample> slot_;
+  KeyboardConfig config_;
+  haptics::LatestSlot<KeyState> slot_;
+  double inflow_ = 1.0, outflow_ = 0.3;  // valves at the start: inflow open, outflow partly open
+  double extension_m_ = 0.0;
+  std::uint32_t switches_sent_ = 0;
+  bool switch_down_ = false;
 };
 
 }  // namespace hysim::engine

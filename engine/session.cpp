@@ -122,6 +122,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
     input = std::make_unique<DemoInput>(*l.sim);
   }
   if (!input) input = std::make_unique<TourInput>(l.sim->scene(), sim_options.tick_s);
+  if (keyboard) keyboard->configure(keyboard_config(*l.sim));
   out << "hysim: input: " << input->describe() << "\n";
 
   if (defaulted_headless && o.report.empty() && o.screenshot.empty()) {

@@ -1,6 +1,5 @@
 #include "engine/session_input.hpp"
 
-#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -10,18 +9,18 @@
 
 namespace hysim::engine {
 
-haptics::DeviceSample keyboard_sample(const render::Renderer& window, haptics::DeviceSample previous) {
+KeyState keyboard_state(const render::Renderer& window) {
   using render::Key;
   auto key = [&](Key k) { return window.key_down(k) ? 1.0 : 0.0; };
-  haptics::DeviceSample s = previous;
+  KeyState s;
   s.translation_rate = {key(Key::left) - key(Key::right), key(Key::up) - key(Key::down), key(Key::w) - key(Key::s)};
-  s.rotation_rate = {key(Key::e) - key(Key::d), 0.0, key(Key::q) - key(Key::a)};
-  if (window.key_down(Key::i)) s.inflow = std::min(1.0, s.inflow + 0.02);
-  if (window.key_down(Key::k)) s.inflow = std::max(0.0, s.inflow - 0.02);
-  if (window.key_down(Key::l)) s.outflow = std::min(1.0, s.outflow + 0.02);
-  if (window.key_down(Key::j)) s.outflow = std::max(0.0, s.outflow - 0.02);
-  s.gripper = key(Key::space);
-  s.connected = true;
+  s.roll_rate = key(Key::q) - key(Key::a);
+  s.extension_rate = key(Key::e) - key(Key::d);
+  s.inflow_rate = key(Key::i) - key(Key::k);
+  s.outflow_rate = key(Key::l) - key(Key::j);
+  s.grip = window.key_down(Key::space);
+  s.pedal = window.key_down(Key::c);
+  s.switch_presses = window.key_presses(Key::x);
   return s;
 }
 

@@ -15,11 +15,11 @@ namespace hysim::engine {
 
 //! Keyboard layout of the window (shown in the window title and docs/session.md).
 inline constexpr const char* kKeyHelp =
-    "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument, Space grip, I/K inflow, L/J outflow, O outside "
-    "view, Esc end";
+    "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument out/in, Space grip, C cut pedal, X switch "
+    "instrument, I/K inflow, L/J outflow, O outside view, Esc end";
 
-//! The sample the keys held in `window` give, from the previous one (flows change gradually).
-haptics::DeviceSample keyboard_sample(const render::Renderer& window, haptics::DeviceSample previous);
+//! The keys held in `window` and the switch presses counted, for the keyboard input.
+KeyState keyboard_state(const render::Renderer& window);
 
 //! Whether a display (X11 or Wayland) is there to open a window on.
 bool have_display();

@@ -25,13 +25,14 @@ int write_screenshot(const std::string& path, const Simulation& sim, const std::
     return kExitFailure;
   }
   const Snapshot s = sim.make_snapshot();
-  const SessionMeshView mesh(sim.scene());
+  SessionMeshView mesh(sim.scene());
   auto& r = *renderer.value();
   if (auto st = r.upload(mesh.view(s)); !st) {
     err << "--screenshot " << path << ": " << st.error().message << "\n";
     return kExitFailure;
   }
-  if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), {}, overlay_of(s, briefing)); !st) {
+  if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s), overlay_of(s, briefing));
+      !st) {
     err << "--screenshot " << path << ": " << st.error().message << "\n";
     return kExitFailure;
   }

@@ -1,6 +1,9 @@
 #include "engine/session_view.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 
 namespace hysim::engine {
 
@@ -16,9 +19,20 @@ SessionMeshView::SessionMeshView(const SessionScene& scene) : base(to_render_sce
   }
 }
 
-render::MeshView SessionMeshView::view(const Snapshot& s) const {
+render::MeshView SessionMeshView::view(const Snapshot& s) {
   render::MeshView v = base.view();
   v.positions_m = s.positions_m;
+  blobs.clear();
+  for (std::uint32_t i = 0; i < s.chip_count && i < s.chips.size() && blobs.size() < render::kMaxBlobs; ++i) {
+    const SnapshotChip& c = s.chips[i];
+    if (!(c.radius_m > 0.0f)) continue;
+    render::Blob b;
+    std::copy(c.centre_m, c.centre_m + 3, b.centre_m);
+    b.radius_m = std::min(c.radius_m, 0.019f);  // within what the renderer draws (a large free piece)
+    b.tissue = c.myoma ? render::Tissue::myoma : render::Tissue::polyp;
+    blobs.push_back(b);
+  }
+  v.blobs = blobs;
   return v;
 }
 
@@ -36,6 +50,45 @@ render::EndoscopeCamera camera_of(const ScopePose& pose, double oblique_deg) {
   return c;
 }
 
+render::Instrument instrument_of(const Snapshot& s) {
+  render::Instrument i;
+  if (!s.resect) return i;
+  i.kind = s.instrument == Instrument::grasper ? render::InstrumentKind::grasper : render::InstrumentKind::loop;
+  i.extension_m = static_cast<float>(std::clamp(s.extension_m, 0.0, 0.040));
+  i.jaw_opening_deg = s.grasp ? 0.0f : 25.0f;
+  return i;
+}
+
+std::vector<std::string> resection_status(const Snapshot& s) {
+  if (!s.resect) return {};
+  std::string control;
+  switch (s.instrument) {
+    case Instrument::loop_electrode:
+      control = s.pedal ? "CUT" : "pedal up";
+      break;
+    case Instrument::cold_loop:
+      control = s.pedal ? "pedal down, no current" : "pedal up";
+      break;
+    case Instrument::grasper:
+      control = s.grasp ? "jaws CLOSED" : "jaws open";
+      break;
+  }
+  std::string name = to_string(s.instrument);
+  for (char& ch : name) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  char progress[96];
+  std::snprintf(progress, sizeof progress, "EXT %.1f mm  REMOVED %.1f %%  CHIPS %u", 1000.0 * s.extension_m,
+                100.0 * s.removed_fraction, static_cast<unsigned>(s.chips_left));
+  return {name + "  " + control, progress};
+}
+
+std::string resection_alert(const Snapshot& s) {
+  if (!s.resect || s.perforation_t_s < 0.0) return {};
+  const int t = static_cast<int>(s.perforation_t_s);
+  char line[96];
+  std::snprintf(line, sizeof line, "PERFORATION at %02d:%02d: the cut reached the serosa", t / 60, t % 60);
+  return line;
+}
+
 render::Overlay overlay_of(const Snapshot& s, const std::string& briefing) {
   render::Overlay o;
   o.visible = true;
@@ -43,6 +96,8 @@ render::Overlay overlay_of(const Snapshot& s, const std::string& briefing) {
   o.force_n = static_cast<float>(s.force_n);
   o.pressure_pa = static_cast<float>(s.pressure_pa);
   o.briefing = briefing;
+  o.status = resection_status(s);
+  o.alert = resection_alert(s);
   return o;
 }
 

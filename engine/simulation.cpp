@@ -169,12 +169,30 @@ void Simulation::fill_snapshot(Snapshot& s) const {
     }
     s.removed_fraction = all > 0 ? removed / all : 0.0;
     s.chips_left = r->chips_left();
+    // The chips in the fluid (a strip has no body of its own: it is drawn as the first body's tissue).
+    const auto chips = r->chips();
+    s.chip_count = 0;
+    for (const Chip& c : chips) {
+      if (s.chip_count >= s.chips.size()) break;
+      const std::size_t body = c.piece_of == kStripChip ? 0 : c.piece_of;
+      SnapshotChip& out = s.chips[s.chip_count++];
+      for (int k = 0; k < 3; ++k) out.centre_m[k] = static_cast<float>(c.position_m[k]);
+      out.radius_m = static_cast<float>(c.radius_m);
+      out.myoma = body < r->bodies().size() && r->bodies()[body].type == pathology::PathologyType::myoma;
+    }
+    s.perforation_t_s = -1.0;
+    for (const Complication& c : r->complications())
+      if (c.kind == ComplicationKind::perforation) {
+        s.perforation_t_s = c.t_s;
+        break;
+      }
   }
 }
 
 Snapshot Simulation::make_snapshot() const {
   Snapshot s;
   s.positions_m.assign(3 * scene_.mesh.vertex_count(), 0.0f);
+  if (scene_.resection) s.chips.assign(kMaxChips, SnapshotChip{});
   fill_snapshot(s);
   return s;
 }

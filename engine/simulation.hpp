@@ -32,8 +32,8 @@ struct SessionScene {
   std::vector<std::uint8_t> cavity_triangle;  //!< 1: triangle of the cavity surface (coverage)
   physics::Model model;                       //!< nodes [0, mesh.vertex_count()) are the mesh vertices
   std::vector<SceneTarget> targets;
-  ScopeConfig scope;    //!< fulcrum at the external os, entry axis, anterior
-  std::string summary;  //!< one line per pathology, for reports
+  ScopeConfig scope;                   //!< fulcrum at the external os, entry axis, anterior
+  std::string summary;                 //!< one line per pathology, for reports
   std::optional<Resection> resection;  //!< a resect case: its bodies, instruments and chips
 };
 
@@ -55,6 +55,13 @@ struct SimulationOptions {
   bool resect = false;        //!< the case's task is resection: pathologies are bodies a cut can reduce
 };
 
+//! A chip or free piece of a resection as the view draws it.
+struct SnapshotChip {
+  float centre_m[3] = {0.0f, 0.0f, 0.0f};  //!< [m]
+  float radius_m = 0.0f;                   //!< of the sphere of its volume [m]
+  bool myoma = false;                      //!< myoma tissue (else polyp)
+};
+
 //! What the render thread needs of one tick: sized at load, copied without allocation.
 struct Snapshot {
   std::uint64_t tick = 0;
@@ -71,6 +78,9 @@ struct Snapshot {
   double extension_m = 0.0;
   double removed_fraction = 0.0;  //!< of all the pathology, by volume [-]
   std::uint32_t chips_left = 0;
+  std::vector<SnapshotChip> chips;  //!< kMaxChips for a resect case (sized at load); the first chip_count hold
+  std::uint32_t chip_count = 0;
+  double perforation_t_s = -1.0;  //!< when the first perforation happened [s]; negative: none
 };
 
 class Simulation {

@@ -1,6 +1,8 @@
 // The built-in tour: it starts in the cervical canal's lumen whatever the version angle, steers
 // exactly the scope state the simulation integrates, keeps the tip in the cavity, and sees most of
-// a normal cavity without pressing its walls.
+// a normal cavity without pressing its walls. The keyboard: its keys act per tick of simulated
+// time whatever the frame rate, the pedal and grasp bits are down exactly while their keys are,
+// and every switch press gives one switch, however many presses fall between two frames.
 #include "engine/input.hpp"
 
 #include <gtest/gtest.h>
@@ -59,6 +61,116 @@ TEST(Tour, KeepsTheTipInTheCavityAndSeesMostOfItForEveryVersionAngle) {
     EXPECT_LT(max_force, 0.1);                            // an inspection, not a push
     EXPECT_GT(map.seen_fraction(), 0.6);
   }
+}
+
+KeyboardConfig resect_keys(double tick_s) {
+  return {.tick_s = tick_s, .resect = true, .max_extension_m = 0.030, .extension_speed_m_per_s = 0.015};
+}
+
+TEST(Keyboard, KeysActPerTickOfSimulatedTimeNotPerFrame) {
+  // One frame's keys (E and the pedal held) over 1000 ticks: 15 mm of the 30 mm travel at 1 ms
+  // ticks, 7.5 mm at 0.5 ms ticks, the pedal down on every tick.
+  for (const double tick_s : {1e-3, 0.5e-3}) {
+    KeyboardInput k(resect_keys(tick_s));
+    KeyState keys;
+    keys.extension_rate = 1.0;
+    keys.pedal = true;
+    k.publish(keys);
+    TickInputs in;
+    for (int n = 0; n < 1000; ++n) {
+      in = k.next(static_cast<std::uint64_t>(n), n * tick_s);
+      ASSERT_EQ(in.endoscope.buttons, kCutPedalBit) << n;
+    }
+    EXPECT_NEAR(in.endoscope.gripper * 0.030, 1000 * tick_s * 0.015, 1e-12) << tick_s;
+    EXPECT_EQ(in.endoscope.rotation_rate[0], 0.0) << "a resection's extension is the gripper axis, not a rate";
+    EXPECT_FALSE(in.instrument.connected);
+  }
+  // Held for 3 s the instrument stops at full travel; D brings it back at the same speed.
+  KeyboardInput k(resect_keys(1e-3));
+  KeyState keys;
+  keys.extension_rate = 1.0;
+  k.publish(keys);
+  TickInputs in;
+  for (int n = 0; n < 3000; ++n) in = k.next(static_cast<std::uint64_t>(n), n * 1e-3);
+  EXPECT_EQ(in.endoscope.gripper, 1.0);
+  keys.extension_rate = -1.0;
+  k.publish(keys);
+  for (int n = 0; n < 500; ++n) in = k.next(static_cast<std::uint64_t>(n), n * 1e-3);
+  EXPECT_NEAR(in.endoscope.gripper, 0.75, 1e-12);
+  // Valves: I/K and L/J move them at kKeyValveSpeedPerS from the start (inflow open, outflow 0.3).
+  KeyboardInput v;
+  KeyState valves;
+  valves.inflow_rate = -1.0;
+  valves.outflow_rate = 1.0;
+  v.publish(valves);
+  for (int n = 0; n < 250; ++n) in = v.next(static_cast<std::uint64_t>(n), n * 1e-3);
+  EXPECT_NEAR(in.endoscope.inflow, 1.0 - 0.25 * kKeyValveSpeedPerS, 1e-12);
+  EXPECT_NEAR(in.endoscope.outflow, 0.3 + 0.25 * kKeyValveSpeedPerS, 1e-12);
+}
+
+TEST(Keyboard, PedalAndGraspBitsWhileHeldAndOneSwitchPerPress) {
+  KeyboardInput k(resect_keys(1e-3));
+  KeyState keys;
+  std::uint64_t n = 0;
+  const auto run = [&](int ticks, std::uint32_t& ored, int& switch_edges) {
+    ored = 0;
+    switch_edges = 0;
+    bool was_down = false;
+    for (int i = 0; i < ticks; ++i, ++n) {
+      const std::uint32_t b = k.next(n, static_cast<double>(n) * 1e-3).endoscope.buttons;
+      ored |= b;
+      const bool down = (b & kSwitchBit) != 0;
+      switch_edges += down && !was_down;
+      was_down = down;
+    }
+  };
+  std::uint32_t bits = 0;
+  int edges = 0;
+  keys.grip = true;
+  k.publish(keys);
+  run(20, bits, edges);
+  EXPECT_EQ(bits, kGraspBit);
+  keys.grip = false;
+  keys.pedal = true;
+  k.publish(keys);
+  run(20, bits, edges);
+  EXPECT_EQ(bits, kCutPedalBit);
+  keys.pedal = false;
+  k.publish(keys);
+  run(20, bits, edges);
+  EXPECT_EQ(bits, 0u);
+  // One press, seen by many frames (the count stays at 1): one switch.
+  keys.switch_presses = 1;
+  for (int frame = 0; frame < 5; ++frame) {
+    k.publish(keys);
+    run(16, bits, edges);
+    EXPECT_EQ(edges, frame == 0 ? 1 : 0) << frame;
+  }
+  // Three quick presses between two frames: three switches, each its own down and up tick.
+  keys.switch_presses = 4;
+  k.publish(keys);
+  run(6, bits, edges);
+  EXPECT_EQ(edges, 3);
+  run(10, bits, edges);
+  EXPECT_EQ(edges, 0);
+}
+
+TEST(Keyboard, OutsideAResectionTheKeysDriveRatesAndTheGripper) {
+  KeyboardInput k;  // an inspection: extension is a rate the simulation integrates
+  KeyState keys;
+  keys.translation_rate = {1.0, -1.0, 1.0};
+  keys.roll_rate = -1.0;
+  keys.extension_rate = 1.0;
+  keys.grip = true;
+  keys.pedal = true;
+  keys.switch_presses = 2;
+  k.publish(keys);
+  const TickInputs in = k.next(0, 0.0);
+  EXPECT_EQ(in.endoscope.translation_rate, (std::array<double, 3>{1.0, -1.0, 1.0}));
+  EXPECT_EQ(in.endoscope.rotation_rate, (std::array<double, 3>{1.0, 0.0, -1.0}));
+  EXPECT_EQ(in.endoscope.gripper, 1.0);
+  EXPECT_EQ(in.endoscope.buttons, 0u);
+  EXPECT_TRUE(in.endoscope.connected);
 }
 
 }  // namespace
