@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <string>
+#include <thread>
 
 #include "render/overlay.hpp"
 #include "render/support/render_support.hpp"
@@ -392,6 +397,43 @@ TEST(Renderer, GoldenImagesOfTheFixedScene) {
 
 namespace hysim::render {
 namespace {
+
+// Real key events into a window under X (xdotool through XTEST, as a trainee's keyboard gives
+// them): held keys read as held until released, and every press of a key is counted.
+TEST(Renderer, WindowKeysHeldAndPressesCountedFromRealKeyEvents) {
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+  RendererOptions options;
+  options.width = 200;
+  options.height = 160;
+  options.window = true;
+  options.title = "hysim key test " + std::to_string(::getpid());
+  auto window = Renderer::create(options);
+  ASSERT_TRUE(window) << window.error().message;
+  Renderer& w = *window.value();
+  ASSERT_TRUE(w.draw(test::phantom_pose(), {}, {}));
+  w.present();
+  const std::string focus = "xdotool search --sync --name '" + options.title + "' windowfocus --sync";
+  ASSERT_EQ(std::system(focus.c_str()), 0);
+  // Events arrive when present() polls; wait for them (bounded) rather than for a time.
+  const auto until = [&](const std::function<bool()>& done) {
+    for (int i = 0; i < 500 && !done(); ++i) {
+      w.present();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
+  };
+  EXPECT_FALSE(w.key_down(Key::c));
+  ASSERT_EQ(std::system("xdotool keydown c"), 0);
+  EXPECT_TRUE(until([&] { return w.key_down(Key::c); })) << "C held";
+  EXPECT_EQ(w.key_presses(Key::c), 1u);
+  ASSERT_EQ(std::system("xdotool keyup c"), 0);
+  EXPECT_TRUE(until([&] { return !w.key_down(Key::c); })) << "C released";
+  ASSERT_EQ(std::system("xdotool key x x x"), 0);
+  EXPECT_TRUE(until([&] { return w.key_presses(Key::x) >= 3u; }));
+  EXPECT_EQ(w.key_presses(Key::x), 3u) << "one count per press";
+  EXPECT_FALSE(w.key_down(Key::x));
+  EXPECT_EQ(w.key_presses(Key::space), 0u);
+}
 
 TEST(Renderer, WindowModeShowsTheSameFrameAsOffscreen) {
   RendererOptions options;
