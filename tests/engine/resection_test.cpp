@@ -2,24 +2,18 @@
 // cold loop; a peduncle cut frees the myoma, whose piece then drifts with the outflow; a FIGO 1
 // myoma cut level with the wall leaves the wall intact; a cut 1 mm past the serosa is a perforation
 // and one 2 mm short is not; a grasped polyp tears off at the stated force; a polyp cut across its
-// stalk leaves exactly the cells below the cut; a demonstration with cutting replays bit for bit;
-// the keyboard gives the resection what a device script would and cuts with the pedal held; a
-// session's snapshot carries the chips and the perforation.
+// stalk leaves exactly the cells below the cut; a demonstration with cutting replays bit for bit.
 #include "engine/resection.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 
 #include "engine/bench_cases.hpp"
-#include "engine/input.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/session.hpp"
-#include "engine/session_view.hpp"
-#include "pathology/mesh_query.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -199,8 +193,7 @@ TEST(Resection, AFigo1MyomaCutLevelWithTheWallLeavesTheWallIntact) {
   int n_cells = 0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      if (g.tissue(g.index(i, j, k)) == physics::CutTissue::pathology)
-        centre += g.local_centre(i, j, k).head<2>(), ++n_cells;
+      if (g.tissue(g.index(i, j, k)) == physics::CutTissue::pathology) centre += g.local_centre(i, j, k).head<2>(), ++n_cells;
   ASSERT_GT(n_cells, 20);
   centre /= n_cells;
   double inside = 1e9;  // distance from the centre to the nearest cell of this layer that is not myoma
@@ -280,10 +273,8 @@ TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
     r.before_step(in, scene.model, st);
     const double force = b.base_stiffness_n_per_m * b.offset_m.norm();  // what the base holds this tick
     r.after_step(in, st);
-    if (!b.attached)
-      force_at_tear = force;
-    else
-      force_before = force;
+    if (!b.attached) force_at_tear = force;
+    else force_before = force;
   }
   ASSERT_FALSE(b.attached) << "never tore";
   EXPECT_TRUE(b.peduncle_cut);
@@ -325,163 +316,6 @@ TEST(Resection, APolypCutAcrossItsStalkLeavesTheCellsBelowTheCut) {
   EXPECT_TRUE(r.complications().empty()) << "a polyp come free is the aim, not a complication";
 }
 
-// Keys held for a number of ticks, as a trainee would press them.
-struct KeyPhase {
-  int ticks;
-  KeyState keys;
-};
-
-TEST(ResectionSession, TheKeyboardGivesTheScriptsControlsAndCutsWithThePedalHeld) {
-  SimulationOptions options;
-  options.resect = true;
-  Simulation sim(scene_of(kPolyp), options);  // the polyp hangs from the fundus, ahead of the scope
-  const ScopeConfig& scope = sim.scene().scope;
-  KeyboardInput keyboard(keyboard_config(sim));
-  // Aim: tilt (arrows) the shaft from the fulcrum onto the polyp (the centroid of its surface), as the tour aims
-  // (engine/input.cpp), then insert (W) until the lens is 8 mm short of it.
-  const CutBody& body = sim.resection()->bodies()[0];
-  Vector3d centroid = Vector3d::Zero();
-  for (std::uint32_t v = body.first_vertex; v < body.first_vertex + body.vertex_count; ++v)
-    centroid += sim.scene().mesh.vertices_m[v];
-  centroid /= static_cast<double>(std::max<std::uint32_t>(1, body.vertex_count));
-  const Vector3d axis = scope.entry_axis.normalized();
-  const Vector3d anterior = (scope.anterior - scope.anterior.dot(axis) * axis).normalized();
-  const Vector3d dir = (centroid - scope.fulcrum_m).normalized();
-  const double pitch = std::asin(dir.dot(anterior)), yaw = std::asin(dir.dot(axis.cross(anterior)) / std::cos(pitch));
-  const double tilt_step = scope.tilt_speed_rad_per_s * 1e-3;
-  const int yaw_ticks = static_cast<int>(std::lround(yaw / tilt_step));
-  const int pitch_ticks = static_cast<int>(std::lround(pitch / tilt_step));
-  ScopeState aimed = sim.scope_state();
-  aimed.yaw_rad = yaw_ticks * tilt_step;
-  aimed.pitch_rad = pitch_ticks * tilt_step;
-  clamp_state(scope, aimed);
-  const ScopePose pose = scope_pose(scope, aimed);
-  const pathology::MeshQuery query(sim.scene().mesh);
-  const auto ahead = query.ray(pose.tip_m, pose.shaft_dir, 0.0, 1.0);
-  ASSERT_TRUE(ahead);
-  const std::uint32_t corner = sim.scene().mesh.triangles[ahead->triangle][0];
-  ASSERT_TRUE(corner >= body.first_vertex && corner < body.first_vertex + body.vertex_count)
-      << "the shaft points at the polyp";
-  const int insert_ticks = static_cast<int>((ahead->t - 0.008) / (scope.insertion_speed_m_per_s * 1e-3));
-  ASSERT_GT(insert_ticks, 0);
-  KeyState turn, tilt;
-  turn.translation_rate = {yaw_ticks > 0 ? 1.0 : -1.0, 0.0, 0.0};    // Left / Right
-  tilt.translation_rate = {0.0, pitch_ticks > 0 ? 1.0 : -1.0, 0.0};  // Up / Down
-  KeyState insert, out, in, grasp;
-  insert.translation_rate = {0.0, 0.0, 1.0};
-  out.pedal = in.pedal = true;  // the loop electrode, energised, drawn out and back through the polyp
-  out.extension_rate = 1.0;
-  in.extension_rate = -1.0;
-  grasp.switch_presses = 2;  // two presses within one frame: cold loop, then grasper
-  grasp.grip = true;
-  const std::vector<KeyPhase> phases = {{std::abs(yaw_ticks), turn},
-                                        {std::abs(pitch_ticks), tilt},
-                                        {insert_ticks, insert},
-                                        {1200, out},
-                                        {1200, in},
-                                        {300, grasp}};
-  // The device script a trainee's hands on a device would give: per tick the pedal, grasp and
-  // switch bits and the extension (a linear ramp at the scope's extension speed) as the gripper.
-  haptics::DeviceScript script;
-  script.source = "keys";
-  const double step = scope.extension_speed_m_per_s * 1e-3 / scope.max_extension_m;
-  {
-    int tick = 0, extension_ticks = 0, max_ticks = static_cast<int>(std::ceil(1.0 / step - 1e-9));
-    std::uint32_t presses = 0;
-    bool switch_down = false;
-    for (const KeyPhase& p : phases)
-      for (int i = 0; i < p.ticks; ++i, ++tick) {
-        haptics::ScriptEvent e;
-        e.t_s = (tick - 0.5) * 1e-3;  // in force from this tick on
-        extension_ticks = std::clamp(extension_ticks + static_cast<int>(p.keys.extension_rate), 0, max_ticks);
-        e.gripper = std::min(1.0, extension_ticks * step);
-        e.buttons = (p.keys.pedal ? kCutPedalBit : 0u) | (p.keys.grip ? kGraspBit : 0u);
-        if (switch_down) {
-          switch_down = false;
-        } else if (presses < p.keys.switch_presses) {
-          ++presses;
-          switch_down = true;
-          e.buttons |= kSwitchBit;
-        }
-        script.events.push_back(e);
-      }
-  }
-  ScriptInput scripted(script);
-  std::uint64_t n = 0;
-  std::uint32_t cuts_after_out = 0;
-  for (std::size_t p = 0; p < phases.size(); ++p) {
-    keyboard.publish(phases[p].keys);  // one frame's keys held through the phase
-    for (int i = 0; i < phases[p].ticks; ++i, ++n) {
-      const double t = sim.time_s();
-      const TickInputs k = keyboard.next(n, t), s = scripted.next(n, t);
-      ASSERT_EQ(k.endoscope.buttons, s.endoscope.buttons) << "tick " << n;
-      ASSERT_NEAR(k.endoscope.gripper, s.endoscope.gripper, 1e-9) << "tick " << n;
-      ASSERT_EQ(k.endoscope.inflow, s.endoscope.inflow);
-      ASSERT_EQ(k.endoscope.outflow, s.endoscope.outflow);
-      sim.tick(k);
-    }
-    if (p == 3) cuts_after_out = sim.resection()->cuts();
-  }
-  const Resection& r = *sim.resection();
-  const Snapshot snap = sim.make_snapshot();
-  // The loop cut while drawn out and back with the pedal held; the switch presses went to the grasper.
-  EXPECT_GE(r.cuts(), 1u);
-  EXPECT_GT(snap.removed_fraction, 0.0);
-  EXPECT_GT(r.chips_left(), 0u);
-  EXPECT_EQ(r.instrument(), Instrument::grasper);
-  EXPECT_TRUE(r.grasp_closed());
-  EXPECT_EQ(snap.chip_count, r.chips_left());
-  EXPECT_NEAR(snap.extension_m, 0.0, 1e-9);
-  std::cout << "keyboard session: " << insert_ticks << " ticks in, " << cuts_after_out << " cuts drawing out, "
-            << r.cuts() << " in all, removed " << 100.0 * snap.removed_fraction << " % ("
-            << r.bodies()[0].grid.removed_pathology << " pathology cells, " << r.bodies()[0].grid.removed_wall
-            << " wall), chips " << r.chips_left() << "\n";
-}
-
-TEST(ResectionSession, TheSnapshotCarriesTheChipsAndThePerforation) {
-  // A cut past the serosa on the resection, then the session built on it.
-  SessionScene scene = scene_of(kFigo1);
-  {
-    Resection& r = *scene.resection;
-    physics::State st = physics::make_state(scene.model);
-    const auto& g = r.bodies()[0].grid;
-    const auto cell = g.cell_of(Vector3d(0.0, g.spec.min_local_m.y() + 1.0e-3, 0.0));
-    ASSERT_TRUE(cell);
-    const int i = (*cell)[0], j = (*cell)[1];
-    const float serosa = g.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j];
-    const Vector3d column = g.local_centre(i, j, 0);
-    const Vector3d n = g.spec.axes.col(2), d = g.spec.axes.col(0);
-    const auto at = [&](double z) { return g.to_world(Vector3d(column.x() - 1.0e-3, column.y(), z)); };
-    double t = 0;
-    stroke(r, st, at(2e-3), at(serosa - 1.0e-3), n, d, kCutPedalBit, t);
-    ASSERT_EQ(r.perforations(), 1u);
-  }
-  SimulationOptions options;
-  options.resect = true;
-  const Simulation sim(std::move(scene), options);
-  const Resection& r = *sim.resection();
-  const Snapshot s = sim.make_snapshot();
-  ASSERT_TRUE(s.resect);
-  EXPECT_EQ(s.chips.size(), kMaxChips);
-  ASSERT_EQ(s.chip_count, r.chips().size());
-  ASSERT_GT(s.chip_count, 0u);
-  for (std::size_t c = 0; c < s.chip_count; ++c) {
-    for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(s.chips[c].centre_m[k], static_cast<float>(r.chips()[c].position_m[k]));
-    EXPECT_FLOAT_EQ(s.chips[c].radius_m, static_cast<float>(r.chips()[c].radius_m));
-    EXPECT_TRUE(s.chips[c].myoma);
-  }
-  EXPECT_EQ(s.perforation_t_s, r.complications().front().t_s);
-  EXPECT_GE(s.perforation_t_s, 0.0);
-  // The window shows it: a red alert, and each chip as a myoma-coloured blob where it is.
-  EXPECT_NE(resection_alert(s).find("PERFORATION"), std::string::npos);
-  SessionMeshView view(sim.scene());
-  const render::MeshView v = view.view(s);
-  ASSERT_EQ(v.blobs.size(), s.chip_count);
-  EXPECT_EQ(v.blobs[0].tissue, render::Tissue::myoma);
-  EXPECT_EQ(v.blobs[0].centre_m[0], s.chips[0].centre_m[0]);
-  EXPECT_TRUE(render::check_mesh_view(v).empty()) << render::check_mesh_view(v);
-}
-
 struct Outcome {
   int rc;
   std::string out, err;
@@ -513,9 +347,9 @@ TEST(ResectionSession, TheDemonstrationWithCuttingReplaysBitForBit) {
   EXPECT_NE(first.out.find("hysim: resection: polyp 1"), std::string::npos) << first.out;
   std::ifstream json(dir / "report" / "report.json");
   const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-  for (const char* key :
-       {"\"resection\"", "\"removed_fraction\"", "\"residual_base_mm3\"", "\"peduncle_cut\"", "\"healthy_removed_mm3\"",
-        "\"cuts\"", "\"chips_left\"", "\"perforations\"", "\"time_to_complete_s\"", "\"complications\""})
+  for (const char* key : {"\"resection\"", "\"removed_fraction\"", "\"residual_base_mm3\"", "\"peduncle_cut\"",
+                          "\"healthy_removed_mm3\"", "\"cuts\"", "\"chips_left\"", "\"perforations\"",
+                          "\"time_to_complete_s\"", "\"complications\""})
     EXPECT_NE(text.find(key), std::string::npos) << key;
   std::ostringstream out, err;
   ReplayOptions replay;

@@ -1,13 +1,60 @@
 // What the window shows of a session snapshot: a resection's HUD lines name the instrument, say
 // CUT only while the pedal energises the loop electrode, give the grasper's jaws, the extension in
 // mm, the removed fraction in % and the chips left; a perforation gives a red alert from then on;
-// a snapshot of another task has neither, and no instrument is drawn for it.
+// a snapshot of another task has neither, and no instrument is drawn for it. A session's snapshot
+// carries the resection's chips and its perforation, and the view draws each chip where it is.
 #include "engine/session_view.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
+#include "engine/bench_cases.hpp"
+#include "engine/scene_setup.hpp"
+#include "scenarios/case.hpp"
+
 namespace hysim::engine {
 namespace {
+
+using Eigen::Vector3d;
+
+// A resect case's session scene (the resection built on it).
+SessionScene resect_scene(const char* text) {
+  auto load = scenarios::parse_case(text, "resect.toml");
+  EXPECT_TRUE(load.ok());
+  auto session = scenarios::resolve(*load.spec, 1);
+  EXPECT_TRUE(session) << session.error().message;
+  SimulationOptions options;
+  options.resect = true;
+  auto setup = build_session_scene(*session, options);
+  EXPECT_TRUE(setup.scene) << (setup.error ? setup.error->message : "");
+  if (!setup.scene) return {};
+  EXPECT_TRUE(setup.scene->resection.has_value());
+  return std::move(*setup.scene);
+}
+
+// The loop drawn from a to b with the pedal bits `buttons`, its plane's normal n and its arc on the
+// side d, in steps of 0.05 mm (as tests/engine/resection_test.cpp draws it), then let go.
+void stroke(Resection& r, physics::State& st, const Vector3d& a, const Vector3d& b, const Vector3d& n,
+            const Vector3d& d, std::uint32_t buttons, double& t) {
+  const physics::Model no_model{};
+  const auto at = [&](const Vector3d& c, std::uint32_t bits) {
+    ResectionTickInput in;
+    in.controls = true;
+    in.buttons = bits;
+    in.pose.shaft_dir = n.normalized();
+    in.pose.up = -d.normalized();
+    in.pose.tip_m = c - r.config().channel_offset_m * d.normalized() - r.config().loop_ahead_m * n.normalized();
+    in.insertion_m = 0.05;
+    in.t_s = t;
+    r.before_step(in, no_model, st);
+    r.after_step(in, st);
+  };
+  const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05e-3));
+  for (int i = 0; i <= steps; ++i, t += 1e-3) at(a + (b - a) * (static_cast<double>(i) / steps), buttons);
+  at(b, 0);
+}
 
 Snapshot resection_snapshot() {
   Snapshot s;
@@ -73,6 +120,50 @@ TEST(SessionView, OtherTasksHaveNoResectionHudAndNoInstrumentDrawn) {
   s.grasp = true;
   EXPECT_EQ(instrument_of(s).kind, render::InstrumentKind::grasper);
   EXPECT_EQ(instrument_of(s).jaw_opening_deg, 0.0f);
+}
+
+TEST(SessionView, TheSnapshotCarriesTheChipsAndThePerforation) {
+  // A cut past the serosa on the resection, then the session built on it.
+  SessionScene scene = resect_scene(kResectBenchCase);
+  {
+    Resection& r = *scene.resection;
+    physics::State st = physics::make_state(scene.model);
+    const auto& g = r.bodies()[0].grid;
+    const auto cell = g.cell_of(Vector3d(0.0, g.spec.min_local_m.y() + 1.0e-3, 0.0));
+    ASSERT_TRUE(cell);
+    const int i = (*cell)[0], j = (*cell)[1];
+    const float serosa = g.serosa_local_z_m[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * j];
+    const Vector3d column = g.local_centre(i, j, 0);
+    const Vector3d n = g.spec.axes.col(2), d = g.spec.axes.col(0);
+    const auto at = [&](double z) { return g.to_world(Vector3d(column.x() - 1.0e-3, column.y(), z)); };
+    double t = 0;
+    stroke(r, st, at(2e-3), at(serosa - 1.0e-3), n, d, kCutPedalBit, t);
+    ASSERT_EQ(r.perforations(), 1u);
+  }
+  SimulationOptions options;
+  options.resect = true;
+  const Simulation sim(std::move(scene), options);
+  const Resection& r = *sim.resection();
+  const Snapshot s = sim.make_snapshot();
+  ASSERT_TRUE(s.resect);
+  EXPECT_EQ(s.chips.size(), kMaxChips);
+  ASSERT_EQ(s.chip_count, r.chips().size());
+  ASSERT_GT(s.chip_count, 0u);
+  for (std::size_t c = 0; c < s.chip_count; ++c) {
+    for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(s.chips[c].centre_m[k], static_cast<float>(r.chips()[c].position_m[k]));
+    EXPECT_FLOAT_EQ(s.chips[c].radius_m, static_cast<float>(r.chips()[c].radius_m));
+    EXPECT_TRUE(s.chips[c].myoma);
+  }
+  EXPECT_EQ(s.perforation_t_s, r.complications().front().t_s);
+  EXPECT_GE(s.perforation_t_s, 0.0);
+  // The window shows it: a red alert, and each chip as a myoma-coloured blob where it is.
+  EXPECT_NE(resection_alert(s).find("PERFORATION"), std::string::npos);
+  SessionMeshView view(sim.scene());
+  const render::MeshView v = view.view(s);
+  ASSERT_EQ(v.blobs.size(), s.chip_count);
+  EXPECT_EQ(v.blobs[0].tissue, render::Tissue::myoma);
+  EXPECT_EQ(v.blobs[0].centre_m[0], s.chips[0].centre_m[0]);
+  EXPECT_TRUE(render::check_mesh_view(v).empty()) << render::check_mesh_view(v);
 }
 
 }  // namespace
