@@ -292,7 +292,7 @@ TEST(SessionInput, AWindowResectionSessionPlayedByKeysRecordsTheirBitsAndReplays
   EXPECT_EQ(sw[1].second, 1u);
   EXPECT_GT(grasp[0].second, 20u);
   // In the order pressed (keys that change within one frame reach the same tick).
-  EXPECT_LT(pedal[0].first + pedal[0].second, sw[0].first);
+  EXPECT_LE(pedal[0].first + pedal[0].second, sw[0].first);
   EXPECT_LT(sw[0].first, sw[1].first);
   EXPECT_LE(sw[1].first, grasp[0].first);
   // The keyboard session replays bit for bit.
