@@ -59,6 +59,13 @@ struct SimulationOptions {
   scenarios::FluidSpec fluid{};      //!< medium, mean arterial pressure, deficit limits
 };
 
+//! A chip or free piece of a resection as the view draws it.
+struct SnapshotChip {
+  float centre_m[3] = {0.0f, 0.0f, 0.0f};  //!< [m]
+  float radius_m = 0.0f;                   //!< of the sphere of its volume [m]
+  bool myoma = false;                      //!< myoma tissue (else polyp)
+};
+
 //! What the render thread needs of one tick: sized at load, copied without allocation.
 struct Snapshot {
   std::uint64_t tick = 0;
@@ -75,6 +82,9 @@ struct Snapshot {
   double extension_m = 0.0;
   double removed_fraction = 0.0;  //!< of all the pathology, by volume [-]
   std::uint32_t chips_left = 0;
+  std::vector<SnapshotChip> chips;  //!< kMaxChips for a resect case (sized at load); the first chip_count hold
+  std::uint32_t chip_count = 0;
+  double perforation_t_s = -1.0;  //!< when the first perforation happened [s]; negative: none
 };
 
 class Simulation {

@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <string>
+#include <thread>
 
 #include "render/overlay.hpp"
 #include "render/support/render_support.hpp"
@@ -90,6 +95,71 @@ TEST(Renderer, PathologyInFrontAppearsInTheCentreInItsTissueColour) {
     // Close to the lens, brighter than the far fundus.
     EXPECT_GT(centre.r + centre.g + centre.b, 1.2f * glm::dot(test::mean_rgb(empty, 160, 160, sample), glm::vec3(1)));
   }
+}
+
+TEST(Renderer, AChipInFrontHidesTheWallInItsTissueColourWhereItIs) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  const EndoscopeCamera camera = test::phantom_pose();
+  const ImageCircle circle = image_circle(320, 320);
+  const SceneMesh phantom = make_cavity_phantom();
+  const Image empty = render(*r, phantom, camera);
+  // A chip of 2 mm radius 14 mm ahead on the axis covers atan(2/14), 8 degrees about the centre;
+  // the wall far off the axis is untouched.
+  for (const Tissue t : {Tissue::myoma, Tissue::polyp}) {
+    const Blob chip{{camera.tip_m.x, camera.tip_m.y, camera.tip_m.z - 0.014f}, 0.002f, t};
+    MeshView view = phantom.view();
+    view.blobs = std::span<const Blob>(&chip, 1);
+    ASSERT_TRUE(r->upload(view));
+    ASSERT_TRUE(r->draw(camera, {}, {}));
+    const Image with = r->read_pixels();
+    const glm::vec3 centre = test::mean_rgb(with, 160, 160, 0.05f * circle.radius_px);
+    EXPECT_EQ(test::nearest_tissue(centre), t) << "centre rgb " << centre.r << " " << centre.g << " " << centre.b;
+    EXPECT_GT(glm::dot(centre, glm::vec3(1)), 1.2f * glm::dot(test::mean_rgb(empty, 160, 160, 8), glm::vec3(1)));
+    const float off = 0.8f * circle.radius_px;
+    EXPECT_LT(glm::distance(test::mean_rgb(with, 160 + off, 160, 4), test::mean_rgb(empty, 160 + off, 160, 4)), 3.0f);
+  }
+  // The next upload without chips draws none.
+  EXPECT_TRUE(std::isinf(psnr(empty, render(*r, phantom, camera))));
+  // A chip the renderer cannot draw is an error value.
+  const Blob bad{{0, 0, 0}, 0.0f, Tissue::polyp};
+  MeshView view = phantom.view();
+  view.blobs = std::span<const Blob>(&bad, 1);
+  EXPECT_FALSE(r->upload(view));
+}
+
+TEST(Renderer, ResectionStatusAndARedAlertAreDrawnInTheirBoxes) {
+  constexpr int kWidth = 640, kHeight = 480;
+  auto r = make_renderer(kWidth, kHeight);
+  ASSERT_TRUE(r);
+  Overlay overlay;
+  overlay.visible = true;
+  const Image plain = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
+  overlay.status = {"LOOP ELECTRODE  CUT", "EXT 12.0 mm  REMOVED 34.5 %  CHIPS 3"};
+  overlay.alert = "PERFORATION at 01:05: the cut reached the serosa";
+  const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
+  int status_boxes = 0;
+  for (const OverlayBox& b : overlay_boxes(overlay, kWidth, kHeight)) {
+    if (b.part != OverlayBox::Part::status && b.part != OverlayBox::Part::alert) continue;
+    int bright = 0, red = 0, changed = 0;
+    for (int y = static_cast<int>(b.rect.y); y < static_cast<int>(b.rect.y + b.rect.h); ++y)
+      for (int x = static_cast<int>(b.rect.x); x < static_cast<int>(b.rect.x + b.rect.w); ++x) {
+        const std::uint8_t* p = image.at(x, y);
+        bright += test::luma(image, x, y) > 200.0f;
+        red += p[0] > 150 && p[1] < 60 && p[2] < 60;
+        changed += std::abs(test::luma(image, x, y) - test::luma(plain, x, y)) > 10.0f;
+      }
+    const int area = static_cast<int>(b.rect.w * b.rect.h);
+    EXPECT_GT(bright, area / 20) << "text in box at y " << b.rect.y;  // white or light-blue letters
+    if (b.part == OverlayBox::Part::alert) {
+      EXPECT_GT(red, area / 2) << "a red alert";
+    } else {
+      ++status_boxes;
+      EXPECT_LT(red, area / 50);
+      EXPECT_GT(changed, area / 20);
+    }
+  }
+  EXPECT_EQ(status_boxes, 2);
 }
 
 // A small white landmark (a myoma bead) in an otherwise empty scene; its image centroid [px].
@@ -327,6 +397,43 @@ TEST(Renderer, GoldenImagesOfTheFixedScene) {
 
 namespace hysim::render {
 namespace {
+
+// Real key events into a window under X (xdotool through XTEST, as a trainee's keyboard gives
+// them): held keys read as held until released, and every press of a key is counted.
+TEST(Renderer, WindowKeysHeldAndPressesCountedFromRealKeyEvents) {
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+  RendererOptions options;
+  options.width = 200;
+  options.height = 160;
+  options.window = true;
+  options.title = "hysim key test " + std::to_string(::getpid());
+  auto window = Renderer::create(options);
+  ASSERT_TRUE(window) << window.error().message;
+  Renderer& w = *window.value();
+  ASSERT_TRUE(w.draw(test::phantom_pose(), {}, {}));
+  w.present();
+  const std::string focus = "xdotool search --sync --name '" + options.title + "' windowfocus --sync";
+  ASSERT_EQ(std::system(focus.c_str()), 0);
+  // Events arrive when present() polls; wait for them (bounded) rather than for a time.
+  const auto until = [&](const std::function<bool()>& done) {
+    for (int i = 0; i < 500 && !done(); ++i) {
+      w.present();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return done();
+  };
+  EXPECT_FALSE(w.key_down(Key::c));
+  ASSERT_EQ(std::system("xdotool keydown c"), 0);
+  EXPECT_TRUE(until([&] { return w.key_down(Key::c); })) << "C held";
+  EXPECT_EQ(w.key_presses(Key::c), 1u);
+  ASSERT_EQ(std::system("xdotool keyup c"), 0);
+  EXPECT_TRUE(until([&] { return !w.key_down(Key::c); })) << "C released";
+  ASSERT_EQ(std::system("xdotool key x x x"), 0);
+  EXPECT_TRUE(until([&] { return w.key_presses(Key::x) >= 3u; }));
+  EXPECT_EQ(w.key_presses(Key::x), 3u) << "one count per press";
+  EXPECT_FALSE(w.key_down(Key::x));
+  EXPECT_EQ(w.key_presses(Key::space), 0u);
+}
 
 TEST(Renderer, WindowModeShowsTheSameFrameAsOffscreen) {
   RendererOptions options;
