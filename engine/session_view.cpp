@@ -78,15 +78,32 @@ std::vector<std::string> resection_status(const Snapshot& s) {
   char progress[96];
   std::snprintf(progress, sizeof progress, "EXT %.1f mm  REMOVED %.1f %%  CHIPS %u", 1000.0 * s.extension_m,
                 100.0 * s.removed_fraction, static_cast<unsigned>(s.chips_left));
-  return {name + "  " + control, progress};
+  char fluid[112];
+  std::snprintf(fluid, sizeof fluid, "%s  DEFICIT %.0f mL  (warn %.0f, stop %.0f)",
+                std::string(scenarios::to_string(s.medium)).c_str(), s.deficit_ml, s.warning_ml, s.stop_ml);
+  return {name + "  " + control, progress, fluid};
 }
 
 std::string resection_alert(const Snapshot& s) {
-  if (!s.resect || s.perforation_t_s < 0.0) return {};
-  const int t = static_cast<int>(s.perforation_t_s);
-  char line[96];
-  std::snprintf(line, sizeof line, "PERFORATION at %02d:%02d: the cut reached the serosa", t / 60, t % 60);
-  return line;
+  if (!s.resect) return {};
+  // The gravest first: the procedure stopped for the fluid, a perforation, the deficit's warning.
+  char line[112];
+  if (s.fluid_stopped) {
+    std::snprintf(line, sizeof line, "FLUID OVERLOAD: deficit %.0f mL, stop level %.0f mL",
+                  s.deficit_ml, s.stop_ml);
+    return line;
+  }
+  if (s.perforation_t_s >= 0.0) {
+    const int t = static_cast<int>(s.perforation_t_s);
+    std::snprintf(line, sizeof line, "PERFORATION at %02d:%02d: the cut reached the serosa", t / 60, t % 60);
+    return line;
+  }
+  if (s.deficit_ml >= s.warning_ml && s.warning_ml > 0.0) {
+    std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml,
+                  s.warning_ml);
+    return line;
+  }
+  return {};
 }
 
 render::Overlay overlay_of(const Snapshot& s, const std::string& briefing) {

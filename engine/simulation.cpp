@@ -178,6 +178,11 @@ void Simulation::fill_snapshot(Snapshot& s) const {
   s.pressure_pa = distension_.pressure_pa();
   s.force_n = state_.device_force_n.norm();
   s.time_s = time_s();
+  s.medium = fluid_monitor_.spec().medium;
+  s.deficit_ml = distension_.totals().deficit_m3() * 1e6;
+  s.warning_ml = fluid_monitor_.spec().warning_ml;
+  s.stop_ml = fluid_monitor_.spec().stop_ml;
+  s.fluid_stopped = fluid_monitor_.stop();
   if (const Resection* r = resection()) {
     s.resect = true;
     s.instrument = r->instrument();

@@ -85,6 +85,10 @@ struct Snapshot {
   std::vector<SnapshotChip> chips;  //!< kMaxChips for a resect case (sized at load); the first chip_count hold
   std::uint32_t chip_count = 0;
   double perforation_t_s = -1.0;  //!< when the first perforation happened [s]; negative: none
+  // The fluid monitor: what the HUD shows of the deficit against the case's levels.
+  scenarios::Medium medium = scenarios::Medium::saline;
+  double deficit_ml = 0.0, warning_ml = 0.0, stop_ml = 0.0;  //!< [mL]
+  bool fluid_stopped = false;                                //!< the stop level was passed
 };
 
 class Simulation {

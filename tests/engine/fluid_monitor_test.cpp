@@ -7,6 +7,7 @@
 
 #include "engine/scene_setup.hpp"
 #include "engine/simulation.hpp"
+#include "engine/support/resect_scene.hpp"
 #include "physics/step.hpp"
 #include "scenarios/case.hpp"
 
@@ -26,15 +27,7 @@ length_mm = 8
 width_mm = 6
 )";
 
-SessionScene scene_of(const SimulationOptions& options) {
-  auto load = scenarios::parse_case(kCase, "f.toml");
-  EXPECT_TRUE(load.ok());
-  auto session = scenarios::resolve(*load.spec, 1);
-  EXPECT_TRUE(session) << session.error().message;
-  auto setup = build_session_scene(*session, options);
-  EXPECT_TRUE(setup.scene) << (setup.error ? setup.error->message : "");
-  return setup.scene ? std::move(*setup.scene) : SessionScene{};
-}
+SessionScene scene_of(const SimulationOptions& options) { return testing::resect_scene(kCase, options); }
 
 TEST(FluidMonitor, TheDeficitStopsTheSessionOnTheTickTheModelGives) {
   SimulationOptions options;

@@ -14,6 +14,7 @@
 #include "engine/bench_cases.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/session.hpp"
+#include "engine/support/resect_scene.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -41,34 +42,7 @@ stalk_length_mm = 4
 // The FIGO 1 case is the resection bench scene (engine/bench_cases.hpp).
 const char* const kFigo1 = kResectBenchCase;
 
-constexpr const char* kPolyp = R"(format = 1
-title = "t"
-briefing = "b"
-[task]
-kind = "resect"
-[[pathology]]
-type = "polyp"
-location = "fundus"
-base = "pedunculated"
-length_mm = 12
-width_mm = 7
-stalk_width_mm = 3
-stalk_length_mm = 5
-)";
-
-SessionScene scene_of(const char* text, std::uint64_t seed = 1) {
-  auto load = scenarios::parse_case(text, "resect.toml");
-  EXPECT_TRUE(load.ok());
-  auto session = scenarios::resolve(*load.spec, seed);
-  EXPECT_TRUE(session) << session.error().message;
-  SimulationOptions options;
-  options.resect = true;
-  auto setup = build_session_scene(*session, options);
-  EXPECT_TRUE(setup.scene) << (setup.error ? setup.error->message : "");
-  if (!setup.scene) return {};
-  EXPECT_TRUE(setup.scene->resection.has_value());
-  return std::move(*setup.scene);
-}
+constexpr const char* kPolyp = testing::kPedunculatedPolypCase;
 
 // A scope pose that puts the loop centre at c, the shaft along n and the wire arc on the side d.
 ResectionTickInput loop_at(const Resection& r, const Vector3d& c, const Vector3d& n, const Vector3d& d,
@@ -112,7 +86,7 @@ void switch_instrument(Resection& r, physics::State& st, double& t) {
 Vector3d frame_point(const CutBody& b, double x, double y, double z) { return b.grid.to_world(Vector3d(x, y, z)); }
 
 TEST(Resection, TheLoopCutsOnlyWithThePedalAndTheCurrent) {
-  SessionScene scene = scene_of(kFigo0);
+  SessionScene scene = testing::resect_scene(kFigo0);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];
@@ -142,7 +116,7 @@ TEST(Resection, TheLoopCutsOnlyWithThePedalAndTheCurrent) {
 }
 
 TEST(Resection, CuttingThePeduncleFreesTheMyomaWhichDriftsWithTheOutflow) {
-  SessionScene scene = scene_of(kFigo0);
+  SessionScene scene = testing::resect_scene(kFigo0);
   ResectionConfig wide;
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
@@ -179,7 +153,7 @@ TEST(Resection, CuttingThePeduncleFreesTheMyomaWhichDriftsWithTheOutflow) {
 }
 
 TEST(Resection, AFigo1MyomaCutLevelWithTheWallLeavesTheWallIntact) {
-  SessionScene scene = scene_of(kFigo1);
+  SessionScene scene = testing::resect_scene(kFigo1);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];
@@ -224,7 +198,7 @@ TEST(Resection, AFigo1MyomaCutLevelWithTheWallLeavesTheWallIntact) {
 // update the constant and say why in the commit. The grid's running hash of removed cells is
 // checked against a recount from the cells themselves.
 TEST(Resection, AScriptedCutReachesItsKnownHash) {
-  SessionScene scene = scene_of(kFigo1);
+  SessionScene scene = testing::resect_scene(kFigo1);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];
@@ -258,7 +232,7 @@ TEST(Resection, AScriptedCutReachesItsKnownHash) {
 // The instrument device lost in the middle of a cut: the current stops on that tick, whatever
 // its last buttons said.
 TEST(Resection, TheCurrentStopsWhenTheInstrumentDeviceIsLost) {
-  SessionScene scene = scene_of(kFigo1);
+  SessionScene scene = testing::resect_scene(kFigo1);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];
@@ -281,7 +255,7 @@ TEST(Resection, TheCurrentStopsWhenTheInstrumentDeviceIsLost) {
 }
 
 TEST(Resection, ACutPastTheSerosaIsAPerforationAndOneShortOfItIsNot) {
-  SessionScene scene = scene_of(kFigo1);
+  SessionScene scene = testing::resect_scene(kFigo1);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];
@@ -308,7 +282,7 @@ TEST(Resection, ACutPastTheSerosaIsAPerforationAndOneShortOfItIsNot) {
 }
 
 TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
-  SessionScene scene = scene_of(kPolyp);
+  SessionScene scene = testing::resect_scene(kPolyp);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   double t = 0;
@@ -372,7 +346,7 @@ TEST(Resection, AGraspedPolypTearsOffItsBaseAtTheStatedForce) {
 }
 
 TEST(Resection, APolypCutAcrossItsStalkLeavesTheCellsBelowTheCut) {
-  SessionScene scene = scene_of(kPolyp);
+  SessionScene scene = testing::resect_scene(kPolyp);
   Resection& r = *scene.resection;
   physics::State st = physics::make_state(scene.model);
   const CutBody& b = r.bodies()[0];

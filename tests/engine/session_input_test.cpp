@@ -28,6 +28,7 @@
 #include "engine/resection.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/session.hpp"
+#include "engine/support/resect_scene.hpp"
 #include "pathology/mesh_query.hpp"
 #include "scenarios/case.hpp"
 #include "scenarios/recording.hpp"
@@ -37,35 +38,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr const char* kPolyp = R"(format = 1
-title = "t"
-briefing = "b"
-[task]
-kind = "resect"
-[[pathology]]
-type = "polyp"
-location = "fundus"
-base = "pedunculated"
-length_mm = 12
-width_mm = 7
-stalk_width_mm = 3
-stalk_length_mm = 5
-)";
+constexpr const char* kPolyp = testing::kPedunculatedPolypCase;
 
-// A resect case's session scene (the resection built on it).
-SessionScene resect_scene(const char* text) {
-  auto load = scenarios::parse_case(text, "resect.toml");
-  EXPECT_TRUE(load.ok());
-  auto session = scenarios::resolve(*load.spec, 1);
-  EXPECT_TRUE(session) << session.error().message;
-  SimulationOptions options;
-  options.resect = true;
-  auto setup = build_session_scene(*session, options);
-  EXPECT_TRUE(setup.scene) << (setup.error ? setup.error->message : "");
-  if (!setup.scene) return {};
-  EXPECT_TRUE(setup.scene->resection.has_value());
-  return std::move(*setup.scene);
-}
+using testing::resect_scene;
 
 // Keys held for a number of ticks, as a trainee would press them.
 struct KeyPhase {

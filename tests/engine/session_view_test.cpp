@@ -12,6 +12,7 @@
 
 #include "engine/bench_cases.hpp"
 #include "engine/scene_setup.hpp"
+#include "engine/support/resect_scene.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -19,20 +20,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-// A resect case's session scene (the resection built on it).
-SessionScene resect_scene(const char* text) {
-  auto load = scenarios::parse_case(text, "resect.toml");
-  EXPECT_TRUE(load.ok());
-  auto session = scenarios::resolve(*load.spec, 1);
-  EXPECT_TRUE(session) << session.error().message;
-  SimulationOptions options;
-  options.resect = true;
-  auto setup = build_session_scene(*session, options);
-  EXPECT_TRUE(setup.scene) << (setup.error ? setup.error->message : "");
-  if (!setup.scene) return {};
-  EXPECT_TRUE(setup.scene->resection.has_value());
-  return std::move(*setup.scene);
-}
+using testing::resect_scene;
 
 // The loop drawn from a to b with the pedal bits `buttons`, its plane's normal n and its arc on the
 // side d, in steps of 0.05 mm (as tests/engine/resection_test.cpp draws it), then let go.
@@ -65,15 +53,20 @@ Snapshot resection_snapshot() {
   s.extension_m = 0.0123;
   s.removed_fraction = 0.345;
   s.chips_left = 3;
+  s.medium = scenarios::Medium::glycine_1_5;
+  s.deficit_ml = 123.4;
+  s.warning_ml = 750.0;
+  s.stop_ml = 1000.0;
   return s;
 }
 
 TEST(SessionView, ResectionHudNamesInstrumentPedalExtensionRemovedAndChips) {
   Snapshot s = resection_snapshot();
   const auto lines = resection_status(s);
-  ASSERT_EQ(lines.size(), 2u);
+  ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], "LOOP ELECTRODE  CUT");
   EXPECT_EQ(lines[1], "EXT 12.3 mm  REMOVED 34.5 %  CHIPS 3");
+  EXPECT_EQ(lines[2], "glycine-1.5  DEFICIT 123 mL  (warn 750, stop 1000)");
   s.pedal = false;
   EXPECT_EQ(resection_status(s)[0], "LOOP ELECTRODE  pedal up");
   // The cold loop carries no current: the pedal never reads CUT.
@@ -104,6 +97,19 @@ TEST(SessionView, APerforationIsARedAlertFromThenOn) {
   EXPECT_EQ(o.alert, resection_alert(s));
   EXPECT_EQ(o.status, resection_status(s));
   EXPECT_EQ(o.briefing, "brief");
+}
+
+// The fluid deficit: past the warning level an alert says so; past the stop level the overload
+// alert (the procedure stopped) outranks a perforation.
+TEST(SessionView, TheFluidDeficitWarnsThenStops) {
+  Snapshot s = resection_snapshot();
+  s.deficit_ml = 760.0;
+  EXPECT_EQ(resection_alert(s), "FLUID DEFICIT 760 mL: past warning 750 mL");
+  s.perforation_t_s = 65.4;
+  EXPECT_EQ(resection_alert(s), "PERFORATION at 01:05: the cut reached the serosa");
+  s.deficit_ml = 1003.0;
+  s.fluid_stopped = true;
+  EXPECT_EQ(resection_alert(s), "FLUID OVERLOAD: deficit 1003 mL, stop level 1000 mL");
 }
 
 TEST(SessionView, OtherTasksHaveNoResectionHudAndNoInstrumentDrawn) {

@@ -23,7 +23,8 @@ Overlay resection_overlay() {
   o.briefing =
       "A 52-year-old patient with postmenopausal bleeding. Resect the polyp down to its base with\n"
       "the loop, keep off the myometrium, and take out the chips.\n";
-  o.status = {"COLD LOOP  pedal down, no current", "EXT 30.0 mm  REMOVED 100.0 %  CHIPS 512"};
+  o.status = {"COLD LOOP  pedal down, no current", "EXT 30.0 mm  REMOVED 100.0 %  CHIPS 512",
+              "mannitol-5  DEFICIT 2499 mL  (warn 1875, stop 2500)"};
   o.alert = "PERFORATION at 14:59: the cut reached the serosa";
   return o;
 }
@@ -48,7 +49,7 @@ TEST(Overlay, ResectionLinesAndAWrappedBriefingFitWithoutOverlapFrom640x480Up) {
         EXPECT_FALSE(overlap(a, boxes[j].rect)) << w << "x" << h << ": boxes " << i << " and " << j;
     }
     // Each status line and the alert on one line of their own (no wrapping at these sizes).
-    EXPECT_EQ(status, 2) << w << "x" << h;
+    EXPECT_EQ(status, 3) << w << "x" << h;
     EXPECT_EQ(alert, 1) << w << "x" << h;
   }
 }
