@@ -83,14 +83,14 @@ int run_decode(const DevicesOptions& o) {
       return kBadInput;
     }
   }
-  std::vector<std::uint8_t> bytes;
-  std::string error;
   std::string hex = o.decode[1];
   for (std::size_t i = 2; i < o.decode.size(); ++i) hex += " " + o.decode[i];  // bytes given one per argument
-  if (!hp::parse_hex(hex, bytes, error)) {
-    std::cerr << "hysim devices --decode: HEXBYTES '" << hex << "': " << error << "\n";
-    return kBadInput;
+  const Expected<std::vector<std::uint8_t>> parsed = hp::parse_hex(hex);
+  if (!parsed) {
+    std::cerr << "hysim devices --decode: HEXBYTES '" << hex << "': " << parsed.error().message << "\n";
+    return exit_code(parsed.error().kind);
   }
+  const std::vector<std::uint8_t>& bytes = *parsed;
   hp::DeviceSample sample;
   sample.oblique_angle_rad = profile->oblique_angle_rad;
   const hp::DecodeResult r = hp::decode_report(*profile, bytes, sample);

@@ -92,11 +92,11 @@ bool read_sysfs_report_descriptor(const std::string& hidraw_path, std::vector<st
   return !descriptor.empty();
 }
 
-bool parse_descriptor_text(const std::string& text, std::vector<std::uint8_t>& descriptor, std::string& error) {
+Expected<std::vector<std::uint8_t>> parse_descriptor_text(const std::string& text) {
   std::istringstream in(text);
   std::string line, hex;
   while (std::getline(in, line)) hex += line.substr(0, line.find('#')) + " ";
-  return parse_hex(hex, descriptor, error);
+  return parse_hex(hex);
 }
 
 }  // namespace hysim::haptics

@@ -34,7 +34,7 @@ Expected<DescriptorSummary> parse_report_descriptor(std::span<const std::uint8_t
 //! The descriptor of /dev/hidrawN from /sys/class/hidraw/hidrawN/device/report_descriptor.
 bool read_sysfs_report_descriptor(const std::string& hidraw_path, std::vector<std::uint8_t>& descriptor);
 
-//! Hex text with '#' comments (the .rdesc data files) to bytes.
-bool parse_descriptor_text(const std::string& text, std::vector<std::uint8_t>& descriptor, std::string& error);
+//! Hex text with '#' comments (the .rdesc data files) to bytes, or why not (bad_input).
+Expected<std::vector<std::uint8_t>> parse_descriptor_text(const std::string& text);
 
 }  // namespace hysim::haptics

@@ -333,8 +333,7 @@ bool decode_feature(const Profile& profile, std::span<const std::uint8_t> report
   return true;
 }
 
-bool parse_hex(std::string_view text, std::vector<std::uint8_t>& bytes, std::string& error) {
-  bytes.clear();
+Expected<std::vector<std::uint8_t>> parse_hex(std::string_view text) {
   std::string digits;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -343,24 +342,19 @@ bool parse_hex(std::string_view text, std::vector<std::uint8_t>& bytes, std::str
       ++i;
       continue;
     }
-    if (!std::isxdigit(static_cast<unsigned char>(c))) {
-      error = "invalid character '" + std::string(1, c) + "' at position " + std::to_string(i) +
-              " (allowed: hex digits, optional spaces, ':' ',' '-' separators and 0x prefixes)";
-      return false;
-    }
+    if (!std::isxdigit(static_cast<unsigned char>(c)))
+      return fail("invalid character '" + std::string(1, c) + "' at position " + std::to_string(i) +
+                  " (allowed: hex digits, optional spaces, ':' ',' '-' separators and 0x prefixes)");
     digits += c;
   }
-  if (digits.empty()) {
-    error = "no bytes given";
-    return false;
-  }
-  if (digits.size() % 2 != 0) {
-    error = "odd number of hex digits (" + std::to_string(digits.size()) + "): each byte is two digits";
-    return false;
-  }
+  if (digits.empty()) return fail("no bytes given");
+  if (digits.size() % 2 != 0)
+    return fail("odd number of hex digits (" + std::to_string(digits.size()) + "): each byte is two digits");
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(digits.size() / 2);
   for (std::size_t i = 0; i < digits.size(); i += 2)
     bytes.push_back(static_cast<std::uint8_t>(std::stoul(digits.substr(i, 2), nullptr, 16)));
-  return true;
+  return bytes;
 }
 
 }  // namespace hysim::haptics

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "haptics/force_safety.hpp"
 #include "haptics/profile.hpp"
 #include "haptics/sample.hpp"
@@ -44,7 +45,7 @@ std::size_t encode_force(const Profile& profile, const SafeOutput& output, std::
 //! Fills spec fields from a feature report; false if the report does not match a feature layout.
 bool decode_feature(const Profile& profile, std::span<const std::uint8_t> report, DeviceSpec& spec);
 
-//! Parses "01 64 00", "016400", "01:64:00" or "0x01,0x64"; false with a message on bad input.
-bool parse_hex(std::string_view text, std::vector<std::uint8_t>& bytes, std::string& error);
+//! Parses "01 64 00", "016400", "01:64:00" or "0x01,0x64" to bytes, or why not (bad_input).
+Expected<std::vector<std::uint8_t>> parse_hex(std::string_view text);
 
 }  // namespace hysim::haptics

@@ -15,10 +15,9 @@ std::vector<std::uint8_t> spacenavigator_descriptor() {
   const auto at = text.find(key);
   EXPECT_NE(at, std::string::npos);
   const auto end = text.find('\n', at);
-  std::vector<std::uint8_t> d;
-  std::string error;
-  EXPECT_TRUE(parse_hex(text.substr(at + key.size(), end - at - key.size()), d, error)) << error;
-  return d;
+  auto d = parse_hex(text.substr(at + key.size(), end - at - key.size()));
+  EXPECT_TRUE(d) << d.error().message;
+  return d ? *d : std::vector<std::uint8_t>{};
 }
 
 // Every input layout of a profile has the size its descriptor declares.
@@ -54,11 +53,9 @@ TEST(Descriptor, RealSpaceNavigatorDescriptorMatchesProfile) {
 }
 
 TEST(Descriptor, ReferenceDeviceDescriptorDataMatchesItsProfile) {
-  std::vector<std::uint8_t> bytes;
-  std::string error;
-  ASSERT_TRUE(parse_descriptor_text(test::read_text(test::profile_dir() + "/hysim-reference.rdesc"), bytes, error))
-      << error;
-  const auto parsed = parse_report_descriptor(bytes);
+  const auto bytes = parse_descriptor_text(test::read_text(test::profile_dir() + "/hysim-reference.rdesc"));
+  ASSERT_TRUE(bytes) << bytes.error().message;
+  const auto parsed = parse_report_descriptor(*bytes);
   ASSERT_TRUE(parsed) << parsed.error().message;
   const DescriptorSummary& d = *parsed;
   EXPECT_EQ(d.size_of(ReportKind::input, 1), 24u);

@@ -162,18 +162,30 @@ TEST(ReferenceDevice, FeatureReportFillsSpec) {
 }
 
 TEST(Hex, AcceptsCommonSpellingsAndRejectsGarbage) {
-  std::vector<std::uint8_t> b;
-  std::string e;
-  ASSERT_TRUE(parse_hex("01 64 00", b, e));
-  EXPECT_EQ(b, (std::vector<std::uint8_t>{1, 0x64, 0}));
-  ASSERT_TRUE(parse_hex("0x01,0xFF", b, e));
-  EXPECT_EQ(b, (std::vector<std::uint8_t>{1, 0xff}));
-  ASSERT_TRUE(parse_hex("01:ce:ff", b, e));
-  EXPECT_EQ(b, (std::vector<std::uint8_t>{1, 0xce, 0xff}));
-  EXPECT_FALSE(parse_hex("016", b, e));
-  EXPECT_NE(e.find("odd"), std::string::npos);
-  EXPECT_FALSE(parse_hex("zz", b, e));
-  EXPECT_FALSE(parse_hex("", b, e));
+  const auto spaced = parse_hex("01 64 00");
+  ASSERT_TRUE(spaced) << spaced.error().message;
+  EXPECT_EQ(*spaced, (std::vector<std::uint8_t>{1, 0x64, 0}));
+  const auto prefixed_hex = parse_hex("0x01,0xFF");
+  ASSERT_TRUE(prefixed_hex) << prefixed_hex.error().message;
+  EXPECT_EQ(*prefixed_hex, (std::vector<std::uint8_t>{1, 0xff}));
+  const auto colons = parse_hex("01:ce:ff");
+  ASSERT_TRUE(colons) << colons.error().message;
+  EXPECT_EQ(*colons, (std::vector<std::uint8_t>{1, 0xce, 0xff}));
+
+  const auto odd = parse_hex("016");
+  ASSERT_FALSE(odd);
+  EXPECT_EQ(odd.error().kind, ErrorKind::bad_input);
+  EXPECT_EQ(odd.error().message, "odd number of hex digits (3): each byte is two digits");
+  const auto garbage = parse_hex("zz");
+  ASSERT_FALSE(garbage);
+  EXPECT_EQ(garbage.error().kind, ErrorKind::bad_input);
+  EXPECT_EQ(garbage.error().message,
+            "invalid character 'z' at position 0 (allowed: hex digits, optional spaces, ':' ',' '-' separators and 0x "
+            "prefixes)");
+  const auto empty = parse_hex("");
+  ASSERT_FALSE(empty);
+  EXPECT_EQ(empty.error().kind, ErrorKind::bad_input);
+  EXPECT_EQ(empty.error().message, "no bytes given");
 }
 
 }  // namespace
