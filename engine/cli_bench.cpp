@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 
+#include "base/json.hpp"
 #include "engine/bench_cases.hpp"
 #include "engine/bench_realtime.hpp"
 #include "engine/cli_number.hpp"
@@ -59,22 +59,34 @@ std::string num(double v) {
   return buf;
 }
 
-std::string load_average() {
+// A figure as the report prints it: six significant digits, null if not finite.
+base::Json figure(double v) { return base::rounded_number(v, 6); }
+
+// The 1-minute load average of /proc/loadavg, null if it cannot be read.
+base::Json load_average() {
   std::ifstream f("/proc/loadavg");
-  std::string one;
-  f >> one;
-  return one.empty() ? "null" : one;
+  double one = 0;
+  if (!(f >> one)) return nullptr;
+  return one;
 }
 
-std::string timing_json(const physics::TickTiming& t) {
-  std::ostringstream o;
-  o << "{\"tick_median_ms\": " << num(t.median_ms) << ", \"tick_p99_ms\": " << num(t.p99_ms)
-    << ", \"tick_mean_ms\": " << num(t.mean_ms) << ", \"ticks\": " << t.ticks
-    << ", \"substeps_per_tick\": " << num(t.substeps_per_tick) << ", \"blowups\": " << t.blowups
-    << ", \"max_device_force_n\": " << num(t.max_device_force_n) << ", \"phases\": {\"springs\": " << num(t.springs_ms)
-    << ", \"pressure\": " << num(t.pressure_ms) << ", \"collisions\": " << num(t.collisions_ms)
-    << ", \"integration\": " << num(t.integration_ms) << ", \"unit\": \"ms per tick (mean)\"}}";
-  return o.str();
+base::Json phases_json(const physics::TickTiming& t) {
+  return {{"springs", figure(t.springs_ms)},
+          {"pressure", figure(t.pressure_ms)},
+          {"collisions", figure(t.collisions_ms)},
+          {"integration", figure(t.integration_ms)},
+          {"unit", "ms per tick (mean)"}};
+}
+
+base::Json timing_json(const physics::TickTiming& t) {
+  return {{"tick_median_ms", figure(t.median_ms)},
+          {"tick_p99_ms", figure(t.p99_ms)},
+          {"tick_mean_ms", figure(t.mean_ms)},
+          {"ticks", t.ticks},
+          {"substeps_per_tick", figure(t.substeps_per_tick)},
+          {"blowups", t.blowups},
+          {"max_device_force_n", figure(t.max_device_force_n)},
+          {"phases", phases_json(t)}};
 }
 
 // The demonstration carving the bench myoma: every tick timed; the cutting ticks (the loop
@@ -117,21 +129,19 @@ Expected<CuttingTiming> time_cutting(const SimulationOptions& base, std::size_t 
 
 int run_bench(const BenchOptions& opt) {
   using namespace physics;
-  std::ostringstream j;
   // Lattices 10^3 .. 10^6 springs.
   const std::size_t sizes[] = {1000, 10000, 100000, 1000000};
-  std::string lattices = "[";
+  base::Json lattices = base::Json::array();
   LatticeSpeed largest;
   for (const std::size_t target : sizes) {
     if (opt.quick && target > 100000) continue;
     const Model lattice = make_speed_lattice(target);
     const LatticeSpeed r = measure_lattice(lattice, opt.quick ? 0.2 : 1.0);
-    lattices += std::string(lattices.size() > 1 ? ", " : "") + "{\"springs\": " + std::to_string(r.springs) +
-                ", \"evals_per_s\": " + num(r.evals_per_s) +
-                ", \"baseline_evals_per_s\": " + num(r.baseline_evals_per_s) + "}";
+    lattices.push_back({{"springs", r.springs},
+                        {"evals_per_s", figure(r.evals_per_s)},
+                        {"baseline_evals_per_s", figure(r.baseline_evals_per_s)}});
     largest = r;
   }
-  lattices += "]";
 
   // The default scenes: a session's fused organ (default resolution) with a myoma, and with a polyp,
   // stepped exactly as a session steps them, the tool pressing the pathology's tip.
@@ -172,17 +182,16 @@ int run_bench(const BenchOptions& opt) {
   ProbeSpec probe;
   probe.surface_point_m = Vec3(6e-3, 6e-3, 5e-3);
   probe.settle_ticks = opt.quick ? 400 : 1500;
-  std::string dmm = "[", fm = "[", fp = "[", ratio = "[";
+  base::Json dmm = base::Json::array(), fm = base::Json::array(), fp = base::Json::array(), ratio = base::Json::array();
   block.material = Material::myoma;
   const auto cm = probe_curve(*make_block(block).build(default_scene_options()), probe, disp);
   block.material = Material::polyp;
   const auto cp = probe_curve(*make_block(block).build(default_scene_options()), probe, disp);
   for (std::size_t i = 0; i < cm.size(); ++i) {
-    const std::string sep = i ? ", " : "";
-    dmm += sep + num(disp[i] * 1e3);
-    fm += sep + num(cm[i].device_force_n);
-    fp += sep + num(cp[i].device_force_n);
-    ratio += sep + num(cm[i].device_force_n / cp[i].device_force_n);
+    dmm.push_back(figure(disp[i] * 1e3));
+    fm.push_back(figure(cm[i].device_force_n));
+    fp.push_back(figure(cp[i].device_force_n));
+    ratio.push_back(figure(cm[i].device_force_n / cp[i].device_force_n));
   }
 
   // The same probe on the fused scenes: the device pressed along the surface normal at the point of
@@ -203,64 +212,81 @@ int run_bench(const BenchOptions& opt) {
   const auto fcm = fused_probe(*myoma, pathology::Tissue::myoma, site_m);
   const auto fcp = fused_probe(*polyp, pathology::Tissue::polyp, site_p);
   const auto site_json = [&](const ProbeSite& site) {
-    return "{\"room_mm\": " + num(site.room_m * 1e3) + ", \"axis_angle_deg\": " + num(site.axis_angle_deg) + "}";
+    return base::Json{{"room_mm", figure(site.room_m * 1e3)}, {"axis_angle_deg", figure(site.axis_angle_deg)}};
   };
-  std::string ffm = "[", ffp = "[", fratio = "[";
+  base::Json ffm = base::Json::array(), ffp = base::Json::array(), fratio = base::Json::array();
   for (std::size_t i = 0; i < fcm.size(); ++i) {
-    const std::string sep = i ? ", " : "";
-    ffm += sep + num(fcm[i].device_force_n);
-    ffp += sep + num(fcp[i].device_force_n);
-    fratio += sep + num(fcp[i].device_force_n > 0 ? fcm[i].device_force_n / fcp[i].device_force_n : 0.0);
+    ffm.push_back(figure(fcm[i].device_force_n));
+    ffp.push_back(figure(fcp[i].device_force_n));
+    fratio.push_back(figure(fcp[i].device_force_n > 0 ? fcm[i].device_force_n / fcp[i].device_force_n : 0.0));
   }
 
-  std::string regions = "{";
+  base::Json regions = base::Json::object();
   for (std::size_t k = 0; k < kMaterialCount; ++k) {
     const RegionPlan& r = m.regions[k];
     if (r.nodes == 0) continue;
-    regions += std::string(regions.size() > 1 ? ", " : "") + "\"" + to_string(static_cast<Material>(k)) +
-               "\": {\"nodes\": " + std::to_string(r.nodes) + ", \"substeps\": " + std::to_string(r.substeps) +
-               ", \"substeps_unscaled\": " + std::to_string(r.substeps_unscaled) +
-               ", \"min_critical_step_us\": " + num(r.min_critical_step_s * 1e6) +
-               ", \"max_mass_factor\": " + num(r.max_mass_factor) +
-               ", \"added_mass_fraction\": " + num(r.added_mass_fraction) + "}";
+    regions[to_string(static_cast<Material>(k))] = {{"nodes", r.nodes},
+                                                    {"substeps", r.substeps},
+                                                    {"substeps_unscaled", r.substeps_unscaled},
+                                                    {"min_critical_step_us", figure(r.min_critical_step_s * 1e6)},
+                                                    {"max_mass_factor", figure(r.max_mass_factor)},
+                                                    {"added_mass_fraction", figure(r.added_mass_fraction)}};
   }
-  regions += "}";
+  std::size_t free_nodes = 0;
+  for (const auto& [begin, end] : m.free_runs) free_nodes += end - begin;
 
-  j << "{\"spring_evals_per_s\": " << num(largest.evals_per_s) << ", \"lattice_springs\": " << largest.springs
-    << ", \"baseline_soa_evals_per_s\": " << num(largest.baseline_evals_per_s)
-    << ", \"speedup_vs_baseline\": " << num(largest.evals_per_s / largest.baseline_evals_per_s)
-    << ", \"lattices\": " << lattices
-    << ", \"scene\": \"fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior (polyp scene: sessile "
-       "10 mm fundal polyp)\""
-    << ", \"scene_nodes\": " << m.node_count() << ", \"scene_springs\": " << m.spring_count()
-    << ", \"scene_springs_stepped\": " << m.stepped_springs << ", \"scene_free_nodes\": " <<
-      [&] {
-        std::size_t free = 0;
-        for (const auto& [begin, end] : m.free_runs) free += end - begin;
-        return free;
-      }()
-    << ", \"scene_triangles\": " << m.triangle_count() << ", \"tick_ms\": " << num(opt.tick_ms)
-    << ", \"pressure_mmhg\": " << num(opt.pressure_mmhg) << ", \"scene_tick_median_ms\": " << num(tm.median_ms)
-    << ", \"scene_tick_p99_ms\": " << num(tm.p99_ms) << ", \"substeps_per_tick\": " << m.substeps_per_tick
-    << ", \"phases\": {\"springs\": " << num(tm.springs_ms) << ", \"pressure\": " << num(tm.pressure_ms)
-    << ", \"collisions\": " << num(tm.collisions_ms) << ", \"integration\": " << num(tm.integration_ms)
-    << ", \"unit\": \"ms per tick (mean)\"}, \"regions\": " << regions << ", \"myoma_scene\": " << timing_json(tm)
-    << ", \"polyp_scene\": " << timing_json(tp) << ", \"probe\": {\"displacement_mm\": " << dmm
-    << "], \"myoma_force_n\": " << fm << "], \"polyp_force_n\": " << fp << "], \"ratio\": " << ratio
-    << "], \"coupling_n_per_m\": 600, \"tool_radius_mm\": 2, \"scene\": \"13x13x6 lattice of 1 mm, bottom fixed\"}"
-    << ", \"fused_probe\": {\"displacement_mm\": " << dmm << "], \"myoma_force_n\": " << ffm
-    << "], \"polyp_force_n\": " << ffp << "], \"ratio\": " << fratio << "], \"myoma_site\": " << site_json(site_m)
-    << ", \"polyp_site\": " << site_json(site_p)
-    << ", \"scene\": \"the fused myoma and polyp scenes, pressed along the surface normal where the sphere has "
-       "room, nearest the pathology axis\"}"
-    << ", \"cutting_tick_median_ms\": " << num(cut->median_ms) << ", \"cutting_tick_p99_ms\": " << num(cut->p99_ms)
-    << ", \"surface_update_ms\": " << num(cut->max_ms) << ", \"cutting_ticks\": " << cut->cutting_ticks
-    << ", \"resection_real_time_factor\": " << num(cut->real_time_factor)
-    << ", \"cutting_scene\": \"the demonstration carving a 12 mm FIGO 1 anterior myoma (seed 1); the surface is "
-       "re-shaped in the cutting tick, so surface_update_ms is the slowest cutting tick\""
-    << ", \"load_average_1min\": " << load_average() << "}";
+  const base::Json j = {
+      {"spring_evals_per_s", figure(largest.evals_per_s)},
+      {"lattice_springs", largest.springs},
+      {"baseline_soa_evals_per_s", figure(largest.baseline_evals_per_s)},
+      {"speedup_vs_baseline", figure(largest.evals_per_s / largest.baseline_evals_per_s)},
+      {"lattices", std::move(lattices)},
+      {"scene",
+       "fused session scene: default organ, seed 2, FIGO 1 myoma 8 mm posterior (polyp scene: sessile 10 mm "
+       "fundal polyp)"},
+      {"scene_nodes", m.node_count()},
+      {"scene_springs", m.spring_count()},
+      {"scene_springs_stepped", m.stepped_springs},
+      {"scene_free_nodes", free_nodes},
+      {"scene_triangles", m.triangle_count()},
+      {"tick_ms", figure(opt.tick_ms)},
+      {"pressure_mmhg", figure(opt.pressure_mmhg)},
+      {"scene_tick_median_ms", figure(tm.median_ms)},
+      {"scene_tick_p99_ms", figure(tm.p99_ms)},
+      {"substeps_per_tick", m.substeps_per_tick},
+      {"phases", phases_json(tm)},
+      {"regions", std::move(regions)},
+      {"myoma_scene", timing_json(tm)},
+      {"polyp_scene", timing_json(tp)},
+      {"probe",
+       {{"displacement_mm", dmm},
+        {"myoma_force_n", std::move(fm)},
+        {"polyp_force_n", std::move(fp)},
+        {"ratio", std::move(ratio)},
+        {"coupling_n_per_m", 600},
+        {"tool_radius_mm", 2},
+        {"scene", "13x13x6 lattice of 1 mm, bottom fixed"}}},
+      {"fused_probe",
+       {{"displacement_mm", dmm},
+        {"myoma_force_n", std::move(ffm)},
+        {"polyp_force_n", std::move(ffp)},
+        {"ratio", std::move(fratio)},
+        {"myoma_site", site_json(site_m)},
+        {"polyp_site", site_json(site_p)},
+        {"scene",
+         "the fused myoma and polyp scenes, pressed along the surface normal where the sphere has room, "
+         "nearest the pathology axis"}}},
+      {"cutting_tick_median_ms", figure(cut->median_ms)},
+      {"cutting_tick_p99_ms", figure(cut->p99_ms)},
+      {"surface_update_ms", figure(cut->max_ms)},
+      {"cutting_ticks", cut->cutting_ticks},
+      {"resection_real_time_factor", figure(cut->real_time_factor)},
+      {"cutting_scene",
+       "the demonstration carving a 12 mm FIGO 1 anterior myoma (seed 1); the surface is re-shaped "
+       "in the cutting tick, so surface_update_ms is the slowest cutting tick"},
+      {"load_average_1min", load_average()}};
   if (opt.json) {
-    std::cout << j.str() << "\n";
+    std::cout << base::json_text(j) << "\n";
   } else {
     std::cout << "springs: " << num(largest.evals_per_s) << " evals/s on " << largest.springs << " springs ("
               << num(largest.evals_per_s / largest.baseline_evals_per_s) << "x the plain SoA loop)\n"

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
+#include "base/json.hpp"
 #include "base/output_files.hpp"
 #include "engine/commands.hpp"
 #include "engine/pathology_flags.hpp"
@@ -136,59 +136,53 @@ std::string write_profile_png(const std::string& path, const Pathology& result) 
   return {};
 }
 
-std::string json_number(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 std::string json_summary(const Pathology& r, const pathology::TriangleMesh& exported, bool capped, double ms,
                          const std::string& out_path) {
   const auto& p = r.params;
-  std::ostringstream j;
-  auto mm = [](double m) { return json_number(m * 1e3); };
-  j << "{\"type\":\"" << pathology::to_string(r.type) << "\",\"seed\":" << p.seed << ",\"parameters\":{";
+  auto mm = [](double m) { return m * 1e3; };
+  base::Json parameters = base::Json::object();
   if (r.type == pathology::PathologyType::myoma) {
-    j << "\"diameter_mm\":" << mm(p.myoma.diameter_m);
-    if (p.myoma.figo >= 0) j << ",\"figo\":" << p.myoma.figo;
-    j << ",\"intramural_fraction\":" << json_number(p.myoma.intramural_fraction);
-    if (p.myoma.stalk_width_m) j << ",\"stalk_width_mm\":" << mm(*p.myoma.stalk_width_m);
-    if (p.myoma.stalk_length_m) j << ",\"stalk_length_mm\":" << mm(*p.myoma.stalk_length_m);
+    parameters["diameter_mm"] = mm(p.myoma.diameter_m);
+    if (p.myoma.figo >= 0) parameters["figo"] = p.myoma.figo;
+    parameters["intramural_fraction"] = p.myoma.intramural_fraction;
+    if (p.myoma.stalk_width_m) parameters["stalk_width_mm"] = mm(*p.myoma.stalk_width_m);
+    if (p.myoma.stalk_length_m) parameters["stalk_length_mm"] = mm(*p.myoma.stalk_length_m);
   } else {
-    j << "\"length_mm\":" << mm(p.polyp.length_m) << ",\"width_mm\":[" << mm(p.polyp.width1_m) << ","
-      << mm(p.polyp.width2_m) << "],\"base\":\"" << pathology::to_string(p.polyp.base) << "\"";
-    if (p.polyp.stalk_width_m) j << ",\"stalk_width_mm\":" << mm(*p.polyp.stalk_width_m);
-    if (p.polyp.stalk_length_m) j << ",\"stalk_length_mm\":" << mm(*p.polyp.stalk_length_m);
-    j << ",\"split_tip\":" << json_number(p.polyp.split_tip);
+    parameters["length_mm"] = mm(p.polyp.length_m);
+    parameters["width_mm"] = {mm(p.polyp.width1_m), mm(p.polyp.width2_m)};
+    parameters["base"] = pathology::to_string(p.polyp.base);
+    if (p.polyp.stalk_width_m) parameters["stalk_width_mm"] = mm(*p.polyp.stalk_width_m);
+    if (p.polyp.stalk_length_m) parameters["stalk_length_mm"] = mm(*p.polyp.stalk_length_m);
+    parameters["split_tip"] = p.polyp.split_tip;
   }
-  j << ",\"resolution\":{\"rings\":" << p.rings << ",\"points\":" << p.points << "},\"octaves\":[";
-  for (std::size_t k = 0; k < p.octaves->size(); ++k)
-    j << (k ? "," : "") << "{\"amplitude\":" << json_number((*p.octaves)[k].amplitude)
-      << ",\"filter_length\":" << json_number((*p.octaves)[k].filter_length) << "}";
-  j << "],\"cap\":" << (capped ? "true" : "false") << "}";
-  j << ",\"vertices\":" << exported.vertex_count() << ",\"triangles\":" << exported.triangle_count();
-  j << ",\"springs\":{";
-  const physics::SpringKind kinds[] = {physics::SpringKind::surface, physics::SpringKind::surface_skeleton,
-                                       physics::SpringKind::skeleton, physics::SpringKind::surface_shear};
-  for (std::size_t k = 0; k < 4; ++k)
-    j << (k ? "," : "") << "\"" << physics::to_string(kinds[k]) << "\":" << r.model.count_springs(kinds[k]);
-  j << "},\"nodes\":" << r.model.node_count();
-  j << ",\"height_mm\":" << mm(r.height_m) << ",\"max_width_mm\":" << mm(r.max_width_m)
-    << ",\"nominal_height_mm\":" << mm(r.nominal_height_m) << ",\"nominal_max_width_mm\":" << mm(r.nominal_max_width_m)
-    << ",\"socket_semi_axes_mm\":[" << mm(r.socket_semi_axis_x_m) << "," << mm(r.socket_semi_axis_y_m) << "]";
-  if (capped) j << ",\"volume_ml\":" << json_number(pathology::enclosed_volume_m3(exported) * 1e6);
-  j << ",\"generation_ms\":" << json_number(ms);
-  if (!out_path.empty()) {
-    std::string escaped;
-    for (char c : out_path) {
-      if (c == '"' || c == '\\') escaped += '\\';
-      if (static_cast<unsigned char>(c) >= 0x20) escaped += c;
-    }
-    j << ",\"out\":\"" << escaped << "\"";
-  }
-  j << "}";
-  return j.str();
+  parameters["resolution"] = {{"rings", p.rings}, {"points", p.points}};
+  base::Json octaves = base::Json::array();
+  for (const auto& octave : *p.octaves)
+    octaves.push_back({{"amplitude", octave.amplitude}, {"filter_length", octave.filter_length}});
+  parameters["octaves"] = std::move(octaves);
+  parameters["cap"] = capped;
+
+  base::Json springs = base::Json::object();
+  for (const physics::SpringKind kind : {physics::SpringKind::surface, physics::SpringKind::surface_skeleton,
+                                         physics::SpringKind::skeleton, physics::SpringKind::surface_shear})
+    springs[physics::to_string(kind)] = r.model.count_springs(kind);
+
+  base::Json summary = {{"type", pathology::to_string(r.type)},
+                        {"seed", p.seed},
+                        {"parameters", std::move(parameters)},
+                        {"vertices", exported.vertex_count()},
+                        {"triangles", exported.triangle_count()},
+                        {"springs", std::move(springs)},
+                        {"nodes", r.model.node_count()},
+                        {"height_mm", mm(r.height_m)},
+                        {"max_width_mm", mm(r.max_width_m)},
+                        {"nominal_height_mm", mm(r.nominal_height_m)},
+                        {"nominal_max_width_mm", mm(r.nominal_max_width_m)},
+                        {"socket_semi_axes_mm", {mm(r.socket_semi_axis_x_m), mm(r.socket_semi_axis_y_m)}}};
+  if (capped) summary["volume_ml"] = pathology::enclosed_volume_m3(exported) * 1e6;
+  summary["generation_ms"] = ms;
+  if (!out_path.empty()) summary["out"] = out_path;
+  return base::json_text(summary);
 }
 
 int run_generate(const GenerateOptions& o) {

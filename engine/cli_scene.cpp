@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "base/json.hpp"
 #include "base/number.hpp"
 #include "base/output_files.hpp"
 #include "base/random.hpp"
@@ -47,20 +48,7 @@ std::string& field(PathologyFlags& f, const std::string& flag) {
   return f.octaves;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-std::string vec_mm(const Vec3& v) {
-  std::ostringstream o;
-  o << "[" << v.x() * 1e3 << ", " << v.y() * 1e3 << ", " << v.z() * 1e3 << "]";
-  return o.str();
-}
+base::Json vec_mm(const Vec3& v) { return {v.x() * 1e3, v.y() * 1e3, v.z() * 1e3}; }
 
 // The Figure 2 stage meshes `--stages` writes.
 constexpr const char* kStageFiles[] = {"before_merge.ply", "rim_connections.ply", "after_relaxation.ply"};
@@ -68,24 +56,109 @@ constexpr const char* kStageFiles[] = {"before_merge.ply", "rim_connections.ply"
 constexpr std::uint64_t kMaxPathologies = 8;
 
 // A pathology's parameters under the keys of its flags (--diameter-mm: "diameter_mm"), in mm.
-std::string params_json(const PathologyParams& p) {
-  std::ostringstream j;
-  j.precision(10);
-  j << "{\"type\": \"" << to_string(p.type) << "\"";
+base::Json params_json(const PathologyParams& p) {
+  base::Json j = {{"type", to_string(p.type)}};
   if (p.type == PathologyType::myoma) {
-    j << ", \"diameter_mm\": " << p.myoma.diameter_m * 1e3 << ", \"figo\": " << figo_type(p.myoma)
-      << ", \"intramural_fraction\": " << p.myoma.intramural_fraction;
-    if (p.myoma.stalk_width_m) j << ", \"stalk_width_mm\": " << *p.myoma.stalk_width_m * 1e3;
-    if (p.myoma.stalk_length_m) j << ", \"stalk_length_mm\": " << *p.myoma.stalk_length_m * 1e3;
+    j["diameter_mm"] = p.myoma.diameter_m * 1e3;
+    j["figo"] = figo_type(p.myoma);
+    j["intramural_fraction"] = p.myoma.intramural_fraction;
+    if (p.myoma.stalk_width_m) j["stalk_width_mm"] = *p.myoma.stalk_width_m * 1e3;
+    if (p.myoma.stalk_length_m) j["stalk_length_mm"] = *p.myoma.stalk_length_m * 1e3;
   } else {
-    j << ", \"length_mm\": " << p.polyp.length_m * 1e3 << ", \"width_mm\": [" << p.polyp.width1_m * 1e3 << ", "
-      << p.polyp.width2_m * 1e3 << "], \"base\": \"" << to_string(p.polyp.base) << "\"";
-    if (p.polyp.stalk_width_m) j << ", \"stalk_width_mm\": " << *p.polyp.stalk_width_m * 1e3;
-    if (p.polyp.stalk_length_m) j << ", \"stalk_length_mm\": " << *p.polyp.stalk_length_m * 1e3;
-    j << ", \"split_tip\": " << p.polyp.split_tip;
+    j["length_mm"] = p.polyp.length_m * 1e3;
+    j["width_mm"] = {p.polyp.width1_m * 1e3, p.polyp.width2_m * 1e3};
+    j["base"] = to_string(p.polyp.base);
+    if (p.polyp.stalk_width_m) j["stalk_width_mm"] = *p.polyp.stalk_width_m * 1e3;
+    if (p.polyp.stalk_length_m) j["stalk_length_mm"] = *p.polyp.stalk_length_m * 1e3;
+    j["split_tip"] = p.polyp.split_tip;
   }
-  j << "}";
-  return j.str();
+  return j;
+}
+
+// The `--json` summary: the draw, the organ, each pathology (requested, built, fused), the model
+// and the timings.
+base::Json summary_json(std::uint64_t seed, int redraws, const std::string& first_draw_error, const Scene& scene,
+                        double write_ms, const std::string& out, const std::filesystem::path& labels) {
+  base::Json j = {{"seed", seed}, {"redraws", redraws}};
+  if (redraws > 0) j["first_draw_error"] = first_draw_error;
+  j["notes"] = outcome_notes(scene);
+  base::Json dropped = base::Json::array();
+  for (const auto& outcome : scene.outcomes)
+    if (!outcome.built)
+      dropped.push_back({{"requested", params_json(outcome.requested)},
+                         {"attempts", outcome.attempts},
+                         {"reason", outcome.first_failure}});
+  j["dropped"] = std::move(dropped);
+
+  base::Json organ = {{"source", scene.organ.source}};
+  if (!scene.organ.from_file)
+    for (const auto& row : organ_param_table()) organ[row.name] = organ_param_value(scene.organ.params, row);
+  organ["wall_thickness_mm"] = scene.organ.wall_thickness_m * 1e3;
+  organ["free_depth_mm"] = scene.organ.free_depth_m * 1e3;
+  organ["cavity_volume_ml"] = scene.organ.cavity_volume_m3 * 1e6;
+  organ["left_ostium_mm"] = vec_mm(scene.organ.left_ostium.position_m);
+  organ["right_ostium_mm"] = vec_mm(scene.organ.right_ostium.position_m);
+  j["organ"] = std::move(organ);
+
+  double relax_ms = 0;
+  base::Json pathologies = base::Json::array();
+  for (std::size_t k = 0; k < scene.pathologies.size(); ++k) {
+    const auto& p = scene.pathologies[k];
+    relax_ms += p.timings_ms[3];
+    base::Json q = {{"type", to_string(p.type)},       {"region", to_string(p.region)},
+                    {"origin_mm", vec_mm(p.origin_m)}, {"axis", {p.axis.x(), p.axis.y(), p.axis.z()}},
+                    {"height_mm", p.height_m * 1e3},   {"socket_depth_mm", p.socket_depth_m * 1e3}};
+    if (p.type == PathologyType::myoma) {
+      q["diameter_mm"] = p.params.myoma.diameter_m * 1e3;
+      q["figo"] = figo_type(p.params.myoma);
+      q["intramural_fraction"] = p.params.myoma.intramural_fraction;
+    } else {
+      q["length_mm"] = p.params.polyp.length_m * 1e3;
+      q["width_mm"] = {p.params.polyp.width1_m * 1e3, p.params.polyp.width2_m * 1e3};
+      q["base"] = to_string(p.params.polyp.base);
+    }
+    const PathologyOutcome* outcome = nullptr;
+    for (const auto& o2 : scene.outcomes)
+      if (o2.built == k) outcome = &o2;
+    q["requested"] = params_json(outcome ? outcome->requested : p.params);
+    q["built"] = params_json(p.params);
+    q["drawn"] = outcome && outcome->drawn;
+    q["placement_attempts"] = outcome ? outcome->attempts : 1;
+    q["shrinks"] = outcome ? outcome->shrinks : 0;
+    q["seed"] = p.params.seed;
+    q["organ_rim"] = p.organ_rim.size();
+    q["pathology_rim"] = p.pathology_rim.size();
+    q["strip_triangles"] = p.strip.size();
+    q["relaxation_iterations"] = p.relax_iterations;
+    q["relaxation_residual_n"] = p.relax_residual_n;
+    q["collision_corrected"] = p.collision_corrected;
+    q["collision_max_move_mm"] = p.collision_max_move_m * 1e3;
+    pathologies.push_back(std::move(q));
+  }
+  j["pathologies"] = std::move(pathologies);
+
+  const auto& m = scene.model;
+  j["vertices"] = scene.mesh.vertex_count();
+  j["triangles"] = scene.mesh.triangle_count();
+  j["nodes"] = m.node_count();
+  j["springs"] = m.spring_count();
+  base::Json by_kind = base::Json::object();
+  for (std::size_t k = 0; k < physics::kSpringKindCount; ++k) {
+    const auto kind = static_cast<physics::SpringKind>(k);
+    by_kind[physics::to_string(kind)] = m.count_springs(kind);
+  }
+  j["springs_by_kind"] = std::move(by_kind);
+  j["timings_ms"] = {{"organ", scene.timings.organ_ms},
+                     {"design", scene.timings.design_ms},
+                     {"fusion", scene.timings.fusion_ms},
+                     {"relaxation", relax_ms},
+                     {"model", scene.timings.model_ms},
+                     {"verify", scene.timings.verify_ms},
+                     {"write", write_ms}};
+  j["total_ms"] = scene.timings.total_ms() + write_ms;
+  j["out"] = out;
+  j["labels"] = labels.string();
+  return j;
 }
 
 int bad_input(const std::string& message) {
@@ -237,75 +310,8 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   }
   const double write_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tw).count();
   (void)t0;
-  if (o.json) {
-    std::ostringstream j;
-    j.precision(10);
-    j << "{\"seed\": " << request.seed << ", \"redraws\": " << redraws;
-    if (redraws > 0) j << ", \"first_draw_error\": \"" << json_escape(first) << "\"";
-    j << ", \"notes\": [";
-    const auto notes = outcome_notes(scene);
-    for (std::size_t k = 0; k < notes.size(); ++k) j << (k ? ", " : "") << "\"" << json_escape(notes[k]) << "\"";
-    j << "], \"dropped\": [";
-    bool any_dropped = false;
-    for (const auto& outcome : scene.outcomes) {
-      if (outcome.built) continue;
-      j << (any_dropped ? ", " : "") << "{\"requested\": " << params_json(outcome.requested)
-        << ", \"attempts\": " << outcome.attempts << ", \"reason\": \"" << json_escape(outcome.first_failure) << "\"}";
-      any_dropped = true;
-    }
-    j << "], \"organ\": {\"source\": \"" << json_escape(scene.organ.source) << "\"";
-    if (!scene.organ.from_file)
-      for (const auto& row : organ_param_table())
-        j << ", \"" << row.name << "\": " << organ_param_value(scene.organ.params, row);
-    j << ", \"wall_thickness_mm\": " << scene.organ.wall_thickness_m * 1e3
-      << ", \"free_depth_mm\": " << scene.organ.free_depth_m * 1e3;
-    j << ", \"cavity_volume_ml\": " << scene.organ.cavity_volume_m3 * 1e6
-      << ", \"left_ostium_mm\": " << vec_mm(scene.organ.left_ostium.position_m)
-      << ", \"right_ostium_mm\": " << vec_mm(scene.organ.right_ostium.position_m) << "}, \"pathologies\": [";
-    double relax_ms = 0;
-    for (std::size_t k = 0; k < scene.pathologies.size(); ++k) {
-      const auto& p = scene.pathologies[k];
-      relax_ms += p.timings_ms[3];
-      j << (k ? ", " : "") << "{\"type\": \"" << to_string(p.type) << "\", \"region\": \"" << to_string(p.region)
-        << "\", \"origin_mm\": " << vec_mm(p.origin_m) << ", \"axis\": [" << p.axis.x() << ", " << p.axis.y() << ", "
-        << p.axis.z() << "], \"height_mm\": " << p.height_m * 1e3
-        << ", \"socket_depth_mm\": " << p.socket_depth_m * 1e3;
-      if (p.type == PathologyType::myoma) {
-        j << ", \"diameter_mm\": " << p.params.myoma.diameter_m * 1e3 << ", \"figo\": " << figo_type(p.params.myoma)
-          << ", \"intramural_fraction\": " << p.params.myoma.intramural_fraction;
-      } else {
-        j << ", \"length_mm\": " << p.params.polyp.length_m * 1e3 << ", \"width_mm\": ["
-          << p.params.polyp.width1_m * 1e3 << ", " << p.params.polyp.width2_m * 1e3 << "], \"base\": \""
-          << to_string(p.params.polyp.base) << "\"";
-      }
-      const PathologyOutcome* outcome = nullptr;
-      for (const auto& o2 : scene.outcomes)
-        if (o2.built == k) outcome = &o2;
-      j << ", \"requested\": " << params_json(outcome ? outcome->requested : p.params)
-        << ", \"built\": " << params_json(p.params) << ", \"drawn\": " << (outcome && outcome->drawn ? "true" : "false")
-        << ", \"placement_attempts\": " << (outcome ? outcome->attempts : 1)
-        << ", \"shrinks\": " << (outcome ? outcome->shrinks : 0);
-      j << ", \"seed\": " << p.params.seed << ", \"organ_rim\": " << p.organ_rim.size()
-        << ", \"pathology_rim\": " << p.pathology_rim.size() << ", \"strip_triangles\": " << p.strip.size()
-        << ", \"relaxation_iterations\": " << p.relax_iterations
-        << ", \"relaxation_residual_n\": " << p.relax_residual_n
-        << ", \"collision_corrected\": " << p.collision_corrected
-        << ", \"collision_max_move_mm\": " << p.collision_max_move_m * 1e3 << "}";
-    }
-    const auto& m = scene.model;
-    j << "], \"vertices\": " << scene.mesh.vertex_count() << ", \"triangles\": " << scene.mesh.triangle_count()
-      << ", \"nodes\": " << m.node_count() << ", \"springs\": " << m.spring_count() << ", \"springs_by_kind\": {";
-    for (std::size_t k = 0; k < physics::kSpringKindCount; ++k) {
-      const auto kind = static_cast<physics::SpringKind>(k);
-      j << (k ? ", " : "") << "\"" << physics::to_string(kind) << "\": " << m.count_springs(kind);
-    }
-    j << "}, \"timings_ms\": {\"organ\": " << scene.timings.organ_ms << ", \"design\": " << scene.timings.design_ms
-      << ", \"fusion\": " << scene.timings.fusion_ms << ", \"relaxation\": " << relax_ms
-      << ", \"model\": " << scene.timings.model_ms << ", \"verify\": " << scene.timings.verify_ms
-      << ", \"write\": " << write_ms << "}, \"total_ms\": " << scene.timings.total_ms() + write_ms << ", \"out\": \""
-      << json_escape(o.out) << "\", \"labels\": \"" << json_escape(labels.string()) << "\"}\n";
-    std::cout << j.str();
-  }
+  if (o.json)
+    std::cout << base::json_text(summary_json(request.seed, redraws, first, scene, write_ms, o.out, labels)) << "\n";
   return kOk;
 }
 

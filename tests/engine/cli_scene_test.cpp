@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/json.hpp"
 #include "engine/cli.hpp"
 
 namespace hysim::engine {
@@ -36,7 +37,7 @@ TEST(CliScene, AnUnbuildableFirstDrawIsRedrawnDeterministically) {
   ASSERT_EQ(run({"scene", "--seed", "31", "--location", "left-cornu", "--out", a.c_str(), "--json"}), kOk);
   const std::string json = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_NE(json.find("\"redraws\": 2"), std::string::npos) << json.substr(0, 200);
+  EXPECT_EQ(base::Json::parse(json).at("redraws"), 2) << json.substr(0, 200);
   EXPECT_NE(err.find("the first draw of seed 31 cannot be built"), std::string::npos) << err;
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
@@ -55,8 +56,9 @@ TEST(CliScene, ZeroPathologiesGiveTheHealthyOrgan) {
   ASSERT_EQ(run({"scene", "--seed", "5", "--pathologies", "0", "--out", out.c_str(), "--json"}), kOk);
   const std::string json = testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
-  EXPECT_NE(json.find("\"pathologies\": []"), std::string::npos) << json.substr(0, 400);
-  EXPECT_EQ(json.find("\"springs_by_kind\": {\"fusion\": 1"), std::string::npos);
+  const base::Json summary = base::Json::parse(json);
+  EXPECT_EQ(summary.at("pathologies"), base::Json::array()) << json.substr(0, 400);
+  EXPECT_EQ(summary.at("springs_by_kind").at("fusion"), 0) << json.substr(0, 400);
 }
 
 TEST(CliScene, JsonStatesTheRequestedAndTheBuiltSizeUnderTheFlagsKeys) {
@@ -71,11 +73,14 @@ TEST(CliScene, JsonStatesTheRequestedAndTheBuiltSizeUnderTheFlagsKeys) {
   const std::string json = testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   // A given size is built as given: requested and built agree, and the FIGO type is the clinical one.
-  const std::string same = "{\"type\": \"myoma\", \"diameter_mm\": 8, \"figo\": 1, \"intramural_fraction\": 0.3}";
-  EXPECT_NE(json.find("\"requested\": " + same), std::string::npos) << json.substr(0, 1200);
-  EXPECT_NE(json.find("\"built\": " + same), std::string::npos) << json.substr(0, 1200);
-  EXPECT_NE(json.find("\"shrinks\": 0"), std::string::npos);
-  EXPECT_EQ(json.find("\"figo\": -1"), std::string::npos);
+  const base::Json same = {{"type", "myoma"}, {"diameter_mm", 8}, {"figo", 1}, {"intramural_fraction", 0.3}};
+  const base::Json summary = base::Json::parse(json);
+  ASSERT_EQ(summary.at("pathologies").size(), 1u) << json.substr(0, 1200);
+  const base::Json& pathology = summary.at("pathologies").at(0);
+  EXPECT_EQ(pathology.at("requested"), same) << json.substr(0, 1200);
+  EXPECT_EQ(pathology.at("built"), same) << json.substr(0, 1200);
+  EXPECT_EQ(pathology.at("shrinks"), 0);
+  EXPECT_EQ(pathology.at("figo"), 1);
 }
 
 TEST(CliScene, AnImpossibleGivenSizeIsRefusedWithExitTwoAndTheReason) {
