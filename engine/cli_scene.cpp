@@ -272,16 +272,14 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
     return kFailure;
   }
   {
-    std::ostringstream j;
-    j << "{\"vertices\": " << scene.mesh.vertex_count() << ", \"tissue\": [";
+    base::Json tissue = base::Json::array(), region = base::Json::array();
     for (std::size_t v = 0; v < scene.mesh.vertex_count(); ++v)
-      j << (v ? "," : "") << "\"" << physics::to_string(scene.mesh.tissue[v]) << "\"";
-    j << "], \"region\": [";
-    for (std::size_t v = 0; v < scene.region.size(); ++v)
-      j << (v ? "," : "") << "\"" << to_string(scene.region[v]) << "\"";
-    j << "]}\n";
+      tissue.push_back(physics::to_string(scene.mesh.tissue[v]));
+    for (std::size_t v = 0; v < scene.region.size(); ++v) region.push_back(to_string(scene.region[v]));
+    const base::Json j = {
+        {"vertices", scene.mesh.vertex_count()}, {"tissue", std::move(tissue)}, {"region", std::move(region)}};
     std::ofstream f(outputs.stage(labels), std::ios::binary);
-    f << j.str();
+    f << base::json_text(j) << "\n";
     f.close();
     if (!f) {
       std::cerr << "hysim scene: cannot write '" << labels.string() << "'\n";
