@@ -41,7 +41,8 @@ int drive_headless(Simulation& sim, InputSource& input, bool realtime, int tick_
       continue;
     }
     if (!paused.empty()) out << "hysim: resumed\n", paused.clear();
-    for (int k = 0; k < due && i < ticks && !hooks.mismatch_tick; ++k, ++i) {  // catch-up after a late wake-up
+    for (int k = 0; k < due && i < ticks && !hooks.mismatch_tick && !sim.stopped();
+         ++k, ++i) {  // catch-up after a late wake-up
       const std::int64_t t_start = realtime ? monotonic_ns() : 0;
       run_tick(sim, input, hooks);
       worker.after_tick(sim);

@@ -41,7 +41,7 @@ int drive_window(Simulation& sim, InputSource& input, KeyboardInput* keyboard, c
            !sim.stopped()) {
       sleep_until_ns(clock.next_deadline_ns());
       const int due = clock.due(monotonic_ns());
-      for (int k = 0; k < due && sim.ticks() < ticks; ++k) {
+      for (int k = 0; k < due && sim.ticks() < ticks && !sim.stopped(); ++k) {
         if (!input.pause_reason().empty()) break;
         const std::int64_t t_start = monotonic_ns();
         run_tick(sim, input, hooks);

@@ -89,8 +89,7 @@ std::string resection_alert(const Snapshot& s) {
   // The gravest first: the procedure stopped for the fluid, a perforation, the deficit's warning.
   char line[112];
   if (s.fluid_stopped) {
-    std::snprintf(line, sizeof line, "FLUID OVERLOAD: deficit %.0f mL, stop level %.0f mL",
-                  s.deficit_ml, s.stop_ml);
+    std::snprintf(line, sizeof line, "FLUID OVERLOAD: deficit %.0f mL, stop level %.0f mL", s.deficit_ml, s.stop_ml);
     return line;
   }
   if (s.perforation_t_s >= 0.0) {
@@ -99,8 +98,7 @@ std::string resection_alert(const Snapshot& s) {
     return line;
   }
   if (s.deficit_ml >= s.warning_ml && s.warning_ml > 0.0) {
-    std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml,
-                  s.warning_ml);
+    std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml, s.warning_ml);
     return line;
   }
   return {};
