@@ -25,6 +25,8 @@ void add_run_command(CLI::App& root, Commands& commands) {
   app->add_option("--record", o->record, "Record the session to FILE");
   app->add_option("--report", o->report, "Write report.json and report.html into DIR");
   app->add_option("--screenshot", o->screenshot, "Write the final endoscope view as PNG");
+  app->add_flag("--reference", o->reference,
+                "Also run the built-in demonstration on the same patient and score the session against it");
   commands.push_back({app, [o, seed_text] {
                         if (!seed_text->empty()) {
                           const auto seed = scenarios::parse_seed(*seed_text, "--seed");
@@ -48,6 +50,7 @@ void add_replay_command(CLI::App& root, Commands& commands) {
   app->add_flag("--verify", o->verify, "Check every stored state hash; exit 0 only if all match");
   app->add_option("--report", o->report, "Write report.json and report.html into DIR");
   app->add_option("--screenshot", o->screenshot, "Write the final endoscope view as PNG");
+  app->add_flag("--reference", o->reference, "Also score the built-in demonstration on the same patient");
   commands.push_back({app, [o, window] {
                         if (*window) o->headless = false;
                         return replay_session(*o, std::cout, std::cerr);

@@ -19,6 +19,9 @@ constexpr double kSerosaKeepM = 3.0e-3;    // the demonstration stays this far f
 constexpr double kPhaseTimeoutS = 6.0;     // a move that cannot arrive is given up
 constexpr int kMaxRounds = 8;              // strips below the top a raster may reach at most
 constexpr int kMaxCollectRounds = 6;
+constexpr double kCheckPressurePa = 5333.0;  // 40 mmHg: the pressure a haemostasis check lowers to
+constexpr int kCoagTries = 2;
+constexpr double kCoagHoldS = 0.5;    // the pedal held on a bleeder (it seals in 0.3 s)
 constexpr int kShaveDepth = 3;        // from this raster depth on, the base is shaved level with the wall
 constexpr int kMaxFutilePasses = 12;  // passes in a row that removed nothing: the loop cannot reach the rest
 constexpr double kRetreatM = 5.0e-3;
@@ -50,6 +53,22 @@ Vec3 tool_y(const ScopePose& pose) {
 DemoInput::DemoInput(const Simulation& sim) : sim_(sim), trace_(std::getenv("HYSIM_DEMO_TRACE") != nullptr) {
   // Each peduncle's neck, from the body as it was before any cut.
   for (const auto& b : sim_.resection()->bodies()) necks_m_.push_back(neck_z_m(b));
+}
+
+int DemoInput::next_bleeder() const {
+  const Bleeding* bleeding = sim_.bleeding();
+  if (!bleeding || !sim_.resection()->config().electrode) return -1;
+  const Vec3 loop = sim_.resection()->loop_pose(sim_.scope_pose_now(), sim_.scope_state().extension_m).centre_m;
+  int best = -1;
+  double best_d = 1e30;
+  const auto bleeders = bleeding->bleeders();
+  for (std::size_t i = 0; i < bleeders.size() && i < coag_tries_.size(); ++i) {
+    const Bleeder& b = bleeders[i];
+    if (!b.open() || b.venous_pressure_pa <= kCheckPressurePa || coag_tries_[i] >= kCoagTries) continue;
+    const double d = (b.position_m - loop).norm();
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
 }
 
 DemoInput::Aim DemoInput::standing_off(const Aim& aim) const {
@@ -332,6 +351,21 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
           wanted_ = Instrument::grasper;
           after_ = Phase::settle;
           start(Phase::switch_to);
+        } else if ((bleeder_ = next_bleeder()) >= 0) {
+          // Haemostasis: the loop electrode onto the bleeder, then the coagulation pedal.
+          if (r.instrument() != Instrument::loop_electrode) {
+            wanted_ = Instrument::loop_electrode;
+            after_ = Phase::choose;
+            start(Phase::switch_to);
+            break;
+          }
+          ++coag_tries_[static_cast<std::size_t>(bleeder_)];
+          pass_.start = aim_at(sim_.bleeding()->bleeders()[static_cast<std::size_t>(bleeder_)].position_m, 0.004,
+                               rc.loop_ahead_m);
+          after_ = Phase::coagulate;
+          back_ = {sim_.scope_state().pitch_rad, sim_.scope_state().yaw_rad,
+                   std::min(sim_.scope_state().insertion_m, pass_.start.insertion_m) - kRetreatM, 0.0};
+          start(Phase::retreat);
         } else {
           start(Phase::done);
         }
@@ -447,6 +481,11 @@ TickInputs DemoInput::next(std::uint64_t, double t_s) {
           ++futile_passes_;
         start(Phase::choose);
       }
+      break;
+    case Phase::coagulate:
+      buttons |= kCoagPedalBit;
+      drive_to(standing_off(pass_.start), e);
+      if (t_s - phase_start_s_ > kCoagHoldS) start(Phase::choose);
       break;
     case Phase::settle: {
       // Still, the jaws where the outflow gathers the chips (ahead of the sheath, below its axis).

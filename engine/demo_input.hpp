@@ -5,9 +5,11 @@
 // left, keeping off the wall and, for a myoma on a peduncle, keeping the peduncle until the rest
 // is gone; a pedunculated polyp grasped at its head and pulled until its base tears. After each
 // pathology the grasper takes the chips, which the outflow has drawn to the sheath, out through
-// the cervix. docs/resection.md.
+// the cervix. At the end it checks haemostasis: every bleeder that would bleed at a lowered
+// pressure is sealed with the loop's coagulation current. docs/resection.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +41,7 @@ class DemoInput final : public InputSource {
     withdraw,   // jaws closed, tip back into the cervical canal
     release,    // open the jaws in the canal
     settle,     // wait (chips drifting to the sheath)
+    coagulate,  // the loop on a bleeder, the coagulation pedal held
     done,
   };
   struct Aim {
@@ -62,6 +65,9 @@ class DemoInput final : public InputSource {
   double neck_z_m(const CutBody& body) const;
   //! The aim with the scope stood off from the tissue (see standoff_m_).
   Aim standing_off(const Aim& aim) const;
+  //! The open bleeder to seal next: one that bleeds at the check pressure (nearest the loop first,
+  //! at most kCoagTries tries each), or -1.
+  int next_bleeder() const;
 
   const Simulation& sim_;
   bool trace_ = false;  // HYSIM_DEMO_TRACE set: each phase change is printed to stderr
@@ -92,6 +98,8 @@ class DemoInput final : public InputSource {
   bool pressing_ = false;             // the switch button is down this tick
   double phase_start_s_ = 0.0;
   int collect_rounds_ = 0;
+  std::array<std::uint8_t, kMaxBleeders> coag_tries_{};  // per bleeder: times the loop was put on it
+  int bleeder_ = -1;                                     // the bleeder being sealed
   bool finished_ = false;
   double done_s_ = -1.0;
 };

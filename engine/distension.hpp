@@ -6,7 +6,9 @@
 // perforation. A piecewise-linear RC model, stepped exactly (exponential update; the regime of the
 // opened path is that of the tick's start), so it is stable at any tick and deterministic. The
 // balance is kept exactly: over any run, inflow - outflow (the deficit a fluid monitor shows) =
-// absorbed + leaked + the fluid stored in the cavity.
+// absorbed + leaked + the fluid stored in the cavity - the blood that bleeders added to it. A
+// bleeder is a source g (P_venous - P) while the cavity is below its venous pressure (decided at the
+// tick's start, like the opened path): engine/bleeding.hpp sums them into a BloodSource.
 #pragma once
 
 namespace hysim::engine {
@@ -32,8 +34,22 @@ struct FluidTotals {
   double absorbed_m3 = 0.0;         //!< through the always-open path and the opened sinuses
   double absorbed_opened_m3 = 0.0;  //!< of which through the opened sinuses
   double leaked_m3 = 0.0;           //!< through a perforation
+  double blood_m3 = 0.0;            //!< blood the open bleeders added to the cavity
   //! What a fluid monitor shows: in minus out [m^3].
   double deficit_m3() const { return inflow_m3 - outflow_m3; }
+};
+
+//! The open bleeders as one source for a tick: sum of g_i and of g_i P_venous_i over the bleeders
+//! below whose venous pressure the cavity is (engine/bleeding.hpp).
+struct BloodSource {
+  double conductance_m3_per_s_pa = 0.0;
+  double driven_m3_per_s = 0.0;  //!< sum of g_i P_venous_i [m^3/s]
+};
+
+//! The flows of the last tick, at the tick's exact mean pressure.
+struct TickFlows {
+  double mean_pressure_pa = 0.0;
+  double out_of_cavity_m3_per_s = 0.0;  //!< outflow + absorbed + leaked: what exchanges the cavity fluid
 };
 
 class Distension {
@@ -42,7 +58,8 @@ class Distension {
 
   //! Advances by dt [s] with valve openings in [0, 1] (clamped; non-finite counts as closed), the
   //! area of opened vessels [m^2] (non-finite or negative: none) and whether the wall is perforated.
-  void tick(double inflow_open, double outflow_open, double dt_s, double opened_area_m2 = 0.0, bool perforated = false);
+  void tick(double inflow_open, double outflow_open, double dt_s, double opened_area_m2 = 0.0, bool perforated = false,
+            const BloodSource& blood = {});
 
   double pressure_pa() const { return pressure_pa_; }
   //! Flow through the inflow valve during the last tick [m^3/s] (fluid used).
@@ -50,6 +67,7 @@ class Distension {
   //! Fluid volume in the cavity relative to the collapsed cavity [m^3].
   double volume_m3() const { return pressure_pa_ * config_.compliance_m3_per_pa; }
   const FluidTotals& totals() const { return totals_; }
+  const TickFlows& last_tick() const { return last_; }
   const DistensionConfig& config() const { return config_; }
 
  private:
@@ -57,6 +75,7 @@ class Distension {
   double pressure_pa_;
   double inflow_m3_per_s_ = 0.0;
   FluidTotals totals_;
+  TickFlows last_;
 };
 
 }  // namespace hysim::engine

@@ -62,6 +62,7 @@ int drive_window(Simulation& sim, InputSource& input, KeyboardInput* keyboard, c
     buffer.update();
     const Snapshot& s = buffer.read();
     if (auto st = r.upload(mesh.view(s)); !st) err << "hysim: " << st.error().message << "\n";
+    r.style().blood = blood_of(s);
     if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s), overlay_of(s, briefing));
         !st)
       err << "hysim: " << st.error().message << "\n";

@@ -224,6 +224,7 @@ TickInputs KeyboardInput::next(std::uint64_t, double t) {
   e.rotation_rate[0] = 0.0;
   e.gripper = extension_m_ / max_m;
   if (keys.pedal) e.buttons |= kCutPedalBit;
+  if (keys.coag) e.buttons |= kCoagPedalBit;
   if (keys.grip) e.buttons |= kGraspBit;
   // One press: one tick down, then one up (the resection switches on the button's edge).
   if (switch_down_) {

@@ -116,6 +116,7 @@ struct KeyState {
   double outflow_rate = 0.0;                 //!< L/J: likewise the outflow
   bool grip = false;                         //!< Space held: the gripper (a resection: the grasper closes)
   bool pedal = false;                        //!< C held: the cut pedal (a resection)
+  bool coag = false;                         //!< V held: the coagulation pedal (a resection)
   std::uint32_t switch_presses = 0;          //!< X presses since the window opened (a resection)
 };
 
@@ -137,7 +138,7 @@ inline constexpr double kKeyValveSpeedPerS = 1.0;
 //! resection) the instrument's extension from the keys held, and turns each counted switch press
 //! into one tick with kSwitchBit down followed by one with it up. A resection's sample is what a
 //! device script gives (docs/haptics.md): gripper = extension 0..1, kCutPedalBit while C is held,
-//! kGraspBit while Space is held, kSwitchBit once per press of X.
+//! kCoagPedalBit while V is held, kGraspBit while Space is held, kSwitchBit once per press of X.
 class KeyboardInput final : public InputSource {
  public:
   explicit KeyboardInput(const KeyboardConfig& config = {}) : config_(config) {}

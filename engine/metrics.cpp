@@ -6,7 +6,8 @@
 namespace hysim::engine {
 
 MetricsRecorder::MetricsRecorder(const MetricsConfig& config, const std::vector<std::string>& targets)
-    : config_(config) {
+    : config_(config),
+      path_gain_(config.path_filter_s > 0.0 ? 1.0 - std::exp(-config.tick_s / config.path_filter_s) : 1.0) {
   for (const auto& name : targets) metrics_.targets.push_back({name, false, -1.0});
   trace_.reserve(config_.trace_capacity);
 }
@@ -15,14 +16,26 @@ void MetricsRecorder::observe(const TickObservation& obs) {
   const double dt = config_.tick_s;
   ++ticks_;
   metrics_.duration_s = static_cast<double>(ticks_) * dt;
+  if (!have_previous_) path_filtered_ = path_anchor_ = obs.scope_tip_m;
+  path_filtered_ += (obs.scope_tip_m - path_filtered_) * path_gain_;
+  if (const double step = (path_filtered_ - path_anchor_).norm(); step >= config_.path_dead_band_m) {
+    metrics_.scope_path_length_m += step;
+    path_anchor_ = path_filtered_;
+  }
   if (have_previous_) {
-    metrics_.scope_path_length_m += (obs.scope_tip_m - previous_tip_).norm();
     // Angle between successive view directions, per tick, as an angular speed.
     const double c = std::clamp(obs.view_dir.normalized().dot(previous_dir_.normalized()), -1.0, 1.0);
     const double w = std::acos(c) / dt;
     angular_speed_sq_sum_ += w * w;
     metrics_.camera_steadiness_rad_per_s = std::sqrt(angular_speed_sq_sum_ / static_cast<double>(ticks_ - 1));
   }
+  // The horizon: image-up against anterior, both projected across the optical axis.
+  const Eigen::Vector3d axis = obs.view_dir.normalized();
+  const Eigen::Vector3d up = obs.image_up - obs.image_up.dot(axis) * axis;
+  const Eigen::Vector3d ant = obs.anterior - obs.anterior.dot(axis) * axis;
+  if (up.squaredNorm() > 1e-12 && ant.squaredNorm() > 1e-12)
+    misalignment_sum_rad_ += std::acos(std::clamp(up.normalized().dot(ant.normalized()), -1.0, 1.0));
+  metrics_.camera_misalignment_rad = misalignment_sum_rad_ / static_cast<double>(ticks_);
   previous_tip_ = obs.scope_tip_m;
   previous_dir_ = obs.view_dir;
   have_previous_ = true;
@@ -35,10 +48,14 @@ void MetricsRecorder::observe(const TickObservation& obs) {
     metrics_.mean_contact_force_n = force_sum_ / static_cast<double>(contact_ticks_);
   }
   if (f > config_.safety_force_n) metrics_.time_above_safety_s += dt;
-  // A perforation-risk contact is counted once per rise of the wall force above the threshold.
-  const bool risk = obs.wall_contact && f > config_.perforation_force_n;
-  if (risk && !above_perforation_) ++metrics_.perforation_risk_contacts;
-  above_perforation_ = risk;
+  // A perforation-risk contact is counted once per press: the wall force rising above the
+  // threshold, and over only once the force has fallen below its release level (hysteresis).
+  if (above_perforation_) {
+    if (f < config_.perforation_release_fraction * config_.perforation_force_n) above_perforation_ = false;
+  } else if (obs.wall_contact && f > config_.perforation_force_n) {
+    ++metrics_.perforation_risk_contacts;
+    above_perforation_ = true;
+  }
   metrics_.fluid_used_m3 += std::max(0.0, obs.inflow_m3_per_s) * dt;
 
   // Keep a decimated trace: when full, drop every other sample and double the stride.

@@ -1,7 +1,7 @@
 // Trainee metrics of one session (HystSim / HYST Mentor families, ../shared/clinical-facts.md):
-// economy (duration, scope path length, camera steadiness), safety (contact forces, wall contacts
-// above the perforation-risk threshold), visualisation (fraction of the cavity seen, both tubal
-// ostia and each pathology seen, and when), fluid used. Fed once per tick; no allocation per tick.
+// economy (duration, scope path length with jitter filtered, camera steadiness and alignment), safety (contact forces,
+// wall contacts above the perforation-risk threshold), visualisation (fraction of the cavity seen, both tubal ostia and
+// each pathology seen, and when), fluid used. Fed once per tick; no allocation per tick.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,9 +12,18 @@
 namespace hysim::engine {
 
 struct MetricsConfig {
-  double tick_s = 0.001;               //!< tick period [s]
-  double safety_force_n = 1.0;         //!< contact force above which time is counted unsafe [N]
-  double perforation_force_n = 2.5;    //!< wall force counted as a perforation-risk contact [N]
+  double tick_s = 0.001;             //!< tick period [s]
+  double safety_force_n = 1.0;       //!< contact force above which time is counted unsafe [N]
+  double perforation_force_n = 2.5;  //!< wall force counted as a perforation-risk contact [N]
+  //! A risk contact ends (and the next can be counted) once the force falls below this share of
+  //! perforation_force_n: a press that flickers about the threshold counts once [-].
+  double perforation_release_fraction = 0.8;
+  //! The scope path is the path of the tip low-passed with this time constant (a hand moves below a
+  //! few hertz; the proxy's chatter on a wall flips at the tick rate) [s] ...
+  double path_filter_s = 0.05;
+  //! ... counted in chords between points at least this far apart: jitter of the tip resting on the
+  //! wall, or a trembling hand, adds nothing [m].
+  double path_dead_band_m = 0.5e-3;
   std::size_t trace_capacity = 20000;  //!< samples kept for the report's plots (decimated)
 };
 
@@ -22,6 +31,8 @@ struct MetricsConfig {
 struct TickObservation {
   Eigen::Vector3d scope_tip_m{0, 0, 0};  //!< scope tip position [m]
   Eigen::Vector3d view_dir{0, 0, 1};     //!< unit viewing direction
+  Eigen::Vector3d image_up{0, 1, 0};     //!< unit image-up direction of the camera
+  Eigen::Vector3d anterior{0, 1, 0};     //!< unit toward the patient's anterior wall (the true "up")
   double contact_force_n = 0.0;          //!< magnitude of the tool-tissue force [N]
   bool wall_contact = false;             //!< the force acts on the organ wall (not a pathology)
   double inflow_m3_per_s = 0.0;          //!< distension fluid flow into the cavity [m^3/s]
@@ -48,6 +59,9 @@ struct SessionMetrics {
   double duration_s = 0.0;
   double scope_path_length_m = 0.0;
   double camera_steadiness_rad_per_s = 0.0;  //!< RMS angular speed of the view direction [rad/s]
+  //! Camera alignment: mean angle between the image's up and the patient's anterior, both seen
+  //! across the optical axis (the horizon kept level; 0 = always upright) [rad].
+  double camera_misalignment_rad = 0.0;
   double max_force_n = 0.0;
   double mean_contact_force_n = 0.0;  //!< mean over ticks in contact [N]
   double time_above_safety_s = 0.0;
@@ -74,6 +88,7 @@ class MetricsRecorder {
 
  private:
   MetricsConfig config_;
+  double path_gain_ = 1.0;  //!< the low-pass filter's gain per tick
   SessionMetrics metrics_;
   std::vector<TraceSample> trace_;
   std::uint64_t ticks_ = 0;
@@ -81,9 +96,12 @@ class MetricsRecorder {
   std::uint64_t trace_stride_ = 1;
   double force_sum_ = 0.0;
   double angular_speed_sq_sum_ = 0.0;
+  double misalignment_sum_rad_ = 0.0;
   bool have_previous_ = false;
   bool above_perforation_ = false;
   Eigen::Vector3d previous_tip_{0, 0, 0};
+  Eigen::Vector3d path_filtered_{0, 0, 0};  //!< the low-passed tip
+  Eigen::Vector3d path_anchor_{0, 0, 0};    //!< the last point the path was counted to
   Eigen::Vector3d previous_dir_{0, 0, 1};
 };
 

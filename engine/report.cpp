@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "base/json.hpp"
+#include "engine/score.hpp"
 #include "physics/step.hpp"
 
 namespace hysim::engine {
@@ -144,11 +145,68 @@ std::vector<Eigen::Vector2d> unroll_surface(const std::vector<Eigen::Vector3d>& 
 
 }  // namespace
 
+DerivedFigures derived_figures(const ReportInput& in) {
+  DerivedFigures d;
+  const auto& m = in.metrics;
+  std::size_t seen = 0;
+  for (const auto& t : m.targets) seen += t.seen ? 1 : 0;
+  d.targets_seen_fraction = m.targets.empty() ? 1.0 : static_cast<double>(seen) / static_cast<double>(m.targets.size());
+  if (in.bleeding && m.duration_s > 0.0) d.clouded_fraction = in.bleeding->clouded_s / m.duration_s;
+  if (in.resection) {
+    double weighted = 0.0;
+    for (const auto& p : in.resection->pathologies) {
+      d.pathology_volume_m3 += p.volume_m3;
+      weighted += p.volume_m3 * (p.target_fraction > 0.0 ? std::min(1.0, p.removed_fraction / p.target_fraction) : 1.0);
+      if (!p.myoma) d.max_polyp_stalk_m = std::max(d.max_polyp_stalk_m.value_or(0.0), p.residual_height_m);
+      if (p.myoma && p.peduncle_cut) ++d.myomas_detached;
+    }
+    d.removed_of_target = d.pathology_volume_m3 > 0.0 ? weighted / d.pathology_volume_m3 : 1.0;
+  }
+  return d;
+}
+
+namespace {
+
+base::Json score_json(const ProcedureScore& score, const std::optional<ReferenceScore>& reference) {
+  const auto group = [](const std::optional<double>& g) { return g ? base::Json(*g) : base::Json(nullptr); };
+  base::Json terms = base::Json::array();
+  for (const ScoreTerm& t : score.terms)
+    terms.push_back({{"group", to_string(t.group)},
+                     {"name", t.name},
+                     {"metric", t.metric},
+                     {"value", t.value},
+                     {"good", t.good},
+                     {"bad", t.bad},
+                     {"weight", t.weight},
+                     {"points", t.points}});
+  base::Json out = base::Json::object();
+  for (std::size_t g = 0; g < kScoreGroupCount; ++g)
+    out[to_string(static_cast<ScoreGroup>(g))] = group(score.groups[g]);
+  out["total"] = score.total;
+  out["terms"] = std::move(terms);
+  if (reference) {
+    base::Json ref = base::Json::object();
+    for (std::size_t g = 0; g < kScoreGroupCount; ++g)
+      ref[to_string(static_cast<ScoreGroup>(g))] =
+          reference->has_group[g] ? base::Json(reference->groups[g]) : base::Json(nullptr);
+    ref["total"] = reference->total;
+    ref["duration_s"] = reference->duration_s;
+    out["reference"] = std::move(ref);
+  } else {
+    out["reference"] = nullptr;
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string report_json(const ReportInput& in) {
   const auto& m = in.metrics;
+  const DerivedFigures derived = derived_figures(in);
   base::Json metrics = {{"duration_s", m.duration_s},
                         {"scope_path_length_mm", m.scope_path_length_m * 1e3},
                         {"camera_steadiness_deg_per_s", m.camera_steadiness_rad_per_s * 180.0 / M_PI},
+                        {"camera_misalignment_deg", m.camera_misalignment_rad * 180.0 / M_PI},
                         {"max_force_n", m.max_force_n},
                         {"mean_contact_force_n", m.mean_contact_force_n},
                         {"time_above_safety_s", m.time_above_safety_s},
@@ -162,6 +220,7 @@ std::string report_json(const ReportInput& in) {
     targets.push_back(
         {{"name", t.name}, {"seen", t.seen}, {"first_seen_s", t.seen ? base::Json(t.first_seen_s) : nullptr}});
   metrics["targets"] = std::move(targets);
+  metrics["targets_seen_fraction"] = derived.targets_seen_fraction;
   const base::Json report = {{"case", in.case_name},
                              {"seed", in.seed},
                              {"hysim", in.hysim_version},
@@ -174,6 +233,7 @@ std::string report_json(const ReportInput& in) {
     base::Json pathologies = base::Json::array();
     for (const auto& p : r.pathologies)
       pathologies.push_back({{"name", p.name},
+                             {"volume_mm3", p.volume_m3 * 1e9},
                              {"removed_fraction", p.removed_fraction},
                              {"target_fraction", p.target_fraction},
                              {"residual_base_mm3", p.residual_base_m3 * 1e9},
@@ -182,6 +242,10 @@ std::string report_json(const ReportInput& in) {
                              {"taken_out", p.taken_out}});
     report_with["resection"] = {
         {"pathologies", std::move(pathologies)},
+        {"removed_of_target", derived.removed_of_target},
+        {"max_polyp_stalk_mm",
+         derived.max_polyp_stalk_m ? base::Json(*derived.max_polyp_stalk_m * 1e3) : base::Json(nullptr)},
+        {"myomas_detached", derived.myomas_detached},
         {"healthy_removed_mm3", r.healthy_removed_m3 * 1e9},
         {"cuts", r.cuts},
         {"chips_left", r.chips_left},
@@ -204,9 +268,20 @@ std::string report_json(const ReportInput& in) {
                           {"peak_pressure_mmhg", f.peak_pressure_pa / physics::kPaPerMmHg},
                           {"mean_pressure_mmhg", f.mean_pressure_pa / physics::kPaPerMmHg},
                           {"above_map_fraction", f.above_map_fraction}};
+  if (in.bleeding) {
+    const BleedingReport& b = *in.bleeding;
+    report_with["bleeding"] = {{"bleeders_opened", b.opened},
+                               {"bleeders_stopped", b.stopped},
+                               {"left_flowing", b.left_flowing},
+                               {"blood_ml", b.bled_m3 * 1e6},
+                               {"clouded_s", b.clouded_s},
+                               {"clouded_fraction", derived.clouded_fraction},
+                               {"end_transmittance", b.end_transmittance}};
+  }
   base::Json complications = base::Json::array();
   for (const auto& c : in.complications) complications.push_back({{"kind", c.kind}, {"t_s", c.t_s}});
   report_with["complications"] = std::move(complications);
+  report_with["score"] = score_json(score_session(in), in.reference);
   return base::json_text(report_with);
 }
 
@@ -264,6 +339,52 @@ std::string report_html(const ReportInput& in) {
     row("Perforations", std::to_string(r.perforations), r.perforations > 0);
     row("Time to complete", r.time_to_complete_s ? num(*r.time_to_complete_s, 1) + " s" : "not completed",
         !r.time_to_complete_s);
+  }
+  if (in.bleeding) {
+    const BleedingReport& b = *in.bleeding;
+    h << "</table><h2>Bleeding</h2><table><tr><th>metric</th><th>value</th></tr>";
+    row("Bleeders opened", std::to_string(b.opened));
+    row("Bleeders stopped (coagulated)", std::to_string(b.stopped));
+    row("Bleeders still bleeding at the end", std::to_string(b.left_flowing), b.left_flowing > 0);
+    row("Blood into the cavity", num(b.bled_m3 * 1e6, 2) + " mL");
+    row("Time with a clouded view", num(b.clouded_s, 1) + " s", b.clouded_s > 0.1 * std::max(1.0, m.duration_s));
+  }
+  {
+    const FluidReport& fl = in.fluid;
+    h << "</table><h2>Fluid</h2><table><tr><th>metric</th><th>value</th></tr>";
+    row("Medium", html_escape(fl.medium));
+    row("Deficit (inflow − outflow)",
+        num(fl.deficit_m3 * 1e6, 1) + " mL (warning " + num(fl.warning_m3 * 1e6, 0) + ", stop " +
+            num(fl.stop_m3 * 1e6, 0) + ")",
+        fl.deficit_m3 >= fl.warning_m3);
+    row("Absorbed", num(fl.absorbed_m3 * 1e6, 1) + " mL, of which through opened vessels " +
+                        num(fl.absorbed_opened_m3 * 1e6, 1) + " mL");
+    row("Lost through a perforation", num(fl.leaked_m3 * 1e6, 1) + " mL", fl.leaked_m3 > 0);
+    row("Pressure peak / mean", num(fl.peak_pressure_pa / physics::kPaPerMmHg, 0) + " / " +
+                                    num(fl.mean_pressure_pa / physics::kPaPerMmHg, 0) + " mmHg (mean arterial " +
+                                    num(fl.mean_arterial_pressure_pa / physics::kPaPerMmHg, 0) + ")");
+    row("Time above the mean arterial pressure", num(100 * fl.above_map_fraction, 1) + " %",
+        fl.above_map_fraction > 0.1);
+  }
+  {
+    const ProcedureScore score = score_session(in);
+    h << "</table><h2>Score</h2><table><tr><th>group</th><th>points</th><th>demonstration (expert "
+         "reference)</th></tr>";
+    for (std::size_t g = 0; g < kScoreGroupCount; ++g) {
+      if (!score.groups[g]) continue;
+      const bool ref = in.reference && in.reference->has_group[g];
+      h << "<tr><td>" << to_string(static_cast<ScoreGroup>(g)) << "</td><td>" << num(*score.groups[g], 0) << "</td><td>"
+        << (ref ? num(in.reference->groups[g], 0) : "-") << "</td></tr>";
+    }
+    h << "<tr><th>total</th><th>" << num(score.total, 0) << "</th><th>"
+      << (in.reference ? num(in.reference->total, 0) : "-") << "</th></tr></table>";
+    h << "<table><tr><th>group</th><th>term</th><th>report.json field</th><th>value</th><th>100 at</th><th>0 "
+         "at</th><th>points</th></tr>";
+    for (const ScoreTerm& term : score.terms)
+      h << "<tr><td>" << to_string(term.group) << "</td><td>" << html_escape(term.name) << "</td><td><code>"
+        << html_escape(term.metric) << "</code></td><td>" << num(term.value, 2) << "</td><td>" << num(term.good, 2)
+        << "</td><td>" << num(term.bad, 2) << "</td><td" << (term.points < 50 ? " class='bad'" : "") << ">"
+        << num(term.points, 0) << "</td></tr>";
   }
   if (!in.complications.empty()) {
     h << "</table><h2>Complications</h2><table><tr><th>complication</th><th>at</th></tr>";

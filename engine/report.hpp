@@ -18,6 +18,8 @@ namespace hysim::engine {
 //! One pathology's resection, as the report states it.
 struct ResectedPathology {
   std::string name;
+  bool myoma = false;              //!< a myoma (else a polyp)
+  double volume_m3 = 0.0;          //!< its tissue at the start [m^3]
   double removed_fraction = 0.0;   //!< by volume [-]
   double target_fraction = 0.95;   //!< what completes it [-]
   double residual_base_m3 = 0.0;   //!< pathology left on the wall [m^3]
@@ -50,6 +52,23 @@ struct FluidReport {
   std::optional<double> warning_t_s, stop_t_s;  //!< when the deficit passed each level [s]
 };
 
+//! The bleeders a resection opened and the blood in the view (docs/fluid.md, "Bleeding").
+struct BleedingReport {
+  std::uint32_t opened = 0, stopped = 0;  //!< bleeders opened by cuts, sealed by coagulation
+  std::uint32_t left_flowing = 0;         //!< open and bleeding at the end
+  double bled_m3 = 0.0;                   //!< blood into the cavity [m^3]
+  double clouded_s = 0.0;                 //!< time with a clouded view [s]
+  double end_transmittance = 1.0;         //!< light left 10 mm along the view at the end [-]
+};
+
+//! The built-in demonstration's score on the same case and seed: the expert reference.
+struct ReferenceScore {
+  double groups[4] = {0, 0, 0, 0};  //!< economy, resection, safety, visualisation [0, 100]
+  bool has_group[4] = {false, false, false, false};
+  double total = 0.0;
+  double duration_s = 0.0;
+};
+
 struct ReportedComplication {
   std::string kind;  //!< "perforation", "myoma_detached", "chips_left", "fluid_overload"
   double t_s = 0.0;
@@ -69,8 +88,21 @@ struct ReportInput {
   double perforation_force_n = 2.5;
   std::optional<ResectionReport> resection;  //!< a resect case
   FluidReport fluid;
+  std::optional<BleedingReport> bleeding;  //!< a resect case
   std::vector<ReportedComplication> complications;
+  std::optional<ReferenceScore> reference;  //!< --reference: the demonstration on the same patient
 };
+
+//! Figures report.json derives from the raw ones (the score reads them; docs/score.md).
+struct DerivedFigures {
+  double removed_of_target = 0.0;           //!< volume-weighted mean of min(1, removed / target) [-]
+  std::optional<double> max_polyp_stalk_m;  //!< highest residual of a polyp above its base plane [m]
+  std::uint32_t myomas_detached = 0;        //!< myomas cut off their base (they float free)
+  double targets_seen_fraction = 0.0;       //!< landmarks and pathologies seen [-]
+  double clouded_fraction = 0.0;            //!< clouded time / duration [-]
+  double pathology_volume_m3 = 0.0;         //!< all the pathology of the case [m^3]
+};
+DerivedFigures derived_figures(const ReportInput& in);
 
 //! report.json as a string (also embedded in the HTML).
 std::string report_json(const ReportInput& in);

@@ -36,6 +36,18 @@ const char* to_string(ComplicationKind kind) {
   return "perforation";
 }
 
+const char* to_string(VascularTissue tissue) {
+  switch (tissue) {
+    case VascularTissue::endometrium:
+      return "endometrium";
+    case VascularTissue::myometrium:
+      return "myometrium";
+    case VascularTissue::stalk:
+      return "stalk";
+  }
+  return "endometrium";
+}
+
 namespace {
 
 constexpr double kTissueDensityKgM3 = 1050.0;  // physics/material.hpp: 1030-1100 kg/m^3
@@ -172,6 +184,7 @@ Expected<Resection> Resection::build(const pathology::TriangleMesh& mesh, const 
       top = std::max(top, l.z());
       bottom = std::min(bottom, l.z());
     }
+    b.height_m = top;
     // Deep enough to hold the wall under it (12 mm by default, up to 25 mm) and the myoma's
     // intramural part; wide enough for the loop to cut round its base.
     const double depth = std::max(0.025, -bottom + (myoma ? p.params.myoma.diameter_m : 0.0) + 0.003);
@@ -280,6 +293,7 @@ void Resection::read_controls(const ResectionTickInput& in) {
     // The instrument device is lost: the current stops at once; the jaws and the switch keep
     // their last state (a grasper does not open by itself).
     pedal_ = false;
+    coag_ = false;
     return;
   }
   const bool switch_now = (in.buttons & kSwitchBit) != 0;
@@ -292,6 +306,7 @@ void Resection::read_controls(const ResectionTickInput& in) {
   switch_down_ = switch_now;
   pedal_ = (in.buttons & kCutPedalBit) != 0;
   grasp_ = (in.buttons & kGraspBit) != 0;
+  coag_ = config_.electrode && (in.buttons & kCoagPedalBit) != 0;
 }
 
 void Resection::before_step(const ResectionTickInput& in, const physics::Model& model, physics::State& state) {
@@ -348,6 +363,7 @@ void Resection::place_surfaces(physics::State& state) {
 
 void Resection::after_step(const ResectionTickInput& in, physics::State& state) {
   const physics::LoopPose loop = loop_pose(in.pose, in.extension_m);
+  wound_count_ = 0;
   if (cutting()) {
     cut(in);
   } else if (stroke_cells_ > 0 || stroke_perforated_) {
@@ -398,11 +414,34 @@ void Resection::cut(const ResectionTickInput& in) {
       ++perforations_;
       note(ComplicationKind::perforation, in.t_s, k);
     }
+    if (mine.total() > 0) add_wound(b, mine, false);
+    if (wall.total() > 0) add_wound(b, wall, true);
     if (mine.total() > 0) expose_vertices(b, mine);
     if (wall.total() > 0) expose_vertices(b, wall);
     dirty_[k] = 1;
     check_severed(b, in.t_s);
   }
+}
+
+void Resection::add_wound(const CutBody& b, const physics::CutSweep& sweep, bool wall) {
+  // Which vessels the cells cut were in: the wall under a myoma is its myometrial bed, under a
+  // polyp the endometrium it grows from; a myoma's own tissue is poorly vascular and opens none; a
+  // polyp is endometrium, its lowest part (stalk_fraction of its height) the stalk's vessels.
+  const bool myoma = b.type == pathology::PathologyType::myoma;
+  if (!wall && myoma) return;
+  const std::uint32_t cells = wall ? sweep.wall : sweep.pathology;
+  const Vector3d local = sweep.centroid_sum_local_m / std::max(1u, sweep.total());
+  VascularTissue tissue = VascularTissue::endometrium;
+  if (wall)
+    tissue = myoma ? VascularTissue::myometrium : VascularTissue::endometrium;
+  else if (local.z() < config_.stalk_fraction * b.height_m)
+    tissue = VascularTissue::stalk;
+  const Vector3d world = b.grid.to_world(local);
+  const CutWound w{wall ? world : b.to_current(world), tissue, cells * b.grid.cell_volume_m3()};
+  if (wound_count_ < kMaxWoundsPerTick)
+    wounds_[wound_count_++] = w;
+  else
+    wounds_[kMaxWoundsPerTick - 1].volume_m3 += w.volume_m3;
 }
 
 void Resection::expose_vertices(CutBody& b, const physics::CutSweep& sweep) {
@@ -599,6 +638,8 @@ void Resection::fill_report(ResectionReport& r, std::vector<ReportedComplication
                             double end_t_s) const {
   for (const auto& b : bodies_)
     r.pathologies.push_back({.name = b.name,
+                             .myoma = b.type == pathology::PathologyType::myoma,
+                             .volume_m3 = b.grid.pathology_cells * b.grid.cell_volume_m3(),
                              .removed_fraction = b.removed_fraction(),
                              .target_fraction = b.target_fraction,
                              .residual_base_m3 = b.residual_base_m3(),
@@ -606,8 +647,10 @@ void Resection::fill_report(ResectionReport& r, std::vector<ReportedComplication
                              .peduncle_cut = b.peduncle_cut,
                              .taken_out = b.out});
   r.healthy_removed_m3 = healthy_removed_m3();
-  r.cuts = cuts_;
-  r.chips_left = chips_left();
+  // A stroke still in progress (the pedal held to the end) is a cut whose strip is in the cavity.
+  const bool open_stroke = stroke_cells_ > 0;
+  r.cuts = cuts_ + (open_stroke ? 1u : 0u);
+  r.chips_left = chips_left() + (open_stroke ? 1u : 0u);
   r.chips_out = chips_out_;
   r.perforations = perforations_;
   if (complete_t_s_ >= 0.0) r.time_to_complete_s = complete_t_s_;
@@ -642,7 +685,7 @@ std::uint64_t Resection::hash(std::uint64_t seed) const {
     fold(std::as_bytes(std::span(s)));
   }
   const std::uint32_t counters[] = {
-      static_cast<std::uint32_t>(instrument_), pedal_, grasp_, cuts_, perforations_, chips_out_,
+      static_cast<std::uint32_t>(instrument_), pedal_ + (coag_ ? 2u : 0u), grasp_, cuts_, perforations_, chips_out_,
       static_cast<std::uint32_t>(chip_count_)};
   fold(std::as_bytes(std::span(counters)));
   return h;

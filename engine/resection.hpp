@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,20 @@ const char* to_string(Instrument instrument);
 inline constexpr std::uint32_t kCutPedalBit = 1u << 2;
 inline constexpr std::uint32_t kGraspBit = 1u << 3;
 inline constexpr std::uint32_t kSwitchBit = 1u << 4;
+//! The coagulation pedal: the loop electrode's coagulating current (seals bleeders, cuts nothing).
+inline constexpr std::uint32_t kCoagPedalBit = 1u << 5;
+
+//! The tissue a cut opened vessels in (engine/bleeding.hpp says how each bleeds).
+enum class VascularTissue : std::uint8_t { endometrium, myometrium, stalk };
+inline constexpr std::size_t kVascularTissueCount = 3;
+const char* to_string(VascularTissue tissue);
+//! What one tick's cut of one body reached of a vascular tissue.
+struct CutWound {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  //!< centre of the cells cut [m]
+  VascularTissue tissue = VascularTissue::endometrium;
+  double volume_m3 = 0.0;
+};
+inline constexpr std::size_t kMaxWoundsPerTick = 16;
 
 struct ResectionConfig {
   double loop_radius_m = 2.2e-3;                 //!< wire loop radius (a 4.4 mm loop, as drawn) [m]
@@ -49,6 +64,7 @@ struct ResectionConfig {
   double myoma_base_stiffness_n_per_m = 2000.0;  //!< myoma held by its base: 0.5 mm a newton [N/m]
   double polyp_base_stiffness_n_per_m = 1000.0;  //!< a polyp gives 1 mm a newton on its stalk [N/m]
   double fluid_drag_n_s_per_m = 0.05;            //!< a free body's drag in the distension fluid [N·s/m]
+  double stalk_fraction = 0.3;                   //!< a polyp's tissue this low (of its height) is its stalk [-]
   bool electrode = true;  //!< the case has current (monopolar or bipolar); false: the cold loop and grasper only
 };
 
@@ -60,6 +76,7 @@ struct CutBody {
   std::string name;               //!< "myoma 1 (fundus)"
   physics::CutGrid grid;          //!< its tissue and the wall under it, frame at its base point
   double target_fraction = 0.95;  //!< removed fraction that completes it (FIGO 2: 0.80)
+  double height_m = 0.0;          //!< top of its tissue above the base plane at load (grid frame z) [m]
   // Its surface: mesh vertices [first, first + count) with their positions in the grid frame at
   // rest (moved onto what remains when a cut exposes them).
   std::uint32_t first_vertex = 0, vertex_count = 0;
@@ -153,6 +170,10 @@ class Resection {
   bool pedal() const { return pedal_; }
   bool grasp_closed() const { return grasp_; }
   bool cutting() const { return pedal_ && instrument_ == Instrument::loop_electrode; }
+  //! The coagulation pedal on the loop electrode (and not the cut pedal): current that seals.
+  bool coagulating() const { return coag_ && !pedal_ && instrument_ == Instrument::loop_electrode; }
+  //! The vascular tissue this tick's cuts reached (engine/bleeding.hpp opens bleeders on them).
+  std::span<const CutWound> wounds() const { return {wounds_.data(), wound_count_}; }
   const std::vector<CutBody>& bodies() const { return bodies_; }
   std::span<const Chip> chips() const { return {chips_.data(), chip_count_}; }
   std::span<const Complication> complications() const { return {complications_.data(), complication_count_}; }
@@ -191,6 +212,7 @@ class Resection {
   void grasp_and_extract(const ResectionTickInput& in);
   void drift_chips(const ResectionTickInput& in);
   void note(ComplicationKind kind, double t_s, std::size_t body);
+  void add_wound(const CutBody& body, const physics::CutSweep& sweep, bool wall);
   void check_complete(double t_s);
 
   ResectionConfig config_;
@@ -200,7 +222,9 @@ class Resection {
   std::array<Complication, kMaxComplications> complications_{};
   std::size_t complication_count_ = 0;
   Instrument instrument_ = Instrument::loop_electrode;
-  bool pedal_ = false, grasp_ = false, switch_down_ = false;
+  bool pedal_ = false, grasp_ = false, switch_down_ = false, coag_ = false;
+  std::array<CutWound, kMaxWoundsPerTick> wounds_{};
+  std::size_t wound_count_ = 0;
   bool have_loop_ = false;
   physics::LoopPose last_loop_;
   // The stroke in progress (pedal held): what it removed, for its chip.

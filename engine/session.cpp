@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "base/output_files.hpp"
 #include "engine/demo_input.hpp"
@@ -15,6 +16,7 @@
 #include "engine/interrupt.hpp"
 #include "engine/replay_input.hpp"
 #include "engine/report.hpp"
+#include "engine/score.hpp"
 #include "engine/session_input.hpp"
 #include "engine/session_load.hpp"
 #include "engine/session_outputs.hpp"
@@ -71,6 +73,34 @@ int check_outputs(const RunOptions& o, std::ostream& err) {
       }
   }
   return kExitOk;
+}
+
+// The expert reference: the built-in demonstration on the same case and seed, unpaced and quiet,
+// scored as the trainee's session is. Empty (with a line saying why) when it cannot run.
+std::optional<ReferenceScore> demonstration_reference(const std::string& case_name, const std::string& case_text,
+                                                      std::uint64_t seed, double tick_s, std::ostream& out) {
+  std::ostringstream quiet;
+  SimulationOptions options;
+  options.tick_s = tick_s;
+  LoadedSession l;
+  if (load_session(case_name, case_text, seed, options, l, quiet, quiet) != kExitOk || !l.sim->resection()) {
+    out << "hysim: no reference score: the demonstration resects, and " << case_name << " is not a resection\n";
+    return std::nullopt;
+  }
+  out << "hysim: reference: the demonstration on the same patient (seed " << l.session.seed << ")\n";
+  DemoInput demo(*l.sim);
+  TickHooks hooks;
+  SightTracker sight(*l.sim);
+  drive(l, demo, nullptr, false, false, -1, static_cast<std::uint64_t>(1800.0 / tick_s), hooks, sight, quiet, quiet);
+  const ProcedureScore score = score_session(session_report_input(l, case_name, sight));
+  ReferenceScore ref;
+  for (std::size_t g = 0; g < kScoreGroupCount; ++g) {
+    ref.has_group[g] = score.groups[g].has_value();
+    ref.groups[g] = score.groups[g].value_or(0.0);
+  }
+  ref.total = score.total;
+  ref.duration_s = l.sim->time_s();
+  return ref;
 }
 
 }  // namespace
@@ -179,7 +209,10 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
           << " records dropped)\n";
     }
   }
-  return std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, out, err));
+  std::optional<ReferenceScore> reference;
+  if (o.reference && !interrupted())
+    reference = demonstration_reference(case_name, case_text, l.session.seed, sim_options.tick_s, out);
+  return std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, reference, out, err));
 }
 
 int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
@@ -240,7 +273,9 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
       out << "hysim: verified " << hooks.verified << " of " << hashes.size() << " state hashes: all match\n";
     }
   }
-  return std::max(rc, finish(l, h.case_file, sight, o.report, o.screenshot, out, err));
+  std::optional<ReferenceScore> reference;
+  if (o.reference) reference = demonstration_reference(h.case_file, h.case_text, h.seed, sim_options.tick_s, out);
+  return std::max(rc, finish(l, h.case_file, sight, o.report, o.screenshot, reference, out, err));
 }
 
 }  // namespace hysim::engine

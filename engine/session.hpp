@@ -22,6 +22,7 @@ struct RunOptions {
   std::string screenshot;              //!< PNG of the final view, or empty
   double tick_ms = 1.0;                //!< tick period [ms], 0.25 .. 2
   std::string falcon_firmware;         //!< Novint Falcon firmware file (for --input falcon)
+  bool reference = false;              //!< score the demonstration on the same patient beside the trainee's
 };
 
 struct ReplayOptions {
@@ -30,6 +31,7 @@ struct ReplayOptions {
   bool verify = false;
   std::string report;
   std::string screenshot;
+  bool reference = false;  //!< as RunOptions::reference
 };
 
 //! Runs a session; prints progress to out, errors to err; returns the exit code (0, 1, or 2).

@@ -20,6 +20,7 @@ KeyState keyboard_state(const render::Renderer& window) {
   s.outflow_rate = key(Key::l) - key(Key::j);
   s.grip = window.key_down(Key::space);
   s.pedal = window.key_down(Key::c);
+  s.coag = window.key_down(Key::v);
   s.switch_presses = window.key_presses(Key::x);
   return s;
 }

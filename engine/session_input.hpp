@@ -15,7 +15,8 @@ namespace hysim::engine {
 
 //! Keyboard layout of the window (shown in the window title and docs/session.md).
 inline constexpr const char* kKeyHelp =
-    "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument out/in, Space grip, C cut pedal, X switch "
+    "W/S insert/retract, arrows tilt, Q/A roll lens, E/D instrument out/in, Space grip, C cut pedal, V coagulation "
+    "pedal, X switch "
     "instrument, I/K inflow, L/J outflow, O outside view, Esc end";
 
 //! The keys held in `window` and the switch presses counted, for the keyboard input.

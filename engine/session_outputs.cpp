@@ -3,10 +3,12 @@
 #include "physics/step.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "base/output_files.hpp"
 #include "engine/report.hpp"
+#include "engine/score.hpp"
 #include "engine/session_view.hpp"
 #include "physics/step.hpp"
 #include "render/image.hpp"
@@ -34,6 +36,7 @@ int write_screenshot(const std::string& path, const Simulation& sim, const std::
     err << "--screenshot " << path << ": " << st.error().message << "\n";
     return kExitFailure;
   }
+  r.style().blood = blood_of(s);
   if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s), overlay_of(s, briefing));
       !st) {
     err << "--screenshot " << path << ": " << st.error().message << "\n";
@@ -72,7 +75,41 @@ FluidReport fluid_report(const Simulation& sim) {
   return f;
 }
 
-ReportInput report_input(const LoadedSession& l, const std::string& case_name, const SightTracker& sight) {
+BleedingReport bleeding_report(const Simulation& sim) {
+  const Bleeding& b = *sim.bleeding();
+  BleedingReport r;
+  r.opened = b.opened();
+  r.stopped = b.stopped();
+  r.left_flowing = b.flowing();
+  r.bled_m3 = b.bled_m3();
+  r.clouded_s = b.clouded_s();
+  r.end_transmittance = b.view_transmittance(sim.scope_pose_now().tip_m, sim.scope_pose_now().view_dir);
+  return r;
+}
+
+void print_groups(const std::optional<double> (&groups)[kScoreGroupCount], double total, std::ostream& out) {
+  for (std::size_t g = 0; g < kScoreGroupCount; ++g)
+    if (groups[g]) out << to_string(static_cast<ScoreGroup>(g)) << " " << std::lround(*groups[g]) << ", ";
+  out << "total " << std::lround(total);
+}
+
+void print_score(const ProcedureScore& score, const std::optional<ReferenceScore>& reference, std::ostream& out) {
+  out << "hysim: score: ";
+  print_groups(score.groups, score.total, out);
+  if (reference) {
+    std::optional<double> groups[kScoreGroupCount];
+    for (std::size_t g = 0; g < kScoreGroupCount; ++g)
+      if (reference->has_group[g]) groups[g] = reference->groups[g];
+    out << " (the demonstration on this patient: ";
+    print_groups(groups, reference->total, out);
+    out << ")";
+  }
+  out << "\n";
+}
+
+}  // namespace
+
+ReportInput session_report_input(const LoadedSession& l, const std::string& case_name, const SightTracker& sight) {
   ReportInput in;
   in.case_name = case_name;
   in.briefing = l.session.briefing;
@@ -85,6 +122,7 @@ ReportInput report_input(const LoadedSession& l, const std::string& case_name, c
     r->fill_report(*in.resection, in.complications, l.sim->time_s());
   }
   in.fluid = fluid_report(*l.sim);
+  if (l.sim->bleeding()) in.bleeding = bleeding_report(*l.sim);
   if (const auto& t = l.sim->fluid_monitor().stopped_t_s()) in.complications.push_back({"fluid_overload", *t});
   sight.apply(in.metrics);
   in.trace = l.sim->metrics().trace();
@@ -101,12 +139,12 @@ ReportInput report_input(const LoadedSession& l, const std::string& case_name, c
   return in;
 }
 
-}  // namespace
-
 int finish(LoadedSession& l, const std::string& case_name, const SightTracker& sight, const std::string& report,
-           const std::string& screenshot, std::ostream& out, std::ostream& err) {
+           const std::string& screenshot, const std::optional<ReferenceScore>& reference, std::ostream& out,
+           std::ostream& err) {
   int rc = 0;
-  const auto in = report_input(l, case_name, sight);
+  auto in = session_report_input(l, case_name, sight);
+  in.reference = reference;
   const auto& m = in.metrics;
   out << "hysim: " << l.sim->ticks() << " ticks (" << l.sim->time_s() << " s simulated); path "
       << m.scope_path_length_m * 1e3 << " mm; max force " << m.max_force_n << " N; cavity seen "
@@ -141,7 +179,12 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
   if (f.stop_t_s)
     out << "hysim: stopped: the fluid deficit passed the stop level (" << f.stop_m3 * 1e6 << " mL of " << f.medium
         << ") at " << *f.stop_t_s << " s\n";
+  if (in.bleeding)
+    out << "hysim: bleeding: " << in.bleeding->opened << " bleeders opened, " << in.bleeding->stopped << " coagulated, "
+        << in.bleeding->left_flowing << " still bleeding, " << in.bleeding->bled_m3 * 1e6
+        << " mL of blood; view clouded " << in.bleeding->clouded_s << " s\n";
   for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
+  print_score(score_session(in), in.reference, out);
   if (!report.empty()) {
     if (const auto st = write_report(report, in); !st) {
       err << st.error().message << "\n";

@@ -64,7 +64,7 @@ std::vector<std::string> resection_status(const Snapshot& s) {
   std::string control;
   switch (s.instrument) {
     case Instrument::loop_electrode:
-      control = s.pedal ? "CUT" : "pedal up";
+      control = s.pedal ? "CUT" : s.coag ? "COAG" : "pedal up";
       break;
     case Instrument::cold_loop:
       control = s.pedal ? "pedal down, no current" : "pedal up";
@@ -81,7 +81,24 @@ std::vector<std::string> resection_status(const Snapshot& s) {
   char fluid[112];
   std::snprintf(fluid, sizeof fluid, "%s  DEFICIT %.0f mL  (warn %.0f, stop %.0f)",
                 std::string(scenarios::to_string(s.medium)).c_str(), s.deficit_ml, s.warning_ml, s.stop_ml);
-  return {name + "  " + control, progress, fluid};
+  char blood[112];
+  std::snprintf(blood, sizeof blood, "BLEEDERS %u open, %u bleeding  VIEW %.0f %%", s.bleeders_open, s.bleeders_flowing,
+                100.0 * s.view_transmittance);
+  return {name + "  " + control, progress, fluid, blood};
+}
+
+render::BloodInFluid blood_of(const Snapshot& s) {
+  render::BloodInFluid b;
+  b.fraction = static_cast<float>(s.blood_fraction);
+  b.extinction_per_m = s.blood_extinction_per_m;
+  b.plume_count = static_cast<int>(std::min<std::uint32_t>(s.plume_count, 8));
+  for (int i = 0; i < b.plume_count; ++i) {
+    const SnapshotPlume& p = s.plumes[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; ++k) b.plumes[i][k] = p.centre_m[k];
+    b.plumes[i][3] = p.radius_m;
+    b.plume_fraction[i] = p.fraction;
+  }
+  return b;
 }
 
 std::string resection_alert(const Snapshot& s) {
@@ -101,6 +118,8 @@ std::string resection_alert(const Snapshot& s) {
     std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml, s.warning_ml);
     return line;
   }
+  if (s.view_transmittance < 0.5 && s.bleeders_flowing > 0)
+    return "BLEEDING clouds the view: raise the pressure, or coagulate (V)";
   return {};
 }
 

@@ -39,5 +39,7 @@ std::string resection_alert(const Snapshot& s);
 //! The trainee's overlay for a snapshot: time, force, pressure, the briefing and (a resection) the
 //! status lines and the perforation alert.
 render::Overlay overlay_of(const Snapshot& s, const std::string& briefing);
+//! The blood in the fluid the view draws (a resection's bleeders; none otherwise).
+render::BloodInFluid blood_of(const Snapshot& s);
 
 }  // namespace hysim::engine

@@ -33,6 +33,7 @@ Simulation::Simulation(SessionScene scene, const SimulationOptions& options)
             return m;
           }(),
           target_names(scene_)) {
+  if (scene_.resection) bleeding_.emplace(options_.bleeding, options_.seed);
   state_.haptic = options_.haptic;
   state_.cavity_pressure_pa = distension_.pressure_pa();
   // The scope starts at the isthmus (past the internal os), looking up the axis.
@@ -106,8 +107,10 @@ void Simulation::tick(const TickInputs& in) {
   const double inflow = in.endoscope.connected ? in.endoscope.inflow : 0.0;
   const double outflow = in.endoscope.connected ? in.endoscope.outflow : 0.0;
   const Resection* cutting = resection();
+  const BloodSource blood = bleeding_ ? bleeding_->source(distension_.pressure_pa()) : BloodSource{};
   distension_.tick(inflow, outflow, dt, cutting ? cutting->opened_area_m2() : 0.0,
-                   cutting && cutting->perforations() > 0);
+                   cutting && cutting->perforations() > 0, blood);
+  if (bleeding_) bleeding_->flow(distension_, dt);
   state_.cavity_pressure_pa = distension_.pressure_pa();
   const physics::StepStatus stepped = physics::step(scene_.model, state_, dt);
   if (scene_.resection && stepped == physics::StepStatus::ok) add_held_force();
@@ -120,6 +123,7 @@ void Simulation::tick(const TickInputs& in) {
   if (scene_.resection) {
     cut_in.pose = pose_;
     scene_.resection->after_step(cut_in, state_);
+    bleed(cut_in);
   }
 
   // Metrics: force on the wall (group 0) counts toward perforation risk.
@@ -128,6 +132,8 @@ void Simulation::tick(const TickInputs& in) {
     if (scene_.model.triangle_group[state_.tool_contacts[i].triangle] == 0) wall = true;
   metrics_.observe({.scope_tip_m = pose_.tip_m,
                     .view_dir = pose_.view_dir,
+                    .image_up = pose_.up,
+                    .anterior = scene_.scope.anterior,
                     .contact_force_n = state_.in_contact ? state_.device_force_n.norm() : 0.0,
                     .wall_contact = wall,
                     .inflow_m3_per_s = distension_.inflow_m3_per_s(),
@@ -135,6 +141,17 @@ void Simulation::tick(const TickInputs& in) {
                     .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0});
   ++ticks_;
   fluid_monitor_.observe(distension_, time_s());
+}
+
+void Simulation::bleed(const ResectionTickInput& in) {
+  // The bleeders this tick's cuts opened, what the coagulating loop sealed, and the view's clouding.
+  const Resection& r = *scene_.resection;
+  bleeding_->open(r.wounds(), in.t_s);
+  if (r.coagulating()) {
+    const physics::LoopPose loop = r.loop_pose(in.pose, in.extension_m);
+    bleeding_->coagulate(loop.centre_m, loop.radius_m, in.dt_s, in.t_s);
+  }
+  bleeding_->observe_view(pose_.tip_m, pose_.view_dir, in.dt_s);
 }
 
 void Simulation::add_held_force() {
@@ -163,7 +180,9 @@ std::uint64_t Simulation::state_hash() const {
   std::memcpy(buf, small, sizeof small);
   std::memcpy(buf + sizeof small, words, sizeof words);
   const std::uint64_t whole = base::state_hash(std::span<const std::byte>(buf, sizeof buf));
-  return scene_.resection ? scene_.resection->hash(whole) : whole;
+  if (!scene_.resection) return whole;
+  const std::uint64_t cut = scene_.resection->hash(whole);
+  return bleeding_ ? bleeding_->hash(cut) : cut;
 }
 
 void Simulation::fill_snapshot(Snapshot& s) const {
@@ -187,6 +206,7 @@ void Simulation::fill_snapshot(Snapshot& s) const {
     s.resect = true;
     s.instrument = r->instrument();
     s.pedal = r->pedal();
+    s.coag = r->coagulating();
     s.grasp = r->grasp_closed();
     s.extension_m = scope_state_.extension_m;
     double all = 0.0, removed = 0.0;
@@ -207,12 +227,38 @@ void Simulation::fill_snapshot(Snapshot& s) const {
       out.radius_m = static_cast<float>(c.radius_m);
       out.myoma = body < r->bodies().size() && r->bodies()[body].type == pathology::PathologyType::myoma;
     }
+    fill_blood(s);
     s.perforation_t_s = -1.0;
     for (const Complication& c : r->complications())
       if (c.kind == ComplicationKind::perforation) {
         s.perforation_t_s = c.t_s;
         break;
       }
+  }
+}
+
+void Simulation::fill_blood(Snapshot& s) const {
+  const Bleeding& b = *bleeding_;
+  s.blood_fraction = b.mixed_fraction();
+  s.blood_extinction_per_m = static_cast<float>(b.config().blood_extinction_per_m);
+  s.bleeders_open = b.opened() - b.stopped();
+  s.bleeders_flowing = b.flowing();
+  s.view_transmittance = b.view_transmittance(pose_.tip_m, pose_.view_dir);
+  // The densest plumes, densest first (a selection over at most kMaxBleeders, no allocation).
+  s.plume_count = 0;
+  const auto bleeders = b.bleeders();
+  for (std::size_t i = 0; i < bleeders.size(); ++i) {
+    const float f = static_cast<float>(b.plume_fraction(i));
+    if (!(f > 1e-6f)) continue;
+    const std::size_t n = s.plume_count;
+    if (n == kDrawnPlumes && s.plumes[n - 1].fraction >= f) continue;
+    std::size_t at = std::min(n, kDrawnPlumes - 1);  // the slot to fill (the last one drops when full)
+    for (; at > 0 && s.plumes[at - 1].fraction < f; --at) s.plumes[at] = s.plumes[at - 1];
+    SnapshotPlume& p = s.plumes[at];
+    for (int k = 0; k < 3; ++k) p.centre_m[k] = static_cast<float>(bleeders[i].position_m[k]);
+    p.radius_m = static_cast<float>(b.config().plume_radius_m);
+    p.fraction = f;
+    if (n < kDrawnPlumes) ++s.plume_count;
   }
 }
 

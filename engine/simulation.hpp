@@ -3,11 +3,13 @@
 // same inputs reproduces every state hash bit for bit. Sized at load; tick() never allocates.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/bleeding.hpp"
 #include "engine/distension.hpp"
 #include "engine/fluid_monitor.hpp"
 #include "engine/metrics.hpp"
@@ -57,6 +59,8 @@ struct SimulationOptions {
   scenarios::Energy energy =
       scenarios::Energy::monopolar;  //!< the current the loop cuts with (the case sets it; cold: none)
   scenarios::FluidSpec fluid{};      //!< medium, mean arterial pressure, deficit limits
+  std::uint64_t seed = 0;            //!< the session's seed: the bleeders a cut opens are drawn from it
+  BleedingConfig bleeding{};         //!< how cut tissue bleeds and clouds the view (a resect case)
 };
 
 //! A chip or free piece of a resection as the view draws it.
@@ -65,6 +69,14 @@ struct SnapshotChip {
   float radius_m = 0.0f;                   //!< of the sphere of its volume [m]
   bool myoma = false;                      //!< myoma tissue (else polyp)
 };
+
+//! Blood near a bleeder, as the view draws it (the densest plumes).
+struct SnapshotPlume {
+  float centre_m[3] = {0.0f, 0.0f, 0.0f};  //!< [m]
+  float radius_m = 0.0f;                   //!< [m]
+  float fraction = 0.0f;                   //!< blood volume fraction in it, over the mixed fluid [-]
+};
+inline constexpr std::size_t kDrawnPlumes = 8;
 
 //! What the render thread needs of one tick: sized at load, copied without allocation.
 struct Snapshot {
@@ -78,6 +90,7 @@ struct Snapshot {
   bool resect = false;
   Instrument instrument = Instrument::loop_electrode;
   bool pedal = false;
+  bool coag = false;  //!< the coagulation current is on
   bool grasp = false;
   double extension_m = 0.0;
   double removed_fraction = 0.0;  //!< of all the pathology, by volume [-]
@@ -89,6 +102,13 @@ struct Snapshot {
   scenarios::Medium medium = scenarios::Medium::saline;
   double deficit_ml = 0.0, warning_ml = 0.0, stop_ml = 0.0;  //!< [mL]
   bool fluid_stopped = false;                                //!< the stop level was passed
+  // Bleeding (a resect case): the blood in the fluid, for the view and the HUD.
+  double blood_fraction = 0.0;  //!< blood volume fraction of the mixed cavity fluid [-]
+  float blood_extinction_per_m = 0.0f;
+  std::array<SnapshotPlume, kDrawnPlumes> plumes{};
+  std::uint32_t plume_count = 0;
+  std::uint32_t bleeders_open = 0, bleeders_flowing = 0;
+  double view_transmittance = 1.0;  //!< light left 10 mm along the optical axis [-]
 };
 
 class Simulation {
@@ -116,6 +136,8 @@ class Simulation {
   const FluidMonitor& fluid_monitor() const { return fluid_monitor_; }
   //! The procedure has ended by a rule of the case (the fluid deficit passed its stop level).
   bool stopped() const { return fluid_monitor_.stop(); }
+  //! The bleeding of a resect case; null otherwise.
+  const Bleeding* bleeding() const { return bleeding_ ? &*bleeding_ : nullptr; }
   const MetricsRecorder& metrics() const { return metrics_; }
   //! The resection of a resect case; null otherwise.
   const Resection* resection() const { return scene_.resection ? &*scene_.resection : nullptr; }
@@ -125,6 +147,8 @@ class Simulation {
  private:
   //! Adds the pull of what the grasper holds on its base to the device force (see Resection::held_force_n).
   void add_held_force();
+  void bleed(const ResectionTickInput& in);
+  void fill_blood(Snapshot& s) const;
   SessionScene scene_;
   SimulationOptions options_;
   physics::State state_;
@@ -132,6 +156,7 @@ class Simulation {
   ScopePose pose_;
   Distension distension_;
   FluidMonitor fluid_monitor_;
+  std::optional<Bleeding> bleeding_;
   MetricsRecorder metrics_;
   Vec3 previous_tip_m_{0, 0, 0};
   std::uint64_t ticks_ = 0;

@@ -210,7 +210,7 @@ glm::mat4 shaft_matrix(const EndoscopeCamera& camera) {
 // GLFW's code of each Key, in the enum's order.
 constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP,    GLFW_KEY_DOWN, GLFW_KEY_W, GLFW_KEY_S,
                             GLFW_KEY_Q,    GLFW_KEY_A,     GLFW_KEY_E,     GLFW_KEY_D,    GLFW_KEY_I, GLFW_KEY_K,
-                            GLFW_KEY_L,    GLFW_KEY_J,     GLFW_KEY_SPACE, GLFW_KEY_C,    GLFW_KEY_X};
+                            GLFW_KEY_L,    GLFW_KEY_J,     GLFW_KEY_SPACE, GLFW_KEY_C,    GLFW_KEY_X, GLFW_KEY_V};
 static_assert(std::size(kGlfwKey) == kKeyCount);
 
 // Blob spheres: coarse (they are a few pixels to a few dozen across), normals outward.
@@ -274,6 +274,13 @@ struct Renderer::Impl {
       o[i] = glm::vec4(ostia[i].centre_m[0], ostia[i].centre_m[1], ostia[i].centre_m[2], ostia[i].radius_m);
     glUniform4fv(loc(scene_program, "u_ostia"), static_cast<GLsizei>(kMaxOstia), glm::value_ptr(o[0]));
     glUniform1i(loc(scene_program, "u_ostia_count"), static_cast<GLint>(ostia.size()));
+    const BloodInFluid& blood = style.blood;
+    const int plumes = std::clamp(blood.plume_count, 0, 8);
+    glUniform1f(loc(scene_program, "u_blood_fraction"), std::isfinite(blood.fraction) ? blood.fraction : 0.0f);
+    glUniform1f(loc(scene_program, "u_blood_extinction"), blood.extinction_per_m);
+    glUniform1i(loc(scene_program, "u_plume_count"), plumes);
+    glUniform4fv(loc(scene_program, "u_plumes"), 8, &blood.plumes[0][0]);
+    glUniform1fv(loc(scene_program, "u_plume_fraction"), 8, blood.plume_fraction);
     const glm::mat4 identity(1.0f), shaft = shaft_matrix(camera);
     glEnable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);

@@ -38,18 +38,29 @@ struct Overlay {
   std::string alert;                 //!< a warning shown in red above the status lines (empty: none)
 };
 
+//! Blood in the distension fluid (a resection's bleeders): light along a path of length d through
+//! it keeps exp(-extinction (fraction d + sum of plume fraction x chord through the plume)).
+struct BloodInFluid {
+  float fraction = 0.0f;            //!< blood volume fraction of the mixed cavity fluid [-]
+  float extinction_per_m = 2.0e4f;  //!< optical depth per metre per unit fraction [1/m]
+  int plume_count = 0;              //!< [0, 8]
+  float plumes[8][4] = {};          //!< xyz centre [m], radius [m]
+  float plume_fraction[8] = {};     //!< blood fraction in each plume, over the mixed fluid [-]
+};
+
 //! Scene look that is not per vertex.
 struct Style {
   bool polyp_petechiae = false;          //!< hemorrhagic spots (petechiae) on polyps (paper section 2.2)
   float headlight_gain = 1.0f;           //!< light output relative to the default [-]
   float fluid_extinction_per_m = 18.0f;  //!< [1/m] attenuation of the distension fluid along the light path
+  BloodInFluid blood;                    //!< blood in the fluid (set per frame)
 };
 
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
 //! Keys a window reports as held (the session's keyboard layout is the engine's, docs/session.md).
-enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space, c, x };
-inline constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::x) + 1;
+enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space, c, x, v };
+inline constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::v) + 1;
 
 struct RendererOptions {
   int width = 640;      //!< [px] output frame, [64, 4096]

@@ -40,6 +40,11 @@ uniform float u_extinction;  // [1/m]
 uniform int u_petechiae;
 uniform int u_ostia_count;
 uniform vec4 u_ostia[4];     // xyz centre [m], w radius [m]
+uniform float u_blood_fraction;    // blood volume fraction of the mixed cavity fluid
+uniform float u_blood_extinction;  // [1/m] optical depth per metre per unit fraction
+uniform int u_plume_count;
+uniform vec4 u_plumes[8];          // xyz centre [m], w radius [m]: blood near a bleeder
+uniform float u_plume_fraction[8];
 out vec4 o_color;
 
 // Tissue table, generated from render/tissue_look.hpp:
@@ -47,6 +52,21 @@ out vec4 o_color;
 const vec3 kVessel = vec3(0.36, 0.03, 0.05);
 const vec3 kBlood = vec3(0.30, 0.015, 0.02);
 const vec3 kFluid = vec3(0.93, 0.97, 1.0);  // saline tint per unit optical depth
+const vec3 kBloodHaze = vec3(0.55, 0.05, 0.04);  // light the blood scatters back: dark red
+
+// Blood crossed by the segment from o along unit d, of length len, through the plume s (xyz,
+// radius w), per unit mean fraction: its chord weighted by the plume's parabolic profile at the
+// chord's distance from the centre (engine/bleeding.cpp, plume_path).
+float plume_path(vec3 o, vec3 d, float len, vec4 s) {
+  vec3 oc = o - s.xyz;
+  float b = dot(oc, d);
+  float miss2 = dot(oc, oc) - b * b;
+  float disc = s.w * s.w - miss2;
+  if (disc <= 0.0) return 0.0;
+  float r = sqrt(disc);
+  float chord = max(0.0, min(len, -b + r) - max(0.0, -b - r));
+  return chord * (5.0 / 3.0) * disc / (s.w * s.w);
+}
 
 float hash(vec3 p) {
   p = fract(p * 0.3183099 + vec3(0.71, 0.113, 0.419));
@@ -126,6 +146,13 @@ void main() {
   if (u_outside == 0) {
     float depth = 2.0 * d * u_extinction;     // light path out and back through the fluid
     c *= mix(vec3(1.0), kFluid, 1.0 - exp(-depth)) * exp(-0.25 * depth);
+    // Blood in the fluid (Beer-Lambert, engine/bleeding.hpp): the mixed fluid and the plumes the
+    // sight line crosses; the light it scatters back reddens and darkens the view.
+    float blood = u_blood_fraction * d;
+    for (int i = 0; i < u_plume_count; ++i) blood += u_plume_fraction[i] * plume_path(u_eye, -l, d, u_plumes[i]);
+    float kept = exp(-2.0 * u_blood_extinction * blood);
+    float haze = 0.03 * u_gain * cone;         // back-scatter under the headlight
+    c = c * kept + kBloodHaze * haze * (1.0 - kept);
   } else {
     c = albedo * (0.25 + 0.75 * ndl) + vec3(0.2 * pow(ndl, 30.0));
   }

@@ -14,8 +14,27 @@ TEST(Metrics, PathLengthOfACircleAndDuration) {
     const double a = 2 * M_PI * i / n;
     rec.observe({.scope_tip_m = {0.01 * std::cos(a), 0.01 * std::sin(a), 0}});
   }
-  EXPECT_NEAR(rec.metrics().scope_path_length_m, 2 * M_PI * 0.01, 1e-6);
+  // Low-passed (50 ms: the end lags 0.3 mm behind at 6 mm/s) and counted in chords of at least the
+  // dead band (0.5 mm): short of the circle by less than both.
+  EXPECT_LE(rec.metrics().scope_path_length_m, 2 * M_PI * 0.01);
+  EXPECT_GT(rec.metrics().scope_path_length_m, 2 * M_PI * 0.01 - 0.8e-3);
   EXPECT_NEAR(rec.metrics().duration_s, (n + 1) * 0.001, 1e-12);
+}
+
+TEST(Metrics, JitterOfTheTipAddsNoPath) {
+  MetricsRecorder rec({.tick_s = 0.001}, {});
+  // Ten seconds of the tip trembling 0.2 mm about one point, and flipping 2 mm at the tick rate after a moment at rest
+  // (the proxy's chatter on a wall) ...
+  for (int i = 0; i < 10000; ++i)
+    rec.observe({.scope_tip_m = {0.2e-3 * std::sin(i * 0.7), 0.2e-3 * std::cos(i * 1.3),
+                                 i < 100 ? 0.0
+                                 : i % 2 ? 1e-3
+                                         : -1e-3}});
+  EXPECT_EQ(rec.metrics().scope_path_length_m, 0.0);
+  // ... then 20 mm straight, trembling on the way: 20 mm, within the dead band and the filter's lag.
+  for (int i = 0; i <= 2000; ++i)
+    rec.observe({.scope_tip_m = {0.2e-3 * std::sin(i * 0.7), 0.2e-3 * std::cos(i * 1.3), i * 1e-5}});
+  EXPECT_NEAR(rec.metrics().scope_path_length_m, 0.020, 0.5e-3 + 0.5e-3);
 }
 
 TEST(Metrics, SteadinessIsRmsAngularSpeed) {
@@ -40,6 +59,10 @@ TEST(Metrics, ForcesThresholdsAndPerforationRisk) {
   EXPECT_DOUBLE_EQ(m.max_force_n, 3.0);
   EXPECT_NEAR(m.time_above_safety_s, 0.27, 1e-9);
   EXPECT_EQ(m.perforation_risk_contacts, 2);
+  // A press flickering about the threshold (2.4 .. 2.6 N, never below the 2.0 N release) counts once.
+  MetricsRecorder flicker({.tick_s = 0.001, .safety_force_n = 1.0, .perforation_force_n = 2.5}, {});
+  for (int i = 0; i < 1000; ++i) flicker.observe({.contact_force_n = i % 2 ? 2.6 : 2.4, .wall_contact = i % 3 != 0});
+  EXPECT_EQ(flicker.metrics().perforation_risk_contacts, 1);
   EXPECT_NEAR(m.mean_contact_force_n, (200 * 1.5 + 70 * 3.0 + 10 * 0.5) / 280.0, 1e-12);
 }
 

@@ -1,5 +1,7 @@
 #include "engine/report.hpp"
 
+#include "base/json.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -30,7 +32,9 @@ ReportInput sample() {
 
 TEST(Report, JsonCarriesEveryMetricInUserUnits) {
   const std::string json = report_json(sample());
-  EXPECT_NE(json.find("\"scope_path_length_mm\":29.99"), std::string::npos) << json;
+  // 30 mm straight at 10 mm/s, low-passed (the end lags 0.5 mm) and counted in chords of at least
+  // 0.5 mm (the dead band): 29 to 30 mm.
+  EXPECT_NEAR(base::Json::parse(json)["metrics"]["scope_path_length_mm"].get<double>(), 29.5, 0.5) << json;
   EXPECT_NE(json.find("\"perforation_risk_contacts\":1"), std::string::npos);
   EXPECT_NE(json.find("\"surface_seen_fraction\":0.4"), std::string::npos);
   EXPECT_NE(json.find("{\"name\":\"right-ostium\",\"seen\":false,\"first_seen_s\":null}"), std::string::npos);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -371,6 +372,59 @@ TEST(Resection, APolypCutAcrossItsStalkLeavesTheCellsBelowTheCut) {
   ASSERT_NE(piece, nullptr);
   EXPECT_NEAR(piece->volume_m3, static_cast<double>(above) * g.cell_volume_m3(), 1e-15);
   EXPECT_TRUE(r.complications().empty()) << "a polyp come free is the aim, not a complication";
+}
+
+// What each tick's cut reports to the bleeding (engine/bleeding.hpp): a myoma's own tissue opens
+// no vessels, the wall under it is myometrium; a polyp cut across its stalk reaches its stalk.
+TEST(Resection, CutsReportTheVascularTissueTheyReach) {
+  const auto strokes_wounds = [](Resection& r, physics::State& st, const Vector3d& a, const Vector3d& b,
+                                 const Vector3d& n, const Vector3d& d, double& t) {
+    std::array<double, kVascularTissueCount> volume{};
+    const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05e-3));
+    for (int i = 0; i <= steps; ++i, t += 1e-3) {
+      tick(r, st, loop_at(r, a + (b - a) * (static_cast<double>(i) / steps), n, d, kCutPedalBit, t));
+      for (const CutWound& w : r.wounds()) volume[static_cast<std::size_t>(w.tissue)] += w.volume_m3;
+    }
+    tick(r, st, loop_at(r, b, n, d, 0, t));
+    return volume;
+  };
+  {
+    SessionScene scene = testing::resect_scene(kFigo0);
+    Resection& r = *scene.resection;
+    physics::State st = physics::make_state(scene.model);
+    const CutBody& b = r.bodies()[0];
+    const double top = b.grid.spec.max_local_m.z() - 2e-3;
+    double t = 0;
+    const auto v =
+        strokes_wounds(r, st, frame_point(b, -0.015, 0, top - 0.5e-3), frame_point(b, 0.015, 0, top - 0.5e-3),
+                       b.grid.spec.axes.col(0), -b.grid.spec.axes.col(2), t);
+    ASSERT_GT(b.grid.removed_pathology, 100u);
+    for (const double x : v) EXPECT_EQ(x, 0.0) << "a myoma's own tissue opens no vessels";
+  }
+  {
+    SessionScene scene = testing::resect_scene(kPolyp);
+    Resection& r = *scene.resection;
+    physics::State st = physics::make_state(scene.model);
+    const CutBody& b = r.bodies()[0];
+    const auto at = [](VascularTissue x) { return static_cast<std::size_t>(x); };
+    double t = 0;
+    // Across its head: the polyp's endometrium.
+    const double head = 0.8 * b.height_m;
+    const auto h = strokes_wounds(r, st, frame_point(b, -8e-3, 0, head), frame_point(b, 8e-3, 0, head),
+                                  b.grid.spec.axes.col(2), b.grid.spec.axes.col(0), t);
+    const double removed_head = (b.grid.removed_pathology + b.grid.removed_wall) * b.grid.cell_volume_m3();
+    ASSERT_GT(removed_head, 0.0);
+    EXPECT_NEAR(h[at(VascularTissue::endometrium)], removed_head, 1e-15);
+    EXPECT_EQ(h[at(VascularTissue::stalk)], 0.0);
+    // Across its stalk (the head above comes free as one piece, which is no wound): the stalk.
+    const double z = b.grid.local_centre(0, 0, b.grid.base_layer + 2).z();
+    ASSERT_LT(z, r.config().stalk_fraction * b.height_m);
+    const auto v = strokes_wounds(r, st, frame_point(b, -5.5e-3, 0, z), frame_point(b, 3.5e-3, 0, z),
+                                  b.grid.spec.axes.col(2), b.grid.spec.axes.col(0), t);
+    EXPECT_GT(v[at(VascularTissue::stalk)], 0.0);
+    EXPECT_EQ(v[at(VascularTissue::endometrium)], 0.0);
+    EXPECT_EQ(v[at(VascularTissue::myometrium)], 0.0);
+  }
 }
 
 struct Outcome {

@@ -57,18 +57,25 @@ Snapshot resection_snapshot() {
   s.deficit_ml = 123.4;
   s.warning_ml = 750.0;
   s.stop_ml = 1000.0;
+  s.bleeders_open = 2;
+  s.bleeders_flowing = 1;
+  s.view_transmittance = 0.4;
   return s;
 }
 
 TEST(SessionView, ResectionHudNamesInstrumentPedalExtensionRemovedAndChips) {
   Snapshot s = resection_snapshot();
   const auto lines = resection_status(s);
-  ASSERT_EQ(lines.size(), 3u);
+  ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0], "LOOP ELECTRODE  CUT");
   EXPECT_EQ(lines[1], "EXT 12.3 mm  REMOVED 34.5 %  CHIPS 3");
   EXPECT_EQ(lines[2], "glycine-1.5  DEFICIT 123 mL  (warn 750, stop 1000)");
+  EXPECT_EQ(lines[3], "BLEEDERS 2 open, 1 bleeding  VIEW 40 %");
   s.pedal = false;
   EXPECT_EQ(resection_status(s)[0], "LOOP ELECTRODE  pedal up");
+  s.coag = true;
+  EXPECT_EQ(resection_status(s)[0], "LOOP ELECTRODE  COAG");
+  s.coag = false;
   // The cold loop carries no current: the pedal never reads CUT.
   s.instrument = Instrument::cold_loop;
   s.pedal = true;
@@ -87,8 +94,16 @@ TEST(SessionView, ResectionHudNamesInstrumentPedalExtensionRemovedAndChips) {
   }
 }
 
+TEST(SessionView, ACloudedViewWithABleederFlowingIsAnAlert) {
+  Snapshot s = resection_snapshot();  // 40 % of the light left, a bleeder flowing
+  EXPECT_EQ(resection_alert(s), "BLEEDING clouds the view: raise the pressure, or coagulate (V)");
+  s.bleeders_flowing = 0;
+  EXPECT_TRUE(resection_alert(s).empty());
+}
+
 TEST(SessionView, APerforationIsARedAlertFromThenOn) {
   Snapshot s = resection_snapshot();
+  s.view_transmittance = 1.0;
   EXPECT_TRUE(resection_alert(s).empty());
   EXPECT_TRUE(overlay_of(s, "b").alert.empty());
   s.perforation_t_s = 65.4;

@@ -97,6 +97,42 @@ TEST(Renderer, PathologyInFrontAppearsInTheCentreInItsTissueColour) {
   }
 }
 
+// Blood in the fluid (engine/bleeding.hpp): mixed in, it darkens and reddens the whole view; a
+// plume on the optical axis darkens the sight lines through it and leaves the others as they were.
+TEST(Renderer, BloodInTheFluidDarkensAndReddensTheViewWhereItIs) {
+  auto r = make_renderer(320, 320);
+  ASSERT_TRUE(r);
+  const EndoscopeCamera camera = test::phantom_pose();
+  const SceneMesh scene = make_cavity_phantom();
+  const ImageCircle circle = image_circle(320, 320);
+  const float sample = 0.12f * circle.radius_px;
+  const auto redness = [](const glm::vec3& c) { return c.r / std::max(1e-3f, c.g + c.b); };
+  const Image clear = render(*r, scene, camera);
+  r->style().blood.fraction = 0.004f;
+  const Image mixed = render(*r, scene, camera);
+  const glm::vec3 c0 = test::mean_rgb(clear, 160, 160, sample), c1 = test::mean_rgb(mixed, 160, 160, sample);
+  EXPECT_LT(glm::dot(c1, glm::vec3(1)), 0.7f * glm::dot(c0, glm::vec3(1)));
+  EXPECT_GT(redness(c1), 1.2f * redness(c0));
+  // A plume 8 mm ahead on the axis, 3 mm across, in clear fluid.
+  r->style().blood.fraction = 0.0f;
+  r->style().blood.plume_count = 1;
+  const glm::vec3 ahead = camera.tip_m + glm::normalize(camera.axis) * 0.008f;
+  r->style().blood.plumes[0][0] = ahead.x;
+  r->style().blood.plumes[0][1] = ahead.y;
+  r->style().blood.plumes[0][2] = ahead.z;
+  r->style().blood.plumes[0][3] = 0.003f;
+  r->style().blood.plume_fraction[0] = 0.05f;
+  const Image plume = render(*r, scene, camera);
+  r->style().blood = {};
+  const glm::vec3 centre = test::mean_rgb(plume, 160, 160, sample);
+  EXPECT_LT(glm::dot(centre, glm::vec3(1)), 0.6f * glm::dot(c0, glm::vec3(1)));
+  const float rim = 0.8f * circle.radius_px;
+  const glm::vec3 side_clear = test::mean_rgb(clear, 160.0f + rim, 160.0f, sample);
+  const glm::vec3 side_plume = test::mean_rgb(plume, 160.0f + rim, 160.0f, sample);
+  EXPECT_NEAR(glm::dot(side_plume, glm::vec3(1)), glm::dot(side_clear, glm::vec3(1)),
+              0.02f * glm::dot(side_clear, glm::vec3(1)) + 0.01f);
+}
+
 TEST(Renderer, AChipInFrontHidesTheWallInItsTissueColourWhereItIs) {
   auto r = make_renderer(320, 320);
   ASSERT_TRUE(r);
