@@ -67,7 +67,7 @@ void MetricsRecorder::observe(const TickObservation& obs) {
       trace_stride_ *= 2;
     }
     if (trace_.size() < config_.trace_capacity)
-      trace_.push_back({metrics_.duration_s, f, obs.pressure_pa, obs.scope_tip_m, obs.removed_m3});
+      trace_.push_back({metrics_.duration_s, f, obs.pressure_pa, obs.scope_tip_m, obs.removed_m3, obs.deficit_m3});
   }
 }
 

@@ -38,6 +38,7 @@ struct TickObservation {
   double inflow_m3_per_s = 0.0;          //!< distension fluid flow into the cavity [m^3/s]
   double pressure_pa = 0.0;              //!< cavity pressure [Pa]
   double removed_m3 = 0.0;               //!< pathology volume removed so far (resection) [m^3]
+  double deficit_m3 = 0.0;               //!< fluid deficit so far (inflow - outflow) [m^3]
 };
 
 //! A named thing the trainee should see (a tubal ostium, a pathology).
@@ -53,6 +54,7 @@ struct TraceSample {
   double pressure_pa;
   Eigen::Vector3d tip_m;
   double removed_m3;  //!< pathology volume removed so far (resection) [m^3]
+  double deficit_m3;  //!< fluid deficit so far [m^3]
 };
 
 struct SessionMetrics {

@@ -403,6 +403,12 @@ std::string report_html(const ReportInput& in) {
     std::vector<double> removed;
     for (const auto& sample : in.trace) removed.push_back(sample.removed_m3 * 1e9);
     h << "<figure>" << svg_line_plot(t, removed, "time [s]", "pathology removed [mm³]", {}) << "</figure>";
+    std::vector<double> deficit;
+    for (const auto& sample : in.trace) deficit.push_back(sample.deficit_m3 * 1e6);
+    h << "<figure>"
+      << svg_line_plot(t, deficit, "time [s]", "fluid deficit [mL]",
+                       {{in.fluid.warning_m3 * 1e6, "warning"}, {in.fluid.stop_m3 * 1e6, "stop"}})
+      << "</figure>";
   }
   h << "<h2>Data</h2><pre id='report-json'>" << html_escape(report_json(in)) << "</pre></body></html>\n";
   return h.str();

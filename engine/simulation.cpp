@@ -138,7 +138,8 @@ void Simulation::tick(const TickInputs& in) {
                     .wall_contact = wall,
                     .inflow_m3_per_s = distension_.inflow_m3_per_s(),
                     .pressure_pa = distension_.pressure_pa(),
-                    .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0});
+                    .removed_m3 = scene_.resection ? scene_.resection->removed_volume_m3() : 0.0,
+                    .deficit_m3 = distension_.totals().deficit_m3()});
   ++ticks_;
   fluid_monitor_.observe(distension_, time_s());
 }

@@ -8,14 +8,18 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "engine/bench_cases.hpp"
+#include "engine/input.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/session.hpp"
+#include "engine/session_load.hpp"
 #include "engine/support/resect_scene.hpp"
+#include "haptics/scripted_device.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -441,6 +445,13 @@ Outcome run(RunOptions o) {
 
 const std::string kCases = std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/";
 
+std::string slurp_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
 TEST(ResectionSession, TheDemonstrationWithCuttingReplaysBitForBit) {
   const fs::path dir = fs::temp_directory_path() / "hysim_resection_test";
   fs::create_directories(dir);
@@ -468,6 +479,77 @@ TEST(ResectionSession, TheDemonstrationWithCuttingReplaysBitForBit) {
   replay.verify = true;
   EXPECT_EQ(replay_session(replay, out, err), 0) << err.str();
   EXPECT_NE(out.str().find("all match"), std::string::npos) << out.str();
+}
+
+// A device lost in the middle of a cut (the careless script, its pedal held, loses its device for
+// a second): the current stops on the first tick, nothing is cut while it is away, the cut goes on
+// when it is back, and the recording of it all replays with every hash matching.
+TEST(ResectionSession, ADeviceLostDuringACutStopsTheCurrentAndTheRecordingKeepsEverything) {
+  const std::string careless =
+      slurp_file(std::string(HYSIM_SOURCE_DIR) + "/tests/engine/data/careless-resection.script");
+  // The first 6 s of the script, the device lost from 3.0 s to 4.0 s.
+  std::string script;
+  std::istringstream lines(careless);
+  for (std::string line; std::getline(lines, line);) {
+    const bool pose = !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]));
+    const long t_ms = pose ? std::stol(line) : -1;
+    if (t_ms > 6000) break;
+    if (t_ms == 3000) script += "3000 disconnect\n";
+    if (t_ms == 4000) script += "4000 reconnect\n";
+    script += line + "\n";
+  }
+  const auto run_script = [](const std::string& text) {
+    auto parsed = haptics::parse_device_script(text, "lost.script");
+    EXPECT_TRUE(parsed) << (parsed ? "" : parsed.error().message);
+    LoadedSession l;
+    std::ostringstream out, err;
+    SimulationOptions options;
+    options.scope_absolute = true;
+    EXPECT_EQ(load_session("resect-polyp-sessile.toml", slurp_file(kCases + "resect-polyp-sessile.toml"), 1, options, l,
+                           out, err),
+              0)
+        << err.str();
+    ScriptInput input(*parsed);
+    std::vector<double> removed;  // per tick [m^3]
+    for (std::uint64_t i = 0; i < 6000; ++i) {
+      l.sim->tick(input.next(i, l.sim->time_s()));
+      removed.push_back(l.sim->resection()->removed_volume_m3() + l.sim->resection()->healthy_removed_m3());
+    }
+    return removed;
+  };
+  std::string whole;
+  {
+    std::istringstream again(careless);
+    for (std::string line; std::getline(again, line);) {
+      if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) && std::stol(line) > 6000) break;
+      whole += line + "\n";
+    }
+  }
+  const std::vector<double> kept = run_script(whole), lost = run_script(script);
+  ASSERT_EQ(lost.size(), 6000u);
+  EXPECT_GT(kept[3999], kept[2999]) << "the script cuts in that second (else the test shows nothing)";
+  EXPECT_EQ(lost[3999], lost[2999]) << "nothing is cut while the device is lost";
+  EXPECT_GT(lost[5999], lost[4000]) << "the cut goes on once it is back";
+  // Recorded through hysim run and replayed: every hash matches.
+  const fs::path dir = fs::temp_directory_path() / "hysim_resection_lost";
+  fs::create_directories(dir);
+  { std::ofstream(dir / "lost.script") << script; }
+  RunOptions o;
+  o.case_path = kCases + "resect-polyp-sessile.toml";
+  o.seed = 1;
+  o.ticks = 6000;
+  o.input = "mock:" + (dir / "lost.script").string();
+  o.record = (dir / "lost.hysimrec").string();
+  fs::remove(o.record);
+  const Outcome first = run(o);
+  ASSERT_EQ(first.rc, 0) << first.err;
+  std::ostringstream out, err;
+  ReplayOptions replay;
+  replay.file = o.record;
+  replay.verify = true;
+  EXPECT_EQ(replay_session(replay, out, err), 0) << err.str();
+  EXPECT_NE(out.str().find("all match"), std::string::npos) << out.str();
+  fs::remove_all(dir);
 }
 
 TEST(ResectionSession, TheDemonstrationNeedsAResectCase) {
