@@ -127,6 +127,40 @@ TEST(Score, EveryTermIsTracedToTheReportFieldItNames) {
   }
 }
 
+// --reference: the demonstration on the same patient is scored beside the session, in the report
+// and on the end line; a case it cannot resect says so and has none.
+TEST(ScoreReference, TheDemonstrationOnTheSamePatientIsScoredBesideTheSession) {
+  const fs::path dir = fs::temp_directory_path() / ("hysim-reference-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path cases = fs::path(HYSIM_SOURCE_DIR) / "scenarios/cases";
+  const testing::RunResult r = testing::run_hysim(
+      {"run", "--case", (cases / "resect-polyp-pedunculated.toml").string(), "--seed", "2", "--headless", "--input",
+       "tour", "--ticks", "2000", "--report", (dir / "r").string(), "--reference"},
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(the demonstration on this patient: economy "), std::string::npos) << r.out;
+  std::ifstream f(dir / "r" / "report.json");
+  std::stringstream text;
+  text << f.rdbuf();
+  const base::Json score = base::Json::parse(text.str())["score"];
+  ASSERT_TRUE(score["reference"].is_object()) << score.dump();
+  EXPECT_GT(score["reference"]["total"].get<double>(), score["total"].get<double>())
+      << "two seconds of touring do not resect a polyp";
+  EXPECT_GT(score["reference"]["duration_s"].get<double>(), 0.0);
+  // Without the flag: null. An inspection case: no reference, said on one line.
+  const testing::RunResult plain =
+      testing::run_hysim({"run", "--case", (cases / "normal-cavity.toml").string(), "--seed", "2", "--headless",
+                          "--ticks", "500", "--report", (dir / "p").string(), "--reference"},
+                         dir);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("hysim: no reference score: the demonstration resects"), std::string::npos) << plain.out;
+  std::ifstream g(dir / "p" / "report.json");
+  std::stringstream ptext;
+  ptext << g.rdbuf();
+  EXPECT_TRUE(base::Json::parse(ptext.str())["score"]["reference"].is_null());
+  fs::remove_all(dir);
+}
+
 // The demonstration on a resect case of the library against the careless script, through the
 // built hysim: the demonstration wins every group. One case by default (the dev build is slow);
 // HYSIM_SCORE_ALL=1 runs every resect case of the library (docs/score.md has the table).
