@@ -44,6 +44,11 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
   hysim_missing("nlohmann-json 3" nlohmann-json3-dev)
 endif()
 
+find_package(SQLite3 QUIET)
+if(NOT TARGET SQLite::SQLite3)
+  hysim_missing("SQLite 3" libsqlite3-dev)
+endif()
+
 find_package(tomlplusplus QUIET)
 if(NOT TARGET tomlplusplus::tomlplusplus)
   hysim_missing("toml++" libtomlplusplus-dev)

@@ -3,7 +3,7 @@ file(GLOB engine_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(REMOVE_ITEM engine_sources "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 hysim_add_module(engine
   SOURCES ${engine_sources}
-  DEPENDS base physics pathology haptics render scenarios CLI11::CLI11)
+  DEPENDS base physics pathology haptics render scenarios CLI11::CLI11 SQLite::SQLite3)
 add_dependencies(hysim_engine hysim_version_header)
 target_include_directories(hysim_engine PUBLIC "${HYSIM_GENERATED_DIR}")
 

@@ -222,6 +222,8 @@ std::string report_json(const ReportInput& in) {
   metrics["targets"] = std::move(targets);
   metrics["targets_seen_fraction"] = derived.targets_seen_fraction;
   const base::Json report = {{"case", in.case_name},
+                             {"trainee", in.trainee},
+                             {"date_utc", in.date_utc},
                              {"seed", in.seed},
                              {"hysim", in.hysim_version},
                              {"briefing", in.briefing},

@@ -76,6 +76,8 @@ struct ReportedComplication {
 
 struct ReportInput {
   std::string case_name;  //!< case file name, or "random"
+  std::string trainee;    //!< who trained (--trainee; the history's key)
+  std::string date_utc;   //!< when the session ended, ISO 8601 UTC
   std::string briefing;   //!< the trainee's briefing text
   std::uint64_t seed = 0;
   std::string hysim_version;      //!< version and git hash

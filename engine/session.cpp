@@ -103,6 +103,15 @@ std::optional<ReferenceScore> demonstration_reference(const std::string& case_na
   return ref;
 }
 
+HistoryTarget history_target(const std::string& trainee, const std::string& db, bool enabled) {
+  HistoryTarget t;
+  t.enabled = enabled;
+  t.db = db;
+  const char* user = std::getenv("USER");
+  t.trainee = !trainee.empty() ? trainee : (user && *user ? user : "anonymous");
+  return t;
+}
+
 }  // namespace
 
 int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
@@ -212,7 +221,8 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   std::optional<ReferenceScore> reference;
   if (o.reference && !interrupted())
     reference = demonstration_reference(case_name, case_text, l.session.seed, sim_options.tick_s, out);
-  return std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, reference, out, err));
+  return std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, reference,
+                             history_target(o.trainee, o.db, !o.no_history), out, err));
 }
 
 int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
@@ -275,7 +285,9 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   }
   std::optional<ReferenceScore> reference;
   if (o.reference) reference = demonstration_reference(h.case_file, h.case_text, h.seed, sim_options.tick_s, out);
-  return std::max(rc, finish(l, h.case_file, sight, o.report, o.screenshot, reference, out, err));
+  return std::max(
+      rc, finish(l, h.case_file, sight, o.report, o.screenshot, reference,
+                 history_target(o.trainee, o.db, !o.report.empty() || !o.trainee.empty() || !o.db.empty()), out, err));
 }
 
 }  // namespace hysim::engine

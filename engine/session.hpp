@@ -23,6 +23,9 @@ struct RunOptions {
   double tick_ms = 1.0;                //!< tick period [ms], 0.25 .. 2
   std::string falcon_firmware;         //!< Novint Falcon firmware file (for --input falcon)
   bool reference = false;              //!< score the demonstration on the same patient beside the trainee's
+  std::string trainee;                 //!< who trains (the history's key); empty: $USER, else "anonymous"
+  std::string db;                      //!< history database; empty: the default (engine/history.hpp)
+  bool no_history = false;             //!< keep this session out of the history
 };
 
 struct ReplayOptions {
@@ -32,6 +35,8 @@ struct ReplayOptions {
   std::string report;
   std::string screenshot;
   bool reference = false;  //!< as RunOptions::reference
+  std::string trainee;     //!< as RunOptions (a replay is appended with --report, --trainee or --db)
+  std::string db;
 };
 
 //! Runs a session; prints progress to out, errors to err; returns the exit code (0, 1, or 2).

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 #include "base/output_files.hpp"
+#include "engine/history.hpp"
 #include "engine/report.hpp"
 #include "engine/score.hpp"
 #include "engine/session_view.hpp"
@@ -107,6 +109,45 @@ void print_score(const ProcedureScore& score, const std::optional<ReferenceScore
   out << "\n";
 }
 
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Appends the session to the history. When it cannot, the result is kept: in the session's report
+// folder, or (none asked) in a folder of its own beside the database, to import later.
+int record_history(const ReportInput& in, const std::string& report, const HistoryTarget& target, std::ostream& out,
+                   std::ostream& err) {
+  const std::filesystem::path db = target.db.empty() ? default_history_path() : std::filesystem::path(target.db);
+  const std::string where = report.empty() ? "" : (std::filesystem::path(report) / "report.json").string();
+  const auto appended = [&]() -> Expected<bool> {
+    auto entry = history_entry(report_json(in), where);
+    if (!entry) return entry.error();
+    auto history = History::open(db);
+    if (!history) return history.error();
+    return history->append(*entry);
+  }();
+  if (appended) {
+    out << "hysim: history: " << in.trainee << "'s session " << (*appended ? "added to " : "already in ") << db.string()
+        << "\n";
+    return 0;
+  }
+  std::string kept = report;
+  if (kept.empty()) {
+    kept = (db.parent_path() / "pending" / (std::to_string(in.seed) + "-" + in.date_utc)).string();
+    if (!write_report(kept, in)) kept.clear();
+  }
+  err << "hysim: history: " << appended.error().message << "; "
+      << (kept.empty() ? "the result could not be kept either"
+                       : "the result is kept in " + kept + " (hysim history --import " + kept + ")")
+      << "\n";
+  return kExitFailure;
+}
+
 }  // namespace
 
 ReportInput session_report_input(const LoadedSession& l, const std::string& case_name, const SightTracker& sight) {
@@ -140,11 +181,13 @@ ReportInput session_report_input(const LoadedSession& l, const std::string& case
 }
 
 int finish(LoadedSession& l, const std::string& case_name, const SightTracker& sight, const std::string& report,
-           const std::string& screenshot, const std::optional<ReferenceScore>& reference, std::ostream& out,
-           std::ostream& err) {
+           const std::string& screenshot, const std::optional<ReferenceScore>& reference, const HistoryTarget& history,
+           std::ostream& out, std::ostream& err) {
   int rc = 0;
   auto in = session_report_input(l, case_name, sight);
   in.reference = reference;
+  in.trainee = history.trainee;
+  in.date_utc = now_utc();
   const auto& m = in.metrics;
   out << "hysim: " << l.sim->ticks() << " ticks (" << l.sim->time_s() << " s simulated); path "
       << m.scope_path_length_m * 1e3 << " mm; max force " << m.max_force_n << " N; cavity seen "
@@ -185,15 +228,18 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
         << " mL of blood; view clouded " << in.bleeding->clouded_s << " s\n";
   for (const auto& c : in.complications) out << "hysim: complication: " << c.kind << " at " << c.t_s << " s\n";
   print_score(score_session(in), in.reference, out);
+  std::string written;  // the report folder, once written
   if (!report.empty()) {
     if (const auto st = write_report(report, in); !st) {
       err << st.error().message << "\n";
       rc = kExitFailure;
     } else {
       out << "hysim: report " << (std::filesystem::path(report) / "report.html").string() << "\n";
+      written = report;
     }
   }
   if (!screenshot.empty()) rc = std::max(rc, write_screenshot(screenshot, *l.sim, l.session.briefing, out, err));
+  if (history.enabled) rc = std::max(rc, record_history(in, written, history, out, err));
   return rc;
 }
 

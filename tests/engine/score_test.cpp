@@ -139,10 +139,7 @@ TEST(ScoreReference, TheDemonstrationOnTheSamePatientIsScoredBesideTheSession) {
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("(the demonstration on this patient: economy "), std::string::npos) << r.out;
-  std::ifstream f(dir / "r" / "report.json");
-  std::stringstream text;
-  text << f.rdbuf();
-  const base::Json score = base::Json::parse(text.str())["score"];
+  const base::Json score = base::Json::parse(testing::read_file(dir / "r" / "report.json"))["score"];
   ASSERT_TRUE(score["reference"].is_object()) << score.dump();
   EXPECT_GT(score["reference"]["total"].get<double>(), score["total"].get<double>())
       << "two seconds of touring do not resect a polyp";
@@ -154,10 +151,7 @@ TEST(ScoreReference, TheDemonstrationOnTheSamePatientIsScoredBesideTheSession) {
                          dir);
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_NE(plain.out.find("hysim: no reference score: the demonstration resects"), std::string::npos) << plain.out;
-  std::ifstream g(dir / "p" / "report.json");
-  std::stringstream ptext;
-  ptext << g.rdbuf();
-  EXPECT_TRUE(base::Json::parse(ptext.str())["score"]["reference"].is_null());
+  EXPECT_TRUE(base::Json::parse(testing::read_file(dir / "p" / "report.json"))["score"]["reference"].is_null());
   fs::remove_all(dir);
 }
 
@@ -180,10 +174,7 @@ TEST(ScoreMeaning, TheDemonstrationOutscoresTheCarelessSessionInEveryGroup) {
                                                        "--input", input, "--report", report.string(), "--ticks", ticks},
                                                       dir);
       EXPECT_EQ(r.exit_code, 0) << r.err;
-      std::ifstream f(report / "report.json");
-      std::stringstream text;
-      text << f.rdbuf();
-      return base::Json::parse(text.str())["score"];
+      return base::Json::parse(testing::read_file(report / "report.json"))["score"];
     };
     const base::Json demo = run("demo", "demo", "1800000");                           // until it is done
     const base::Json careless = run("mock:" + script.string(), "careless", "45000");  // the whole script

@@ -24,6 +24,14 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+//! A file's bytes, whole (empty when it cannot be read).
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
 //! Runs hysim with `args` in `dir`; its output is read back whole.
 inline RunResult run_hysim(const std::vector<std::string>& args, const std::filesystem::path& dir) {
   const std::filesystem::path out = dir / ".hysim-stdout", err = dir / ".hysim-stderr";
@@ -34,14 +42,8 @@ inline RunResult run_hysim(const std::vector<std::string>& args, const std::file
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  const auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = read_file(out);
+  r.err = read_file(err);
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;

@@ -1,0 +1,234 @@
+#include "engine/history.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "base/checksum.hpp"
+#include "base/json.hpp"
+
+namespace hysim::engine {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kGroups[4] = {"economy", "resection", "safety", "visualisation"};
+
+// The schema, version 1. `digest` (the report's hash) keeps a report appended twice once.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS sessions (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  digest TEXT NOT NULL UNIQUE,
+  trainee TEXT NOT NULL,
+  case_name TEXT NOT NULL,
+  seed TEXT NOT NULL,
+  build TEXT NOT NULL,
+  date_utc TEXT NOT NULL,
+  duration_s REAL NOT NULL,
+  economy REAL, resection REAL, safety REAL, visualisation REAL,
+  total REAL NOT NULL,
+  reference_total REAL,
+  complications TEXT NOT NULL,
+  report_path TEXT NOT NULL,
+  report_json TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS sessions_by_trainee ON sessions (trainee, case_name, date_utc);
+)sql";
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+}  // namespace
+
+struct History::Db {
+  sqlite3* handle = nullptr;
+  ~Db() {
+    if (handle) sqlite3_close(handle);
+  }
+  std::string error() const { return handle ? sqlite3_errmsg(handle) : "out of memory"; }
+  bool exec(const char* sql, std::string& why) {
+    char* message = nullptr;
+    if (sqlite3_exec(handle, sql, nullptr, nullptr, &message) == SQLITE_OK) return true;
+    why = message ? message : error();
+    sqlite3_free(message);
+    return false;
+  }
+};
+
+fs::path default_history_path() {
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) return fs::path(xdg) / "hysim" / "history.sqlite";
+  const char* home = std::getenv("HOME");
+  return fs::path(home && *home ? home : ".") / ".local" / "share" / "hysim" / "history.sqlite";
+}
+
+Expected<HistoryEntry> history_entry(const std::string& file_text, const std::string& report_path) {
+  // The report as written (report.json ends with a newline) and as a session hands it over are one.
+  const std::string text = file_text.substr(0, file_text.find_last_not_of(" \t\r\n") + 1);
+  const base::Json doc = base::Json::parse(text, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return fail(report_path + ": not a session report (not JSON)");
+  for (const char* key : {"case", "seed", "hysim", "metrics", "score"})
+    if (!doc.contains(key)) return fail(report_path + ": not a session report (no '" + key + "')");
+  const base::Json& score = doc["score"];
+  if (!score.is_object() || !score.contains("total") || !score["total"].is_number())
+    return fail(report_path + ": a report without a score (written by an older hysim)");
+  HistoryEntry e;
+  e.trainee = doc.value("trainee", std::string("anonymous"));
+  e.case_name = doc["case"].is_string() ? doc["case"].get<std::string>() : "";
+  e.seed = doc["seed"].is_number_unsigned() ? doc["seed"].get<std::uint64_t>() : 0;
+  e.build = doc["hysim"].is_string() ? doc["hysim"].get<std::string>() : "";
+  e.date_utc = doc.value("date_utc", std::string());
+  e.duration_s = doc["metrics"].value("duration_s", 0.0);
+  for (int g = 0; g < 4; ++g)
+    if (score.contains(kGroups[g]) && score[kGroups[g]].is_number()) e.groups[g] = score[kGroups[g]].get<double>();
+  e.total = score["total"].get<double>();
+  if (score.contains("reference") && score["reference"].is_object() && score["reference"]["total"].is_number())
+    e.reference_total = score["reference"]["total"].get<double>();
+  if (doc.contains("complications") && doc["complications"].is_array())
+    for (const base::Json& c : doc["complications"]) {
+      if (!e.complications.empty()) e.complications += "; ";
+      std::ostringstream s;
+      s << c.value("kind", std::string("?")) << " at " << c.value("t_s", 0.0) << " s";
+      e.complications += s.str();
+    }
+  e.report_path = report_path;
+  e.report_json = text;
+  return e;
+}
+
+History::History(std::unique_ptr<Db> db, fs::path file) : db_(std::move(db)), file_(std::move(file)) {}
+History::History(History&&) noexcept = default;
+History& History::operator=(History&&) noexcept = default;
+History::~History() = default;
+
+Expected<History> History::open(const fs::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (file.has_parent_path() && !fs::exists(file.parent_path(), ec)) {
+    fs::create_directories(file.parent_path(), ec);
+    if (ec) return fail("history database " + name + ": cannot create its folder (" + ec.message() + ")");
+  }
+  if (fs::is_directory(file, ec)) return fail("history database " + name + ": is a folder, not a file");
+  auto db = std::make_unique<Db>();
+  if (sqlite3_open_v2(name.c_str(), &db->handle, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+    return fail("history database " + name + ": cannot be opened (" + db->error() + ")");
+  sqlite3_busy_timeout(db->handle, 10000);  // several sessions may append at once
+  std::string why;
+  // Read the schema version first: a newer database is refused before anything is written to it.
+  sqlite3_stmt* st = nullptr;
+  int version = 0;
+  if (sqlite3_prepare_v2(db->handle, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &st, nullptr) ==
+      SQLITE_OK) {
+    if (sqlite3_step(st) == SQLITE_ROW) version = std::atoi(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+    sqlite3_finalize(st);
+  } else {
+    const std::string error = db->error();
+    sqlite3_finalize(st);
+    if (error.find("no such table") == std::string::npos)
+      return fail("history database " + name + ": not a hysim history (" + error + ")");
+  }
+  if (version > kHistorySchemaVersion)
+    return fail("history database " + name + ": schema version " + std::to_string(version) +
+                " is newer than this hysim's (" + std::to_string(kHistorySchemaVersion) +
+                "): use the hysim that wrote it, or another --db");
+  if (version < kHistorySchemaVersion) {
+    if (!db->exec("BEGIN IMMEDIATE", why) || !db->exec(kSchemaV1, why) ||
+        !db->exec("INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', '1')", why) ||
+        !db->exec("COMMIT", why))
+      return fail("history database " + name + ": cannot be written (" + why + ")");
+  }
+  return History(std::move(db), file);
+}
+
+Expected<bool> History::append(const HistoryEntry& e) {
+  sqlite3* h = db_->handle;
+  sqlite3_stmt* st = nullptr;
+  const char* sql =
+      "INSERT OR IGNORE INTO sessions (digest, trainee, case_name, seed, build, date_utc, duration_s, economy, "
+      "resection, safety, visualisation, total, reference_total, complications, report_path, report_json) VALUES "
+      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)";
+  if (sqlite3_prepare_v2(h, sql, -1, &st, nullptr) != SQLITE_OK)
+    return fail("history database " + file_.string() + ": " + db_->error());
+  const auto text = [st](int i, const std::string& s) { sqlite3_bind_text(st, i, s.c_str(), -1, SQLITE_TRANSIENT); };
+  const auto real = [st](int i, const std::optional<double>& v) {
+    if (v)
+      sqlite3_bind_double(st, i, *v);
+    else
+      sqlite3_bind_null(st, i);
+  };
+  text(1, hex(base::state_hash(std::as_bytes(std::span(e.report_json.data(), e.report_json.size())))));
+  text(2, e.trainee);
+  text(3, e.case_name);
+  text(4, std::to_string(e.seed));
+  text(5, e.build);
+  text(6, e.date_utc);
+  real(7, e.duration_s);
+  for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
+  real(12, e.total);
+  real(13, e.reference_total);
+  text(14, e.complications);
+  text(15, e.report_path);
+  text(16, e.report_json);
+  const int rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) return fail("history database " + file_.string() + ": cannot append (" + db_->error() + ")");
+  return sqlite3_changes(h) > 0;
+}
+
+Expected<std::vector<HistoryEntry>> History::sessions(const std::string& trainee, const std::string& case_name) const {
+  sqlite3_stmt* st = nullptr;
+  const char* sql =
+      "SELECT trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, "
+      "total, reference_total, complications, report_path, report_json FROM sessions WHERE (?1 = '' OR trainee = "
+      "?1) AND (?2 = '' OR case_name = ?2) ORDER BY date_utc, id";
+  if (sqlite3_prepare_v2(db_->handle, sql, -1, &st, nullptr) != SQLITE_OK)
+    return fail("history database " + file_.string() + ": " + db_->error());
+  sqlite3_bind_text(st, 1, trainee.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(st, 2, case_name.c_str(), -1, SQLITE_TRANSIENT);
+  std::vector<HistoryEntry> out;
+  const auto str = [st](int i) {
+    const unsigned char* t = sqlite3_column_text(st, i);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  };
+  const auto opt = [st](int i) -> std::optional<double> {
+    if (sqlite3_column_type(st, i) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(st, i);
+  };
+  int rc = 0;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+    HistoryEntry e;
+    e.trainee = str(0);
+    e.case_name = str(1);
+    e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
+    e.build = str(3);
+    e.date_utc = str(4);
+    e.duration_s = sqlite3_column_double(st, 5);
+    for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
+    e.total = sqlite3_column_double(st, 10);
+    e.reference_total = opt(11);
+    e.complications = str(12);
+    e.report_path = str(13);
+    e.report_json = str(14);
+    out.push_back(std::move(e));
+  }
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) return fail("history database " + file_.string() + ": " + db_->error());
+  return out;
+}
+
+Proficiency proficiency(const std::vector<HistoryEntry>& sessions) {
+  Proficiency p;
+  for (auto it = sessions.rbegin(); it != sessions.rend(); ++it) {
+    if (!it->reference_total) continue;  // no reference: says nothing either way
+    if (it->total + kProficientMargin < *it->reference_total) break;
+    ++p.in_a_row;
+  }
+  p.proficient = p.in_a_row >= kProficientRun;
+  return p;
+}
+
+}  // namespace hysim::engine
