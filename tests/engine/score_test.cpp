@@ -127,37 +127,30 @@ TEST(Score, EveryTermIsTracedToTheReportFieldItNames) {
   }
 }
 
-// --reference: the demonstration on the same patient is scored beside the session, in the report
-// and on the end line; a case it cannot resect says so and has none.
-TEST(ScoreReference, TheDemonstrationOnTheSamePatientIsScoredBesideTheSession) {
+// --reference on a case the demonstration cannot resect says so and gives none; without the flag
+// score.reference is null (the demonstration against a session: ScoreMeaning below).
+TEST(ScoreReference, AnInspectionHasNoReferenceAndSaysSo) {
   const fs::path dir = fs::temp_directory_path() / ("hysim-reference-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const fs::path cases = fs::path(HYSIM_SOURCE_DIR) / "scenarios/cases";
-  const testing::RunResult r = testing::run_hysim(
-      {"run", "--case", (cases / "resect-polyp-pedunculated.toml").string(), "--seed", "2", "--headless", "--input",
-       "tour", "--ticks", "2000", "--report", (dir / "r").string(), "--reference"},
-      dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("(the demonstration on this patient: economy "), std::string::npos) << r.out;
-  const base::Json score = base::Json::parse(testing::read_file(dir / "r" / "report.json"))["score"];
-  ASSERT_TRUE(score["reference"].is_object()) << score.dump();
-  EXPECT_GT(score["reference"]["total"].get<double>(), score["total"].get<double>())
-      << "two seconds of touring do not resect a polyp";
-  EXPECT_GT(score["reference"]["duration_s"].get<double>(), 0.0);
-  // Without the flag: null. An inspection case: no reference, said on one line.
-  const testing::RunResult plain =
-      testing::run_hysim({"run", "--case", (cases / "normal-cavity.toml").string(), "--seed", "2", "--headless",
-                          "--ticks", "500", "--report", (dir / "p").string(), "--reference"},
-                         dir);
-  ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_NE(plain.out.find("hysim: no reference score: the demonstration resects"), std::string::npos) << plain.out;
+  const std::string normal = (fs::path(HYSIM_SOURCE_DIR) / "scenarios/cases/normal-cavity.toml").string();
+  const testing::RunResult with = testing::run_hysim({"run", "--case", normal, "--seed", "2", "--headless", "--ticks",
+                                                      "300", "--report", (dir / "p").string(), "--reference"},
+                                                     dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.out.find("hysim: no reference score: the demonstration resects"), std::string::npos) << with.out;
   EXPECT_TRUE(base::Json::parse(testing::read_file(dir / "p" / "report.json"))["score"]["reference"].is_null());
+  const testing::RunResult without = testing::run_hysim(
+      {"run", "--case", normal, "--seed", "2", "--headless", "--ticks", "300", "--report", (dir / "q").string()}, dir);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_TRUE(base::Json::parse(testing::read_file(dir / "q" / "report.json"))["score"]["reference"].is_null());
   fs::remove_all(dir);
 }
 
-// The demonstration on a resect case of the library against the careless script, through the
-// built hysim: the demonstration wins every group. One case by default (the dev build is slow);
-// HYSIM_SCORE_ALL=1 runs every resect case of the library (docs/score.md has the table).
+// The careless script (tests/engine/data/careless-resection.script) on a resect case of the
+// library, through the built hysim with --reference: the demonstration on the same patient is
+// scored beside it (report.json score.reference, the end line), and outscores it in every group.
+// One case by default (the dev build is slow); HYSIM_SCORE_ALL=1 runs every resect case of the
+// library (docs/score.md has the table).
 TEST(ScoreMeaning, TheDemonstrationOutscoresTheCarelessSessionInEveryGroup) {
   std::vector<std::string> cases = {"resect-polyp-pedunculated.toml"};
   if (const char* all = std::getenv("HYSIM_SCORE_ALL"); all && std::string(all) == "1")
@@ -168,21 +161,22 @@ TEST(ScoreMeaning, TheDemonstrationOutscoresTheCarelessSessionInEveryGroup) {
   const fs::path script = fs::path(HYSIM_SOURCE_DIR) / "tests/engine/data/careless-resection.script";
   for (const std::string& c : cases) {
     const fs::path case_file = fs::path(HYSIM_SOURCE_DIR) / "scenarios/cases" / c;
-    const auto run = [&](const std::string& input, const std::string& name, const std::string& ticks) {
-      const fs::path report = dir / (c + "-" + name);
-      const testing::RunResult r = testing::run_hysim({"run", "--case", case_file.string(), "--seed", "1", "--headless",
-                                                       "--input", input, "--report", report.string(), "--ticks", ticks},
-                                                      dir);
-      EXPECT_EQ(r.exit_code, 0) << r.err;
-      return base::Json::parse(testing::read_file(report / "report.json"))["score"];
-    };
-    const base::Json demo = run("demo", "demo", "1800000");                           // until it is done
-    const base::Json careless = run("mock:" + script.string(), "careless", "45000");  // the whole script
+    const fs::path report = dir / c;
+    const testing::RunResult r =
+        testing::run_hysim({"run", "--case", case_file.string(), "--seed", "1", "--headless", "--input",
+                            "mock:" + script.string(), "--ticks", "45000", "--report", report.string(), "--reference"},
+                           dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("(the demonstration on this patient: economy "), std::string::npos) << r.out;
+    const base::Json careless = base::Json::parse(testing::read_file(report / "report.json"))["score"];
+    const base::Json& demo = careless["reference"];
+    ASSERT_TRUE(demo.is_object()) << careless.dump();
+    EXPECT_GT(demo["duration_s"].get<double>(), 0.0);
     for (const char* g : {"economy", "resection", "safety", "visualisation", "total"})
       EXPECT_GT(demo[g].get<double>(), careless[g].get<double>())
           << c << ": " << g << ": demonstration " << demo[g] << ", careless " << careless[g];
-    std::printf("%s: demonstration %s\n%s: careless      %s\n", c.c_str(), base::json_text(demo).substr(0, 160).c_str(),
-                c.c_str(), base::json_text(careless).substr(0, 160).c_str());
+    std::printf("%s: demonstration %s\n%s: careless      %s\n", c.c_str(), base::json_text(demo).c_str(), c.c_str(),
+                base::json_text(careless).substr(0, 160).c_str());
   }
   fs::remove_all(dir);
 }
