@@ -1,9 +1,14 @@
 # Every .cpp but main.cpp belongs to the library; main.cpp is the `hysim` executable.
 file(GLOB engine_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(REMOVE_ITEM engine_sources "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
+# libpq: a training centre's shared history on a PostgreSQL server (engine/history_postgres.cpp).
+pkg_check_modules(LIBPQ QUIET IMPORTED_TARGET GLOBAL libpq)
+if(NOT LIBPQ_FOUND)
+  hysim_missing("libpq (the PostgreSQL client library)" libpq-dev)
+endif()
 hysim_add_module(engine
   SOURCES ${engine_sources}
-  DEPENDS base physics pathology haptics render scenarios CLI11::CLI11 SQLite::SQLite3)
+  DEPENDS base physics pathology haptics render scenarios CLI11::CLI11 SQLite::SQLite3 PkgConfig::LIBPQ)
 add_dependencies(hysim_engine hysim_version_header)
 target_include_directories(hysim_engine PUBLIC "${HYSIM_GENERATED_DIR}")
 

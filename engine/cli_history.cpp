@@ -91,7 +91,7 @@ int import_reports(History& history, const std::string& dir, std::ostream& out, 
     (*appended ? added : known) += 1;
   }
   out << "hysim history: imported " << added << " session" << (added == 1 ? "" : "s") << " from " << dir << " ("
-      << known << " already in " << history.file().string() << ", " << bad << " unreadable)\n";
+      << known << " already in " << history.name() << ", " << bad << " unreadable)\n";
   return bad > 0 ? exit_code(ErrorKind::bad_input) : 0;
 }
 
@@ -273,9 +273,9 @@ int run_history(const HistoryOptions& o, std::ostream& out, std::ostream& err) {
       return exit_code(ErrorKind::bad_input);
     }
   }
-  const fs::path db = o.db.empty() ? default_history_path() : fs::path(o.db);
-  if (o.import_dir.empty() && !fs::exists(db)) {
-    err << "hysim history: no history yet at " << db.string() << " (a session adds to it; --db FILE for another)\n";
+  const std::string db = history_location(o.db);
+  if (o.import_dir.empty() && !is_postgres_uri(db) && !fs::exists(db)) {
+    err << "hysim history: no history yet at " << db << " (a session adds to it; --db FILE for another)\n";
     return exit_code(ErrorKind::bad_input);
   }
   auto history = History::open(db);
@@ -312,7 +312,9 @@ int run_history(const HistoryOptions& o, std::ostream& out, std::ostream& err) {
 void add_history_command(CLI::App& root, Commands& commands) {
   auto o = std::make_shared<HistoryOptions>();
   auto* app = root.add_subcommand("history", "The trainee's sessions, learning curves and proficiency");
-  app->add_option("--db", o->db, "History database (default: $XDG_DATA_HOME/hysim/history.sqlite)");
+  app->add_option("--db", o->db,
+                  "History database: an SQLite FILE or postgresql://... (default: $HYSIM_HISTORY_DB, else "
+                  "$XDG_DATA_HOME/hysim/history.sqlite)");
   app->add_option("--trainee", o->trainee, "Only this trainee's sessions");
   app->add_option("--case", o->case_name, "Only the sessions of this case (as the report names it)");
   app->add_flag("--json", o->json, "The sessions and proficiency as JSON on stdout");

@@ -2,11 +2,14 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <span>
 #include <sstream>
 
 #include "base/checksum.hpp"
 #include "base/json.hpp"
+#include "engine/history_backend.hpp"
 
 namespace hysim::engine {
 
@@ -44,21 +47,6 @@ std::string hex(std::uint64_t v) {
 }
 
 }  // namespace
-
-struct History::Db {
-  sqlite3* handle = nullptr;
-  ~Db() {
-    if (handle) sqlite3_close(handle);
-  }
-  std::string error() const { return handle ? sqlite3_errmsg(handle) : "out of memory"; }
-  bool exec(const char* sql, std::string& why) {
-    char* message = nullptr;
-    if (sqlite3_exec(handle, sql, nullptr, nullptr, &message) == SQLITE_OK) return true;
-    why = message ? message : error();
-    sqlite3_free(message);
-    return false;
-  }
-};
 
 fs::path default_history_path() {
   if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) return fs::path(xdg) / "hysim" / "history.sqlite";
@@ -100,12 +88,139 @@ Expected<HistoryEntry> history_entry(const std::string& file_text, const std::st
   return e;
 }
 
-History::History(std::unique_ptr<Db> db, fs::path file) : db_(std::move(db)), file_(std::move(file)) {}
-History::History(History&&) noexcept = default;
-History& History::operator=(History&&) noexcept = default;
-History::~History() = default;
+namespace {
 
-Expected<History> History::open(const fs::path& file) {
+// The SQLite backend: one file, opened by each session that appends (several at once wait up to
+// 10 s for each other's writes).
+class SqliteHistory final : public HistoryBackend {
+ public:
+  explicit SqliteHistory(std::string name) : name_(std::move(name)) {}
+  ~SqliteHistory() override {
+    if (handle_) sqlite3_close(handle_);
+  }
+  SqliteHistory(const SqliteHistory&) = delete;
+  SqliteHistory& operator=(const SqliteHistory&) = delete;
+
+  Status open() {
+    if (sqlite3_open_v2(name_.c_str(), &handle_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+      return fail("history database " + name_ + ": cannot be opened (" + error() + ")");
+    sqlite3_busy_timeout(handle_, 10000);  // several sessions may append at once
+    std::string why;
+    // Read the schema version first: a newer database is refused before anything is written to it.
+    sqlite3_stmt* st = nullptr;
+    int version = 0;
+    if (sqlite3_prepare_v2(handle_, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &st, nullptr) ==
+        SQLITE_OK) {
+      if (sqlite3_step(st) == SQLITE_ROW)
+        version = std::atoi(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+      sqlite3_finalize(st);
+    } else {
+      const std::string message = error();
+      sqlite3_finalize(st);
+      if (message.find("no such table") == std::string::npos)
+        return fail("history database " + name_ + ": not a hysim history (" + message + ")");
+    }
+    if (version > kHistorySchemaVersion) return newer_schema_error(name_, version);
+    if (version < kHistorySchemaVersion) {
+      if (!exec("BEGIN IMMEDIATE", why) || !exec(kSchemaV1, why) ||
+          !exec("INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', '1')", why) || !exec("COMMIT", why))
+        return fail("history database " + name_ + ": cannot be written (" + why + ")");
+    }
+    return Status::ok();
+  }
+
+  Expected<bool> append(const HistoryEntry& e, const std::string& digest) override {
+    sqlite3_stmt* st = nullptr;
+    const char* sql =
+        "INSERT OR IGNORE INTO sessions (digest, trainee, case_name, seed, build, date_utc, duration_s, economy, "
+        "resection, safety, visualisation, total, reference_total, complications, report_path, report_json) VALUES "
+        "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)";
+    if (sqlite3_prepare_v2(handle_, sql, -1, &st, nullptr) != SQLITE_OK)
+      return fail("history database " + name_ + ": " + error());
+    const auto text = [st](int i, const std::string& s) { sqlite3_bind_text(st, i, s.c_str(), -1, SQLITE_TRANSIENT); };
+    const auto real = [st](int i, const std::optional<double>& v) {
+      if (v)
+        sqlite3_bind_double(st, i, *v);
+      else
+        sqlite3_bind_null(st, i);
+    };
+    text(1, digest);
+    text(2, e.trainee);
+    text(3, e.case_name);
+    text(4, std::to_string(e.seed));
+    text(5, e.build);
+    text(6, e.date_utc);
+    real(7, e.duration_s);
+    for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
+    real(12, e.total);
+    real(13, e.reference_total);
+    text(14, e.complications);
+    text(15, e.report_path);
+    text(16, e.report_json);
+    const int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return fail("history database " + name_ + ": cannot append (" + error() + ")");
+    return sqlite3_changes(handle_) > 0;
+  }
+
+  Expected<std::vector<HistoryEntry>> sessions(const std::string& trainee, const std::string& case_name) override {
+    sqlite3_stmt* st = nullptr;
+    const char* sql =
+        "SELECT trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, "
+        "total, reference_total, complications, report_path, report_json FROM sessions WHERE (?1 = '' OR trainee = "
+        "?1) AND (?2 = '' OR case_name = ?2) ORDER BY date_utc, id";
+    if (sqlite3_prepare_v2(handle_, sql, -1, &st, nullptr) != SQLITE_OK)
+      return fail("history database " + name_ + ": " + error());
+    sqlite3_bind_text(st, 1, trainee.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, case_name.c_str(), -1, SQLITE_TRANSIENT);
+    std::vector<HistoryEntry> out;
+    const auto str = [st](int i) {
+      const unsigned char* t = sqlite3_column_text(st, i);
+      return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+    };
+    const auto opt = [st](int i) -> std::optional<double> {
+      if (sqlite3_column_type(st, i) == SQLITE_NULL) return std::nullopt;
+      return sqlite3_column_double(st, i);
+    };
+    int rc = 0;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+      HistoryEntry e;
+      e.trainee = str(0);
+      e.case_name = str(1);
+      e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
+      e.build = str(3);
+      e.date_utc = str(4);
+      e.duration_s = sqlite3_column_double(st, 5);
+      for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
+      e.total = sqlite3_column_double(st, 10);
+      e.reference_total = opt(11);
+      e.complications = str(12);
+      e.report_path = str(13);
+      e.report_json = str(14);
+      out.push_back(std::move(e));
+    }
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return fail("history database " + name_ + ": " + error());
+    return out;
+  }
+
+ private:
+  std::string error() const { return handle_ ? sqlite3_errmsg(handle_) : "out of memory"; }
+  bool exec(const char* sql, std::string& why) {
+    char* message = nullptr;
+    if (sqlite3_exec(handle_, sql, nullptr, nullptr, &message) == SQLITE_OK) return true;
+    why = message ? message : error();
+    sqlite3_free(message);
+    return false;
+  }
+
+  std::string name_;
+  sqlite3* handle_ = nullptr;
+};
+
+}  // namespace
+
+Expected<std::unique_ptr<HistoryBackend>> open_sqlite_history(const fs::path& file) {
   const std::string name = file.string();
   std::error_code ec;
   if (file.has_parent_path() && !fs::exists(file.parent_path(), ec)) {
@@ -113,111 +228,84 @@ Expected<History> History::open(const fs::path& file) {
     if (ec) return fail("history database " + name + ": cannot create its folder (" + ec.message() + ")");
   }
   if (fs::is_directory(file, ec)) return fail("history database " + name + ": is a folder, not a file");
-  auto db = std::make_unique<Db>();
-  if (sqlite3_open_v2(name.c_str(), &db->handle, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
-    return fail("history database " + name + ": cannot be opened (" + db->error() + ")");
-  sqlite3_busy_timeout(db->handle, 10000);  // several sessions may append at once
-  std::string why;
-  // Read the schema version first: a newer database is refused before anything is written to it.
-  sqlite3_stmt* st = nullptr;
-  int version = 0;
-  if (sqlite3_prepare_v2(db->handle, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &st, nullptr) ==
-      SQLITE_OK) {
-    if (sqlite3_step(st) == SQLITE_ROW) version = std::atoi(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
-    sqlite3_finalize(st);
-  } else {
-    const std::string error = db->error();
-    sqlite3_finalize(st);
-    if (error.find("no such table") == std::string::npos)
-      return fail("history database " + name + ": not a hysim history (" + error + ")");
-  }
-  if (version > kHistorySchemaVersion)
-    return fail("history database " + name + ": schema version " + std::to_string(version) +
-                " is newer than this hysim's (" + std::to_string(kHistorySchemaVersion) +
-                "): use the hysim that wrote it, or another --db");
-  if (version < kHistorySchemaVersion) {
-    if (!db->exec("BEGIN IMMEDIATE", why) || !db->exec(kSchemaV1, why) ||
-        !db->exec("INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', '1')", why) ||
-        !db->exec("COMMIT", why))
-      return fail("history database " + name + ": cannot be written (" + why + ")");
-  }
-  return History(std::move(db), file);
+  auto db = std::make_unique<SqliteHistory>(name);
+  if (const Status st = db->open(); !st) return st.error();
+  return std::unique_ptr<HistoryBackend>(std::move(db));
+}
+
+std::string history_location(const std::string& db_flag) {
+  if (!db_flag.empty()) return db_flag;
+  if (const char* env = std::getenv(kHistoryDbVariable); env && *env) return env;
+  return default_history_path().string();
+}
+
+bool is_postgres_uri(std::string_view db) { return db.starts_with("postgresql://") || db.starts_with("postgres://"); }
+
+namespace {
+
+constexpr std::string_view kMask = "****";
+
+// Where a URI's passwords are (offset, length): user:PASSWORD@host, and ?password=PASSWORD.
+std::vector<std::pair<std::size_t, std::size_t>> uri_passwords(const std::string& db) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  if (!is_postgres_uri(db)) return out;
+  const std::size_t begin = db.find("://") + 3;
+  const std::size_t end = std::min(db.find_first_of("/?", begin), db.size());
+  // The password is everything between the first ':' and the last '@' of user:password@host.
+  const std::size_t at = db.rfind('@', end == 0 ? 0 : end - 1);
+  const std::size_t colon = db.find(':', begin);
+  if (at != std::string::npos && at >= begin && at < end && colon < at) out.emplace_back(colon + 1, at - colon - 1);
+  if (const std::size_t query = db.find('?', end); query != std::string::npos)
+    for (std::size_t i = query + 1; i <= db.size();) {
+      const std::size_t amp = std::min(db.find('&', i), db.size());
+      if (db.compare(i, 9, "password=") == 0 && i + 9 <= amp) out.emplace_back(i + 9, amp - i - 9);
+      i = amp + 1;
+    }
+  return out;
+}
+
+}  // namespace
+
+std::string history_display_name(const std::string& db) {
+  std::string out = db;
+  const auto secrets = uri_passwords(db);
+  for (auto it = secrets.rbegin(); it != secrets.rend(); ++it) out.replace(it->first, it->second, kMask);
+  return out;
+}
+
+std::string without_passwords(std::string text, const std::string& db) {
+  const auto replace_all = [&text](const std::string& what, std::string_view with) {
+    if (what.empty()) return;
+    for (std::size_t i = text.find(what); i != std::string::npos; i = text.find(what, i + with.size()))
+      text.replace(i, what.size(), with);
+  };
+  replace_all(db, history_display_name(db));
+  for (const auto& [at, length] : uri_passwords(db)) replace_all(db.substr(at, length), kMask);
+  return text;
+}
+
+fs::path history_pending_dir(const std::string& db) {
+  return (is_postgres_uri(db) ? default_history_path() : fs::path(db)).parent_path() / "pending";
+}
+
+History::History(std::unique_ptr<HistoryBackend> db, std::string name) : db_(std::move(db)), name_(std::move(name)) {}
+History::History(History&&) noexcept = default;
+History& History::operator=(History&&) noexcept = default;
+History::~History() = default;
+
+Expected<History> History::open(const std::string& db) {
+  const std::string name = history_display_name(db);
+  auto backend = is_postgres_uri(db) ? open_postgres_history(db, name) : open_sqlite_history(db);
+  if (!backend) return backend.error();
+  return History(std::move(*backend), name);
 }
 
 Expected<bool> History::append(const HistoryEntry& e) {
-  sqlite3* h = db_->handle;
-  sqlite3_stmt* st = nullptr;
-  const char* sql =
-      "INSERT OR IGNORE INTO sessions (digest, trainee, case_name, seed, build, date_utc, duration_s, economy, "
-      "resection, safety, visualisation, total, reference_total, complications, report_path, report_json) VALUES "
-      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)";
-  if (sqlite3_prepare_v2(h, sql, -1, &st, nullptr) != SQLITE_OK)
-    return fail("history database " + file_.string() + ": " + db_->error());
-  const auto text = [st](int i, const std::string& s) { sqlite3_bind_text(st, i, s.c_str(), -1, SQLITE_TRANSIENT); };
-  const auto real = [st](int i, const std::optional<double>& v) {
-    if (v)
-      sqlite3_bind_double(st, i, *v);
-    else
-      sqlite3_bind_null(st, i);
-  };
-  text(1, hex(base::state_hash(std::as_bytes(std::span(e.report_json.data(), e.report_json.size())))));
-  text(2, e.trainee);
-  text(3, e.case_name);
-  text(4, std::to_string(e.seed));
-  text(5, e.build);
-  text(6, e.date_utc);
-  real(7, e.duration_s);
-  for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
-  real(12, e.total);
-  real(13, e.reference_total);
-  text(14, e.complications);
-  text(15, e.report_path);
-  text(16, e.report_json);
-  const int rc = sqlite3_step(st);
-  sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) return fail("history database " + file_.string() + ": cannot append (" + db_->error() + ")");
-  return sqlite3_changes(h) > 0;
+  return db_->append(e, hex(base::state_hash(std::as_bytes(std::span(e.report_json.data(), e.report_json.size())))));
 }
 
 Expected<std::vector<HistoryEntry>> History::sessions(const std::string& trainee, const std::string& case_name) const {
-  sqlite3_stmt* st = nullptr;
-  const char* sql =
-      "SELECT trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, "
-      "total, reference_total, complications, report_path, report_json FROM sessions WHERE (?1 = '' OR trainee = "
-      "?1) AND (?2 = '' OR case_name = ?2) ORDER BY date_utc, id";
-  if (sqlite3_prepare_v2(db_->handle, sql, -1, &st, nullptr) != SQLITE_OK)
-    return fail("history database " + file_.string() + ": " + db_->error());
-  sqlite3_bind_text(st, 1, trainee.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st, 2, case_name.c_str(), -1, SQLITE_TRANSIENT);
-  std::vector<HistoryEntry> out;
-  const auto str = [st](int i) {
-    const unsigned char* t = sqlite3_column_text(st, i);
-    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-  };
-  const auto opt = [st](int i) -> std::optional<double> {
-    if (sqlite3_column_type(st, i) == SQLITE_NULL) return std::nullopt;
-    return sqlite3_column_double(st, i);
-  };
-  int rc = 0;
-  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-    HistoryEntry e;
-    e.trainee = str(0);
-    e.case_name = str(1);
-    e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
-    e.build = str(3);
-    e.date_utc = str(4);
-    e.duration_s = sqlite3_column_double(st, 5);
-    for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
-    e.total = sqlite3_column_double(st, 10);
-    e.reference_total = opt(11);
-    e.complications = str(12);
-    e.report_path = str(13);
-    e.report_json = str(14);
-    out.push_back(std::move(e));
-  }
-  sqlite3_finalize(st);
-  if (rc != SQLITE_DONE) return fail("history database " + file_.string() + ": " + db_->error());
-  return out;
+  return db_->sessions(trainee, case_name);
 }
 
 Proficiency proficiency(const std::vector<HistoryEntry>& sessions) {

@@ -1,7 +1,8 @@
 // The trainee's history: every session's result (who, which case and seed, which build, when, how
 // long, every score group, the complications, where its report is, and the whole report.json) kept
 // in a database, to follow a trainee's progress. Embedded SQLite, in the user's data directory by
-// default ($XDG_DATA_HOME/hysim/history.sqlite), created and migrated by hysim with a schema
+// default ($XDG_DATA_HOME/hysim/history.sqlite), or a training centre's PostgreSQL server shared by
+// several simulators (postgresql://...); either created and migrated by hysim with a schema
 // version. docs/history.md.
 #pragma once
 
@@ -10,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/expected.hpp"
@@ -38,15 +40,37 @@ inline constexpr int kHistorySchemaVersion = 1;
 //! The default database: $XDG_DATA_HOME/hysim/history.sqlite, else ~/.local/share/hysim/.
 std::filesystem::path default_history_path();
 
+//! The environment variable naming the database when no --db is given (a training centre's server).
+inline constexpr const char* kHistoryDbVariable = "HYSIM_HISTORY_DB";
+
+//! The database to use: `db_flag` (--db) when given, else $HYSIM_HISTORY_DB when set, else
+//! default_history_path(). A PostgreSQL URI or an SQLite file.
+std::string history_location(const std::string& db_flag);
+
+//! Whether `db` names a PostgreSQL database (postgresql://... or postgres://...) rather than a file.
+bool is_postgres_uri(std::string_view db);
+
+//! `db` as messages name it: a URI with its password (user:PASSWORD@, password=PASSWORD) masked.
+std::string history_display_name(const std::string& db);
+
+//! Where a result the database could not take is kept when the session wrote no report: pending/
+//! beside an SQLite file, in the default data directory for a server.
+std::filesystem::path history_pending_dir(const std::string& db);
+
 //! A session's entry from its report.json text (`hysim history --import`, and every run). An error
 //! (bad_input) names what the text lacks.
 Expected<HistoryEntry> history_entry(const std::string& report_json, const std::string& report_path);
 
+//! How a History keeps its sessions: an SQLite file or a PostgreSQL server (engine/history_backend.hpp).
+class HistoryBackend;
+
 class History {
  public:
-  //! Opens (creating the file and its folder when missing) and migrates the database. Errors
-  //! (bad_input) name the file: not a database, a newer schema, cannot be created or written.
-  static Expected<History> open(const std::filesystem::path& file);
+  //! Opens and migrates the database `db`: a PostgreSQL URI (is_postgres_uri) or an SQLite file,
+  //! created with its folder when missing. Errors (bad_input) name the database (its password
+  //! masked): not a database, a newer schema, cannot be created or written; a server that cannot
+  //! be reached, refuses the login, or a URI that is not one, with libpq's reason.
+  static Expected<History> open(const std::string& db);
   History(History&&) noexcept;
   History& operator=(History&&) noexcept;
   ~History();
@@ -55,13 +79,13 @@ class History {
   Expected<bool> append(const HistoryEntry& entry);
   //! The sessions, oldest first, of one trainee and/or case (empty: all).
   Expected<std::vector<HistoryEntry>> sessions(const std::string& trainee, const std::string& case_name) const;
-  const std::filesystem::path& file() const { return file_; }
+  //! The database as messages name it (history_display_name).
+  const std::string& name() const { return name_; }
 
  private:
-  struct Db;
-  History(std::unique_ptr<Db> db, std::filesystem::path file);
-  std::unique_ptr<Db> db_;
-  std::filesystem::path file_;
+  History(std::unique_ptr<HistoryBackend> db, std::string name);
+  std::unique_ptr<HistoryBackend> db_;
+  std::string name_;
 };
 
 //! Proficiency on a case (docs/history.md): the last kProficientRun sessions with a reference each

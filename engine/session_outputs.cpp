@@ -119,10 +119,11 @@ std::string now_utc() {
 }
 
 // Appends the session to the history. When it cannot, the result is kept: in the session's report
-// folder, or (none asked) in a folder of its own beside the database, to import later.
+// folder, or (none asked) in a folder of its own under pending/ (beside an SQLite file, in the
+// default data directory for a server), to import later.
 int record_history(const ReportInput& in, const std::string& report, const HistoryTarget& target, std::ostream& out,
                    std::ostream& err) {
-  const std::filesystem::path db = target.db.empty() ? default_history_path() : std::filesystem::path(target.db);
+  const std::string db = history_location(target.db);
   const std::string where = report.empty() ? "" : (std::filesystem::path(report) / "report.json").string();
   const auto appended = [&]() -> Expected<bool> {
     auto entry = history_entry(report_json(in), where);
@@ -132,13 +133,16 @@ int record_history(const ReportInput& in, const std::string& report, const Histo
     return history->append(*entry);
   }();
   if (appended) {
-    out << "hysim: history: " << in.trainee << "'s session " << (*appended ? "added to " : "already in ") << db.string()
-        << "\n";
+    out << "hysim: history: " << in.trainee << "'s session " << (*appended ? "added to " : "already in ")
+        << history_display_name(db) << "\n";
     return 0;
   }
   std::string kept = report;
   if (kept.empty()) {
-    kept = (db.parent_path() / "pending" / (std::to_string(in.seed) + "-" + in.date_utc)).string();
+    const std::filesystem::path pending = history_pending_dir(db);
+    std::error_code ec;
+    std::filesystem::create_directories(pending, ec);  // a report folder's parent must exist
+    kept = (pending / (std::to_string(in.seed) + "-" + in.date_utc)).string();
     if (!write_report(kept, in)) kept.clear();
   }
   err << "hysim: history: " << appended.error().message << "; "
