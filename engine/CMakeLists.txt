@@ -30,3 +30,14 @@ inline constexpr const char* kDefaultCaseName = \"random.toml\";
 inline constexpr const char* kDefaultCaseText = R\"hysimcase(@HYSIM_DEFAULT_CASE_TEXT@)hysimcase\";
 }  // namespace hysim::engine
 " @ONLY)
+
+# The case template's comments go into every case `hysim edit --save` writes: compiled in.
+file(READ "${PROJECT_SOURCE_DIR}/scenarios/cases/TEMPLATE.toml" HYSIM_CASE_TEMPLATE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/cases/TEMPLATE.toml")
+file(CONFIGURE OUTPUT "${HYSIM_GENERATED_DIR}/hysim/case_template.hpp" CONTENT
+"// Generated from scenarios/cases/TEMPLATE.toml by engine/CMakeLists.txt; do not edit.
+#pragma once
+namespace hysim::engine {
+inline constexpr const char* kCaseTemplateText = R\"hysimcase(@HYSIM_CASE_TEMPLATE_TEXT@)hysimcase\";
+}  // namespace hysim::engine
+" @ONLY)

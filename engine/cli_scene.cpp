@@ -14,6 +14,7 @@
 #include "base/random.hpp"
 #include "engine/commands.hpp"
 #include "engine/pathology_flags.hpp"
+#include "engine/scene_files.hpp"
 #include "pathology/mesh_io.hpp"
 #include "pathology/scene.hpp"
 
@@ -174,15 +175,11 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
     return bad_input(base::number_message("--seed", o.seed, seed.problem, "0 to 18446744073709551615, or 0x hex"));
   }
   if (o.out.empty()) return bad_input("--out is required");
-  if (auto fmt = mesh_format_from_path(o.out); !fmt) return bad_input("--out " + fmt.error().message);
   // Every output is checked before any work: the mesh, the labels beside it, the stage folder.
   const std::filesystem::path out(o.out);
-  std::filesystem::path labels = out;
-  labels.replace_extension(".labels.json");
+  const std::filesystem::path labels = scene_labels_path(out);
   const std::filesystem::path inputs[] = {o.organ};
-  for (const auto& [flag, path] : {std::pair{"--out", out}, std::pair{"--out (labels)", labels}})
-    if (const auto problem = base::output_problem(path, inputs))
-      return bad_input(std::string(flag) + " '" + path.string() + "' " + *problem);
+  if (const auto problem = scene_output_problem("--out", out, inputs)) return bad_input(*problem);
   if (!o.stages.empty()) {
     std::error_code ec;
     if (std::filesystem::exists(o.stages, ec) && !std::filesystem::is_directory(o.stages, ec))
@@ -267,24 +264,9 @@ int run_scene(CLI::App* app, const SceneOptions& o) {
   // Outputs: the mesh, the labels JSON and the stages, published together or not at all.
   auto tw = std::chrono::steady_clock::now();
   base::OutputSet outputs;
-  if (auto s = write_mesh(outputs.stage(out), scene.mesh); !s) {
-    std::cerr << "hysim scene: " << s.error().message << "\n";
+  if (const auto error = stage_scene_files(outputs, out, scene)) {
+    std::cerr << "hysim scene: " << *error << "\n";
     return kFailure;
-  }
-  {
-    base::Json tissue = base::Json::array(), region = base::Json::array();
-    for (std::size_t v = 0; v < scene.mesh.vertex_count(); ++v)
-      tissue.push_back(physics::to_string(scene.mesh.tissue[v]));
-    for (std::size_t v = 0; v < scene.region.size(); ++v) region.push_back(to_string(scene.region[v]));
-    const base::Json j = {
-        {"vertices", scene.mesh.vertex_count()}, {"tissue", std::move(tissue)}, {"region", std::move(region)}};
-    std::ofstream f(outputs.stage(labels), std::ios::binary);
-    f << base::json_text(j) << "\n";
-    f.close();
-    if (!f) {
-      std::cerr << "hysim scene: cannot write '" << labels.string() << "'\n";
-      return kFailure;
-    }
   }
   if (!o.stages.empty()) {
     const std::filesystem::path dir(o.stages);

@@ -207,13 +207,13 @@ double canal_length_mm(const scenarios::Session& session) {
 }
 }  // namespace
 
-SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {
+Expected<pathology::SceneRequest> session_scene_request(const scenarios::Session& session) {
   pathology::SceneRequest request;
   request.seed = base::derive_seed(session.seed, "scene");
   pathology::OrganParams organ;
   for (const auto& [name, value] : session.organ) {
     const Status set = pathology::set_organ_param(organ, name, value);
-    if (!set) return {std::nullopt, prefixed("organ." + name + ": ", set.error())};
+    if (!set) return prefixed("organ." + name + ": ", set.error());
   }
   request.organ_params = organ;
   for (const auto& p : session.pathologies) {
@@ -221,14 +221,38 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
     r.params = scenarios::to_designer(p);
     r.params->seed = base::derive_seed(session.seed, "pathology/" + std::to_string(request.pathologies.size()));
     const auto region = pathology::region_from_string(p.region);
-    if (!region) return {std::nullopt, fail(ErrorKind::bad_input, "pathology location: " + region.error().message)};
+    if (!region) return fail(ErrorKind::bad_input, "pathology location: " + region.error().message);
     r.region = *region;
     request.pathologies.push_back(r);
   }
   // An explicit count, so a normal cavity stays normal (no pathology drawn by the seed).
   request.count = static_cast<std::uint32_t>(session.pathologies.size());
   request.verify = false;  // the fused mesh is checked by the scene tests; not per session load
-  auto built = pathology::build_scene(request);
+  return request;
+}
+
+ScopeConfig session_scope(const pathology::TriangleMesh& mesh, const pathology::Organ& organ,
+                          const scenarios::Session& session) {
+  // The scope pivots at the external os (organ frame origin) and enters along the cervical canal:
+  // the organ's axis, which the version angle tilts about x through the os (it entered along +z,
+  // so at 20 degrees of anteversion the tip started 11 mm off the canal, inside the wall).
+  double deepest = 0.0;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (mesh.tissue[v] != physics::Material::myometrium) deepest = std::max(deepest, mesh.vertices_m[v].norm());
+  ScopeConfig scope;
+  scope.fulcrum_m = Vec3::Zero();
+  scope.entry_axis = organ.axis.normalized();
+  scope.anterior = Vec3::UnitY();  // scope_pose() keeps its part across the axis: the tilted anterior
+  scope.max_insertion_m = deepest;
+  // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
+  scope.start_insertion_m = canal_length_mm(session) * 1e-3 + kStartPastInternalOsM;
+  return scope;
+}
+
+SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options) {
+  auto request = session_scene_request(session);
+  if (!request) return {std::nullopt, request.error()};
+  auto built = pathology::build_scene(*request);
   if (!built.scene) return {std::nullopt, *built.error};
   pathology::Scene& scene = *built.scene;
 
@@ -292,18 +316,7 @@ SceneSetup build_session_scene(const scenarios::Session& session, const Simulati
   // What the scene could not build as drawn (a shrunk or dropped drawn pathology): the printout and
   // the report state it.
   for (const std::string& note : pathology::outcome_notes(scene)) out.summary += note + "\n";
-  // The scope pivots at the external os (organ frame origin) and enters along the cervical canal:
-  // the organ's axis, which the version angle tilts about x through the os (it entered along +z,
-  // so at 20 degrees of anteversion the tip started 11 mm off the canal, inside the wall).
-  double deepest = 0.0;
-  for (std::size_t v = 0; v < out.mesh.vertex_count(); ++v)
-    if (out.mesh.tissue[v] != physics::Material::myometrium) deepest = std::max(deepest, out.mesh.vertices_m[v].norm());
-  out.scope.fulcrum_m = Vec3::Zero();
-  out.scope.entry_axis = scene.organ.axis.normalized();
-  out.scope.anterior = Vec3::UnitY();  // scope_pose() keeps its part across the axis: the tilted anterior
-  out.scope.max_insertion_m = deepest;
-  // Rate-driven sessions start with the tip just past the internal os, at the isthmus.
-  out.scope.start_insertion_m = canal_length_mm(session) * 1e-3 + kStartPastInternalOsM;
+  out.scope = session_scope(out.mesh, scene.organ, session);
   return {std::move(out), std::nullopt};
 }
 

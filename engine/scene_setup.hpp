@@ -10,6 +10,7 @@
 
 #include "base/expected.hpp"
 #include "engine/simulation.hpp"
+#include "pathology/scene.hpp"
 #include "scenarios/resolve.hpp"
 
 namespace hysim::engine {
@@ -19,6 +20,15 @@ struct SceneSetup {
   //! bad_input or does_not_fit: the case or this draw of it is impossible (exit 2); internal (exit 1)
   std::optional<Error> error;
 };
+
+//! What pathology::build_scene is asked for a session: its organ, its pathologies at their regions,
+//! the scene's and each pathology's seed derived from the session seed (the editor builds the same).
+Expected<pathology::SceneRequest> session_scene_request(const scenarios::Session& session);
+
+//! The session's scope in its built scene: fulcrum at the external os, entering along the organ's
+//! axis, the tip starting just past the internal os.
+ScopeConfig session_scope(const pathology::TriangleMesh& mesh, const pathology::Organ& organ,
+                          const scenarios::Session& session);
 
 //! Builds the scene; the physics model is stepped at the options' tick with their coupling.
 SceneSetup build_session_scene(const scenarios::Session& session, const SimulationOptions& options);
