@@ -28,7 +28,9 @@ void add_run_command(CLI::App& root, Commands& commands) {
   app->add_flag("--reference", o->reference,
                 "Also run the built-in demonstration on the same patient and score the session against it");
   app->add_option("--trainee", o->trainee, "Who trains: the session goes into their history (default: $USER)");
-  app->add_option("--db", o->db, "History database (default: $XDG_DATA_HOME/hysim/history.sqlite)");
+  app->add_option("--db", o->db,
+                  "History database: an SQLite FILE or postgresql://... (default: $HYSIM_HISTORY_DB, else "
+                  "$XDG_DATA_HOME/hysim/history.sqlite)");
   app->add_flag("--no-history", o->no_history, "Keep this session out of the history");
   commands.push_back({app, [o, seed_text] {
                         if (!seed_text->empty()) {
@@ -55,7 +57,9 @@ void add_replay_command(CLI::App& root, Commands& commands) {
   app->add_option("--screenshot", o->screenshot, "Write the final endoscope view as PNG");
   app->add_flag("--reference", o->reference, "Also score the built-in demonstration on the same patient");
   app->add_option("--trainee", o->trainee, "Append the replay to this trainee's history");
-  app->add_option("--db", o->db, "History database (default: $XDG_DATA_HOME/hysim/history.sqlite)");
+  app->add_option("--db", o->db,
+                  "History database: an SQLite FILE or postgresql://... (default: $HYSIM_HISTORY_DB, else "
+                  "$XDG_DATA_HOME/hysim/history.sqlite)");
   commands.push_back({app, [o, window] {
                         if (*window) o->headless = false;
                         return replay_session(*o, std::cout, std::cerr);

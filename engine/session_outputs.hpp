@@ -19,7 +19,7 @@ ReportInput session_report_input(const LoadedSession& l, const std::string& case
 struct HistoryTarget {
   bool enabled = true;
   std::string trainee = "anonymous";
-  std::string db;  //!< empty: default_history_path()
+  std::string db;  //!< SQLite file or postgresql:// URI; empty: $HYSIM_HISTORY_DB, else default_history_path()
 };
 
 //! Prints the summary lines (the score against `reference` when there is one), writes the report

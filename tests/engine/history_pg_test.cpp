@@ -41,9 +41,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// No engine test writes into a training centre's database that the environment names.
-const bool kNoCentreDatabase = [] { return ::unsetenv(kHistoryDbVariable) == 0; }();
-
 // The newest /usr/lib/postgresql/N/bin holding initdb, postgres and pg_ctl; empty when none does.
 fs::path server_bin_dir() {
   fs::path best;
