@@ -12,6 +12,24 @@ namespace {
 
 Vec3 node(const State& s, std::uint32_t i) { return s.position(i); }
 
+// Squared distance [m^2] from p to the box of triangle tri at positions x (4 floats per node): a
+// lower bound of the squared distance to the triangle itself.
+double box_distance2(const float* x, const std::array<std::uint32_t, 3>& tri, const Vec3& p) {
+  double d2 = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double a = x[4 * std::size_t{tri[0]} + k], b = x[4 * std::size_t{tri[1]} + k],
+                 c = x[4 * std::size_t{tri[2]} + k];
+    const double below = std::min({a, b, c}) - p[k], above = p[k] - std::max({a, b, c});
+    const double gap = std::max({below, above, 0.0});
+    d2 += gap * gap;
+  }
+  return d2;
+}
+
+// A bound compared with a closest-point distance is trusted only beyond this relative margin (both
+// are rounded), so the bound never drops a triangle the exact test would keep.
+constexpr double kBoundSlack = 1.0 + 1e-9;
+
 Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 n = (b - a).cross(c - a);
   const double len = n.norm();
@@ -329,6 +347,85 @@ void couple(const Model& m, State& s, const ToolFrame& tool, const Vec3& p, cons
   coupling_force(m, s);
 }
 
+// The vertex's nearest few wall faces only: it can cross no other before the next re-pairing (a
+// polyp's base has hundreds of fine wall faces within reach; pairing them all would fill the pair
+// buffer). Candidates: wall triangles within the reach of a slice period's motion, or that the
+// vertex is already behind (up to kPathologyMaxDepth); never a fused neighbour. Kept nearest first
+// (ties by triangle index); returns how many. The BVH is walked depth first in query_bvh's order,
+// so ties at a full list resolve as they always have; a subtree, or a triangle, whose box lies
+// farther than the reach (or than the farthest of a full list) holds nothing that could be kept,
+// and is skipped without its closest points.
+struct NearFace {
+  double distance;
+  std::uint32_t triangle;
+};
+
+double point_box_distance2(const Box& b, const Vec3& p) {
+  double d2 = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double gap = std::max({static_cast<double>(b.lo[k]) - p[k], p[k] - static_cast<double>(b.hi[k]), 0.0});
+    d2 += gap * gap;
+  }
+  return d2;
+}
+
+std::size_t nearest_wall_faces(const Model& m, State& s, std::uint32_t v, const Vec3& x,
+                               std::array<NearFace, kPairsPerNode>& nearest) {
+  ContactScratch& sc = s.scratch;
+  // Mark v's fused neighbours (close at rest: never contacts), so each candidate is one lookup.
+  if (++sc.fused_mark == 0) {
+    std::fill(sc.fused_stamp.begin(), sc.fused_stamp.end(), 0u);
+    std::fill(sc.fused_subtree_stamp.begin(), sc.fused_subtree_stamp.end(), 0u);
+    sc.fused_mark = 1;
+  }
+  for (std::uint32_t k = m.fused_subtree_begin[v]; k < m.fused_subtree_begin[v + 1]; ++k)
+    sc.fused_subtree_stamp[m.fused_subtrees[k]] = sc.fused_mark;
+  for (std::uint32_t k = m.fused_begin[v]; k < m.fused_begin[v + 1]; ++k)
+    sc.fused_stamp[m.fused_triangles[k]] = sc.fused_mark;
+  std::size_t kept = 0;
+  const auto limit2 = [&] {
+    const double limit = kept == kPairsPerNode ? nearest[kept - 1].distance : kPathologyReach;
+    return limit * limit * kBoundSlack;
+  };
+  std::uint32_t stack[64];
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const std::uint32_t i = stack[--top];
+    if (!m.bvh_has_wall[i] || sc.fused_subtree_stamp[i] == sc.fused_mark ||
+        point_box_distance2(s.work.bvh_boxes[i], x) > limit2())
+      continue;
+    const BvhNode& bn = m.bvh[i];
+    if (bn.count == 0) {
+      if (top + 2 <= 64) {  // depth is log2(t/4) + 1 for median splits, far below 64
+        stack[top++] = bn.right;
+        stack[top++] = bn.first;
+      }
+      continue;
+    }
+    for (std::uint32_t k = bn.first; k < bn.first + bn.count; ++k) {
+      const std::uint32_t t = m.bvh_triangles[k];
+      const auto& tri = m.triangles[t];
+      if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
+      if (sc.fused_stamp[t] == sc.fused_mark) continue;
+      if (box_distance2(s.x.data(), tri, x) > limit2()) continue;
+      const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
+      const double d = (now.point - x).norm();
+      if (d > kPathologyReach) continue;
+      if (kept == kPairsPerNode && !(d < nearest[kept - 1].distance)) continue;
+      // Insert in distance order (ties by triangle index), dropping the farthest when full.
+      std::size_t at = kept < kPairsPerNode ? kept++ : kPairsPerNode - 1;
+      while (at > 0 &&
+             (d < nearest[at - 1].distance || (d == nearest[at - 1].distance && t < nearest[at - 1].triangle))) {
+        nearest[at] = nearest[at - 1];
+        --at;
+      }
+      nearest[at] = {d, t};
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 double coupling_stiffness_limit(const HapticParams& h, double tick_s, double planned) {
@@ -394,49 +491,13 @@ void update_pathology_pairs(const Model& m, State& s) {
   PathologyPair* pairs = s.work.pathology_pairs.data() + slice * kPairsPerSlice;
   std::size_t count = 0;
   if (m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty()) {
-    const double clearance = m.options.pathology_clearance_m;
     for (std::size_t i = slice; i < m.collide_nodes.size(); i += kPathologySlices) {
       const std::uint32_t v = m.collide_nodes[i];
       if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
-      // Candidates: triangles within the reach of a slice period's motion, or that the vertex is
-      // already behind (up to kPathologyMaxDepth).
-      Box q{{1e30f, 1e30f, 1e30f}, {-1e30f, -1e30f, -1e30f}};
       const Vec3 x = node(s, v);
-      grow(q, x, kPathologyReach);
-      const std::size_t found = query_bvh(m, s.work.bvh_boxes, q, s.scratch.query, true);
-      const std::size_t cand = std::min(found, kMaxToolContacts);
-      s.dropped_contacts += found - cand;
-      const Vec3 rest_v = m.rest_position(v);
-      // The vertex's nearest few wall faces only: it can cross no other before the next re-pairing
-      // (a polyp's base has dozens of fine wall faces within reach; pairing them all would fill the
-      // pair buffer and cost most of the tick).
-      struct Near {
-        double distance;
-        std::uint32_t triangle;
-      };
-      std::array<Near, kPairsPerNode> nearest;
-      std::size_t kept = 0;
-      for (std::size_t c = 0; c < cand; ++c) {
-        const std::uint32_t t = s.scratch.query[c];
-        const auto& tri = m.triangles[t];
-        if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
-        const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
-        const double d = (now.point - x).norm();
-        if (d > kPathologyReach) continue;
-        if (kept == kPairsPerNode && !(d < nearest[kept - 1].distance)) continue;
-        // Fused neighbours (close at rest) are not contacts.
-        const TrianglePoint r =
-            closest_on_triangle(rest_v, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
-        if ((r.point - rest_v).norm() < clearance) continue;
-        // Insert in distance order (ties by triangle index), dropping the farthest when full.
-        std::size_t at = kept < kPairsPerNode ? kept++ : kPairsPerNode - 1;
-        while (at > 0 &&
-               (d < nearest[at - 1].distance || (d == nearest[at - 1].distance && t < nearest[at - 1].triangle))) {
-          nearest[at] = nearest[at - 1];
-          --at;
-        }
-        nearest[at] = {d, t};
-      }
+      if (!std::isfinite(x.squaredNorm())) continue;  // a blown-up tick: restored, nothing to pair
+      std::array<NearFace, kPairsPerNode> nearest;
+      const std::size_t kept = nearest_wall_faces(m, s, v, x, nearest);
       for (std::size_t k = 0; k < kept; ++k) {
         if (count == kPairsPerSlice) {
           ++s.dropped_contacts;

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <string>
 
 #include "physics/bvh.hpp"
+#include "physics/geometry.hpp"
 #include "physics/stability.hpp"
 
 namespace hysim::physics {
@@ -191,6 +193,99 @@ void index_triangles(Model& m) {
   }
 }
 
+// Each free pathology collision node's fused neighbours: the wall triangles within the clearance at
+// rest, by the same closest-point test the pairing applies (so pairing reads a list instead of
+// repeating it every re-pairing). Candidates come from the BVH over the rest shape, its boxes grown
+// by far more than float rounding, so none is missed. Also the largest BVH subtrees whose every wall
+// triangle is fused with the node or has it as a corner: pairing never looks into them.
+void index_fused_neighbours(Model& m) {
+  const std::size_t n = m.node_count();
+  m.fused_begin.assign(n + 1, 0);
+  m.fused_triangles.clear();
+  m.fused_subtree_begin.assign(n + 1, 0);
+  m.fused_subtrees.clear();
+  if (m.bvh.empty()) return;
+  std::vector<float> rest_x(4 * n, 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < 3; ++k) rest_x[4 * i + k] = static_cast<float>(m.rest_position_m[3 * i + k]);
+  std::vector<Box> boxes(m.bvh.size());
+  constexpr float kRoundingMargin = 1e-5f;  // [m], float rounding of positions is ~1e-8 m
+  refit_bvh(m, rest_x.data(), kRoundingMargin, boxes);
+  constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  std::vector<std::uint32_t> parent(m.bvh.size(), kNone), leaf_of(m.triangle_count(), kNone);
+  for (std::uint32_t i = 0; i < m.bvh.size(); ++i) {
+    const BvhNode& bn = m.bvh[i];
+    if (bn.count == 0) {
+      parent[bn.first] = parent[bn.right] = i;
+    } else {
+      for (std::uint32_t k = bn.first; k < bn.first + bn.count; ++k) leaf_of[m.bvh_triangles[k]] = i;
+    }
+  }
+  const double clearance = m.options.pathology_clearance_m;
+  std::vector<std::uint32_t> found(m.triangle_count());
+  std::vector<std::uint32_t> mine, skipped, nodes;
+  std::vector<std::uint32_t> triangle_mark(m.triangle_count(), kNone), node_mark(m.bvh.size(), kNone);
+  std::vector<char> rejectable(m.bvh.size(), 0);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    m.fused_begin[v] = static_cast<std::uint32_t>(m.fused_triangles.size());
+    m.fused_subtree_begin[v] = static_cast<std::uint32_t>(m.fused_subtrees.size());
+    if (m.node_group[v] == 0 || !(m.inv_mass_per_kg[v] > 0.0)) continue;
+    const Vec3 r = m.rest_position(v);
+    Box q;
+    for (int k = 0; k < 3; ++k) {
+      q.lo[k] = static_cast<float>(r[k] - clearance);
+      q.hi[k] = static_cast<float>(r[k] + clearance);
+    }
+    const std::size_t count = std::min(query_bvh(m, boxes, q, found, true), found.size());
+    mine.clear();
+    skipped.clear();
+    for (std::size_t c = 0; c < count; ++c) {
+      const std::uint32_t t = found[c];
+      const auto& tri = m.triangles[t];
+      if (m.triangle_group[t] != 0) continue;
+      if (tri[0] == v || tri[1] == v || tri[2] == v) {
+        skipped.push_back(t);
+        continue;
+      }
+      const TrianglePoint p =
+          closest_on_triangle(r, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
+      if ((p.point - r).norm() < clearance) mine.push_back(t), skipped.push_back(t);
+    }
+    std::sort(mine.begin(), mine.end());
+    m.fused_triangles.insert(m.fused_triangles.end(), mine.begin(), mine.end());
+    // The subtrees pairing can pass over: leaves holding nothing but skipped (or pathology)
+    // triangles, then their ancestors whose two children both qualify (children after parents in
+    // preorder, so a descending sweep sees them first).
+    for (const std::uint32_t t : skipped) triangle_mark[t] = v;
+    nodes.clear();
+    for (const std::uint32_t t : skipped) {
+      for (std::uint32_t i = leaf_of[t]; i != kNone && node_mark[i] != v; i = parent[i]) {
+        node_mark[i] = v;
+        nodes.push_back(i);
+      }
+    }
+    std::sort(nodes.begin(), nodes.end(), std::greater<>());
+    for (const std::uint32_t i : nodes) {
+      const BvhNode& bn = m.bvh[i];
+      bool all = true;
+      if (bn.count > 0) {
+        for (std::uint32_t k = bn.first; k < bn.first + bn.count; ++k) {
+          const std::uint32_t t = m.bvh_triangles[k];
+          all &= m.triangle_group[t] != 0 || triangle_mark[t] == v;
+        }
+      } else {
+        for (const std::uint32_t c : {bn.first, bn.right})
+          all &= node_mark[c] == v ? rejectable[c] != 0 : m.bvh_has_wall[c] == 0;
+      }
+      rejectable[i] = all ? 1 : 0;
+    }
+    for (const std::uint32_t i : nodes)
+      if (rejectable[i] && (parent[i] == kNone || !rejectable[parent[i]])) m.fused_subtrees.push_back(i);
+  }
+  m.fused_begin[n] = static_cast<std::uint32_t>(m.fused_triangles.size());
+  m.fused_subtree_begin[n] = static_cast<std::uint32_t>(m.fused_subtrees.size());
+}
+
 // The hot data and the step plan, derived from a validated cold description.
 Expected<Model> finish(Model m, const SolverOptions& options) {
   m.options = options;
@@ -208,6 +303,7 @@ Expected<Model> finish(Model m, const SolverOptions& options) {
   }
   index_triangles(m);
   build_bvh(m);
+  index_fused_neighbours(m);
   if (auto ok = plan_steps(m); !ok) return ok.error();
   return m;
 }

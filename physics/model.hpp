@@ -149,8 +149,17 @@ struct Model {
   std::vector<BvhNode> bvh;                         //!< BVH over collision triangles, root at 0
   std::vector<std::uint32_t> bvh_triangles;         //!< triangle indices in leaf order
   std::vector<std::uint8_t> bvh_has_wall;           //!< per BVH node: 1 if its subtree holds a group-0 triangle
-  double substep_s = 0.0;                           //!< largest stable substep [s]
-  int substeps_per_tick = 1;                        //!< substeps in one nominal tick
+  //! Fused neighbours: for each free pathology collision node, the wall (group 0) triangles closer
+  //! than options.pathology_clearance_m at rest, which never pair with it (sorted). Node v's are
+  //! fused_triangles[fused_begin[v], fused_begin[v + 1]); fused_begin has n + 1 entries.
+  std::vector<std::uint32_t> fused_begin;
+  std::vector<std::uint32_t> fused_triangles;
+  //! Per node the BVH subtrees holding no wall triangle but its fused neighbours and its own faces:
+  //! fused_subtrees[fused_subtree_begin[v], fused_subtree_begin[v + 1]); n + 1 entries.
+  std::vector<std::uint32_t> fused_subtree_begin;
+  std::vector<std::uint32_t> fused_subtrees;
+  double substep_s = 0.0;     //!< largest stable substep [s]
+  int substeps_per_tick = 1;  //!< substeps in one nominal tick
   std::array<RegionPlan, kMaterialCount> regions{};
 
   std::size_t node_count() const { return inv_mass_per_kg.size(); }

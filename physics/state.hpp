@@ -106,6 +106,10 @@ struct ContactScratch {
   std::vector<std::uint32_t> fluid_mask;      //!< per candidate: bit k set when shape k belongs on its fluid side, c
   std::vector<float> node_weight;             //!< summed contact weight per node [-], n; zero between uses
   std::vector<PairContact> pair_contacts;     //!< active pathology contacts of one substep, kMaxPathologyPairs
+  std::vector<std::uint32_t>
+      fused_stamp;  //!< per triangle: fused_mark when a fused neighbour of the node paired now, t
+  std::vector<std::uint32_t> fused_subtree_stamp;  //!< per BVH node: fused_mark when all fused for that node, bvh
+  std::uint32_t fused_mark = 0;  //!< the node being paired's mark (all of fused_stamp is at or below it)
 };
 
 //! Working data carried from tick to tick: what step() and the contact phases remember to skip work

@@ -10,6 +10,7 @@
 
 #include "physics/bvh.hpp"
 #include "physics/contact.hpp"
+#include "physics/geometry.hpp"
 #include "physics/springs.hpp"
 #include "physics/step.hpp"
 #include "physics/support/cavity.hpp"
@@ -237,6 +238,97 @@ TEST(PathologyContact, AVertexBehindAWallFaceIsPushedOutByKTimesDepth) {
                   s.f[4 * v + 2] - unpaired.f[4 * v + 2]);
   const Vec3 expected = -m.options.pathology_contact_n_per_m * depth * n;
   EXPECT_NEAR((push - expected).norm(), 0.0, 1e-3 * expected.norm() + 1e-7);
+}
+
+// Brute force over every triangle, independent of the BVH and of the fused-neighbour index: the
+// wall faces (not the vertex's own, not within the clearance at rest) within the reach, nearest
+// first. The pairing must keep each vertex's nearest kPairsPerNode of them.
+std::vector<double> brute_force_pair_distances(const Model& m, const State& s, std::uint32_t v) {
+  std::vector<double> d;
+  const Vec3 x = s.position(v), r = m.rest_position(v);
+  for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+    const auto& tri = m.triangles[t];
+    if (!(m.triangle_flags[t] & kTriangleCollide) || m.triangle_group[t] != 0) continue;
+    if (tri[0] == v || tri[1] == v || tri[2] == v) continue;
+    const TrianglePoint rest =
+        closest_on_triangle(r, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
+    if ((rest.point - r).norm() < m.options.pathology_clearance_m) continue;
+    const TrianglePoint now = closest_on_triangle(x, s.position(tri[0]), s.position(tri[1]), s.position(tri[2]));
+    const double dn = (now.point - x).norm();
+    if (dn <= kPathologyReach) d.push_back(dn);
+  }
+  std::sort(d.begin(), d.end());
+  if (d.size() > kPairsPerNode) d.resize(kPairsPerNode);
+  return d;
+}
+
+TEST(PathologyContact, EachVertexPairsWithItsNearestUnfusedWallFacesAsBruteForceFinds) {
+  std::size_t full = 0, partial = 0;
+  for (const Pathology kind : {Pathology::polyp, Pathology::myoma}) {
+    const Model m = small_cavity(kind);
+    // The fused-neighbour index against brute force at rest.
+    for (const std::uint32_t v : m.collide_nodes) {
+      if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
+      std::vector<std::uint32_t> fused;
+      const Vec3 r = m.rest_position(v);
+      for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+        const auto& tri = m.triangles[t];
+        if (!(m.triangle_flags[t] & kTriangleCollide) || m.triangle_group[t] != 0) continue;
+        if (tri[0] == v || tri[1] == v || tri[2] == v) continue;
+        const TrianglePoint p =
+            closest_on_triangle(r, m.rest_position(tri[0]), m.rest_position(tri[1]), m.rest_position(tri[2]));
+        if ((p.point - r).norm() < m.options.pathology_clearance_m) fused.push_back(t);
+      }
+      const std::vector<std::uint32_t> indexed(m.fused_triangles.begin() + m.fused_begin[v],
+                                               m.fused_triangles.begin() + m.fused_begin[v + 1]);
+      ASSERT_EQ(indexed, fused) << "node " << v;
+    }
+    // The cavity closed onto the pathology three ways (the free wall nodes moved part of the way
+    // towards its centre, everything jittered by 0.4 mm): every vertex's pairs are the brute force's
+    // nearest faces.
+    Vec3 centre = Vec3::Zero();
+    double pathology_nodes = 0.0;
+    for (const std::uint32_t v : m.collide_nodes)
+      if (m.node_group[v] != 0) centre += m.rest_position(v), pathology_nodes += 1.0;
+    centre /= pathology_nodes;
+    const std::size_t full_before = full;
+    for (const double closing : {0.1, 0.2, 0.3, 0.5, 0.7}) {
+      State s = make_state(m);
+      for (std::uint32_t i = 0; i < m.node_count(); ++i) {
+        if (m.inv_mass_per_kg[i] <= 0.0) continue;
+        const double t = 0.37 * static_cast<double>(i);
+        Vec3 p = s.position(i) + 4e-4 * Vec3(std::sin(t), std::cos(1.3 * t), std::sin(2.1 * t));
+        if (m.node_group[i] == 0) p += closing * (centre - p);
+        s.set_position(i, p);
+      }
+      maintain_bvh(m, s);
+      for (std::uint64_t k = 0; k < kPathologySlices; ++k) {
+        s.ticks = k;
+        update_pathology_pairs(m, s);
+      }
+      for (const std::uint32_t v : m.collide_nodes) {
+        if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
+        std::vector<double> got;
+        for (std::size_t sl = 0; sl < kPathologySlices; ++sl)
+          for (std::size_t i = 0; i < s.work.slice_pair_count[sl]; ++i) {
+            const PathologyPair& pp = s.work.pathology_pairs[sl * kPairsPerSlice + i];
+            if (pp.node != v) continue;
+            const auto& tri = m.triangles[pp.triangle];
+            got.push_back(
+                (closest_on_triangle(s.position(v), s.position(tri[0]), s.position(tri[1]), s.position(tri[2])).point -
+                 s.position(v))
+                    .norm());
+          }
+        std::sort(got.begin(), got.end());
+        const std::vector<double> want = brute_force_pair_distances(m, s, v);
+        ASSERT_EQ(got, want) << "node " << v << ", closing " << closing;
+        full += want.size() == kPairsPerNode;
+        partial += !want.empty() && want.size() < kPairsPerNode;
+      }
+    }
+    EXPECT_GT(full, full_before);  // each kind was compared on full lists...
+  }
+  EXPECT_GT(partial, 0u);  // ...and partly filled ones were too
 }
 
 TEST(PathologyContact, AWallFaceUnderManyVerticesTakesNoMoreThanOneK) {
