@@ -49,6 +49,19 @@ void remember_rows(const std::vector<std::uint32_t>& nodes, const float* x, std:
     for (std::size_t c = 0; c < 3; ++c) ref[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
 }
 
+void remember_row(std::uint32_t v, const float* x, std::vector<float>& ref) {
+  for (std::size_t c = 0; c < 3; ++c) ref[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+}
+
+// Node v has moved more than kPairDrift from its pair reference (NaN counts as moved).
+bool drifted(const State& s, std::uint32_t v) {
+  const std::size_t j = 4 * std::size_t{v};
+  const float* x = s.x.data();
+  const float* p = s.work.pair_ref_x.data();
+  const float ex = x[j] - p[j], ey = x[j + 1] - p[j + 1], ez = x[j + 2] - p[j + 2];
+  return !(ex * ex + ey * ey + ez * ez <= kPairDrift * kPairDrift);
+}
+
 void clear_tool(State& s) {
   s.device_force_n.setZero();
   s.tissue_force_n.setZero();
@@ -440,22 +453,23 @@ double coupling_stiffness_limit(const HapticParams& h, double tick_s, double pla
 void maintain_bvh(const Model& m, State& s) {
   if (m.bvh.empty()) return;
   // One pass over the free collision nodes (fixed ones never move): has one left the margin the boxes
-  // were refit with, or drifted past kPairDrift since the pair epoch began? (NaN counts as moved.)
-  // Positions set by hand (set_position clears bvh_fresh) begin a new epoch too.
+  // were refit with, or has a wall node drifted past kPairDrift since the wall's pair epoch began?
+  // (NaN counts as moved.) Positions set by hand (set_position clears bvh_fresh) begin a new epoch
+  // too. A pathology vertex's own drift is measured from where it was last paired
+  // (update_pathology_pairs).
   bool stale = !s.work.bvh_fresh, new_epoch = stale || s.work.pair_epoch == 0;
-  const float limit2 = kBvhMargin * kBvhMargin, drift2 = kPairDrift * kPairDrift;
+  const float limit2 = kBvhMargin * kBvhMargin;
   const float* x = s.x.data();
   const float* r = s.work.bvh_ref_x.data();
-  const float* p = s.work.pair_ref_x.data();
   for (const std::uint32_t v : m.moving_collide_nodes) {
     const std::size_t j = 4 * std::size_t{v};
     const float dx = x[j] - r[j], dy = x[j + 1] - r[j + 1], dz = x[j + 2] - r[j + 2];
-    const float ex = x[j] - p[j], ey = x[j + 1] - p[j + 1], ez = x[j + 2] - p[j + 2];
     stale |= !(dx * dx + dy * dy + dz * dz <= limit2);
-    new_epoch |= !(ex * ex + ey * ey + ez * ez <= drift2);
+    new_epoch |= m.node_group[v] == 0 && drifted(s, v);
   }
   if (new_epoch) {
-    remember_rows(m.moving_collide_nodes, x, s.work.pair_ref_x);
+    for (const std::uint32_t v : m.moving_collide_nodes)
+      if (m.node_group[v] == 0) remember_row(v, x, s.work.pair_ref_x);
     ++s.work.pair_epoch;
   }
   if (!stale) return;
@@ -481,19 +495,39 @@ void update_tool_contact(const Model& m, State& s, double tick_s) {
 }
 
 void update_pathology_pairs(const Model& m, State& s) {
-  // One slice of the pathology's collision nodes per tick (every node re-paired each
+  // One slice of the pathology's collision nodes per tick (every node looked at each
   // kPathologySlices ticks, the cost spread evenly so no tick carries it all).
   const std::size_t slice = static_cast<std::size_t>(s.ticks % kPathologySlices);
-  // Paired in this epoch: nothing has moved more than kPairDrift since, so the pairs still hold.
-  if (s.work.slice_epoch[slice] == s.work.pair_epoch) return;
+  const bool usable = m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty();
+  // A vertex's pairs still hold while neither it nor the wall has moved more than kPairDrift since
+  // it was paired: the whole slice is re-paired in a new wall epoch, else only its vertices that
+  // drifted (the rest keep their pairs).
+  const bool wall_moved = s.work.slice_epoch[slice] != s.work.pair_epoch;
+  const auto in_slice = [&](std::size_t i) {
+    const std::uint32_t v = m.collide_nodes[i];
+    return m.node_group[v] != 0 && m.inv_mass_per_kg[v] > 0.0;
+  };
+  bool any = wall_moved;
+  for (std::size_t i = slice; usable && !any && i < m.collide_nodes.size(); i += kPathologySlices)
+    any = in_slice(i) && drifted(s, m.collide_nodes[i]);
+  if (!any) return;
   s.work.slice_epoch[slice] = s.work.pair_epoch;
   ++s.pair_slice_updates;
   PathologyPair* pairs = s.work.pathology_pairs.data() + slice * kPairsPerSlice;
-  std::size_t count = 0;
-  if (m.options.pathology_contact_n_per_m > 0.0 && !m.bvh.empty()) {
+  // The slice's pairs so far, in its vertices' order: those kept are copied back in place.
+  const std::size_t old_count = s.work.slice_pair_count[slice];
+  std::copy(pairs, pairs + old_count, s.scratch.old_pairs.begin());
+  std::size_t count = 0, cursor = 0;
+  if (usable) {
     for (std::size_t i = slice; i < m.collide_nodes.size(); i += kPathologySlices) {
+      if (!in_slice(i)) continue;
       const std::uint32_t v = m.collide_nodes[i];
-      if (m.node_group[v] == 0 || m.inv_mass_per_kg[v] <= 0.0) continue;
+      const bool repair = wall_moved || drifted(s, v);
+      for (; cursor < old_count && s.scratch.old_pairs[cursor].node == v; ++cursor)
+        if (!repair && count < kPairsPerSlice) pairs[count++] = s.scratch.old_pairs[cursor];
+      if (!repair) continue;
+      remember_row(v, s.x.data(), s.work.pair_ref_x);
+      ++s.pair_vertex_updates;
       const Vec3 x = node(s, v);
       if (!std::isfinite(x.squaredNorm())) continue;  // a blown-up tick: restored, nothing to pair
       std::array<NearFace, kPairsPerNode> nearest;

@@ -41,6 +41,7 @@ State make_state(const Model& model) {
   c.node_weight.assign(n, 0.0f);
   c.pair_contacts.resize(kMaxPathologyPairs);
   c.fused_stamp.assign(model.triangle_count(), 0u);
+  c.old_pairs.resize(kPairsPerSlice);
   c.fused_subtree_stamp.assign(model.bvh.size(), 0u);
   return s;
 }

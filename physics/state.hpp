@@ -15,10 +15,10 @@
 
 namespace hysim::physics {
 
-inline constexpr std::size_t kMaxToolShapes = 8;         //!< sphere tip + shaft + loop capsules
-inline constexpr std::size_t kMaxToolContacts = 2048;    //!< tool-triangle candidates kept per tick
-inline constexpr std::size_t kMaxPathologyPairs = 8192;  //!< vertex-triangle candidates kept (all slices)
-inline constexpr std::size_t kPathologySlices = 8;       //!< pathology nodes are re-paired one slice per tick
+inline constexpr std::size_t kMaxToolShapes = 8;          //!< sphere tip + shaft + loop capsules
+inline constexpr std::size_t kMaxToolContacts = 2048;     //!< tool-triangle candidates kept per tick
+inline constexpr std::size_t kMaxPathologyPairs = 16384;  //!< vertex-triangle candidates kept (all slices)
+inline constexpr std::size_t kPathologySlices = 16;       //!< pathology nodes are re-paired one slice per tick
 inline constexpr std::size_t kPairsPerSlice = kMaxPathologyPairs / kPathologySlices;
 //! [m] BVH boxes are refit grown by this margin, and only again once a collision node has moved
 //! farther from where they were refit: tissue creeps far less than this per tick, so most ticks
@@ -109,6 +109,7 @@ struct ContactScratch {
   std::vector<std::uint32_t>
       fused_stamp;  //!< per triangle: fused_mark when a fused neighbour of the node paired now, t
   std::vector<std::uint32_t> fused_subtree_stamp;  //!< per BVH node: fused_mark when all fused for that node, bvh
+  std::vector<PathologyPair> old_pairs;            //!< one slice's pairs before it is re-paired, kPairsPerSlice
   std::uint32_t fused_mark = 0;  //!< the node being paired's mark (all of fused_stamp is at or below it)
 };
 
@@ -124,8 +125,10 @@ struct StepWork {
   bool bvh_fresh = false;        //!< the boxes hold every collision node within kBvhMargin of bvh_ref_x
   std::array<PathologyPair, kMaxPathologyPairs> pathology_pairs{};  //!< slice k: [k * kPairsPerSlice, + count)
   std::array<std::size_t, kPathologySlices> slice_pair_count{};     //!< pairs held per slice
-  std::vector<float> pair_ref_x;  //!< positions of the collision nodes when the pair epoch began [m], 4n
-  std::uint64_t pair_epoch = 0;   //!< pair epochs begun so far (0: none yet)
+  //! [m] 4n: a wall node's position when the wall's pair epoch began, a pathology vertex's when it
+  //! was last paired (drift is measured from these)
+  std::vector<float> pair_ref_x;
+  std::uint64_t pair_epoch = 0;                               //!< the wall's pair epochs begun so far (0: none yet)
   std::array<std::uint64_t, kPathologySlices> slice_epoch{};  //!< epoch each slice was paired in (~0: never)
   int rest_ticks = 0;                                         //!< awake ticks at rest in a row
   double rest_pressure_ref_pa = 0.0;  //!< pressure when the rest ticks began / the scene fell asleep [Pa]
@@ -167,15 +170,16 @@ struct State {
   bool asleep = false;  //!< at rest: ticks skip the integration (SolverOptions::sleep_speed_m_s)
 
   // Counters: totals since make_state().
-  double time_s = 0.0;                   //!< simulated time [s]
-  std::uint64_t ticks = 0;               //!< step() calls that advanced
-  std::uint64_t blowups = 0;             //!< explosions detected and undone
-  std::uint64_t dropped_contacts = 0;    //!< candidates beyond the fixed capacities
-  std::uint64_t proxy_unsettled = 0;     //!< ticks whose god-object did not settle (kept the last proxy)
-  std::uint64_t bvh_refits = 0;          //!< BVH refits (most ticks need none)
-  std::uint64_t pair_slice_updates = 0;  //!< pathology slices re-paired (none while nothing moves)
-  std::uint64_t asleep_ticks = 0;        //!< ticks spent asleep
-  std::uint64_t sleeps = 0;              //!< times the scene fell asleep
+  double time_s = 0.0;                    //!< simulated time [s]
+  std::uint64_t ticks = 0;                //!< step() calls that advanced
+  std::uint64_t blowups = 0;              //!< explosions detected and undone
+  std::uint64_t dropped_contacts = 0;     //!< candidates beyond the fixed capacities
+  std::uint64_t proxy_unsettled = 0;      //!< ticks whose god-object did not settle (kept the last proxy)
+  std::uint64_t bvh_refits = 0;           //!< BVH refits (most ticks need none)
+  std::uint64_t pair_slice_updates = 0;   //!< pathology slices re-paired (none while nothing moves)
+  std::uint64_t pair_vertex_updates = 0;  //!< pathology vertices re-paired (those that moved, or all in a wall epoch)
+  std::uint64_t asleep_ticks = 0;         //!< ticks spent asleep
+  std::uint64_t sleeps = 0;               //!< times the scene fell asleep
 
   // Private working data: physics' own (see StepWork and ContactScratch).
   StepWork work;

@@ -331,6 +331,66 @@ TEST(PathologyContact, EachVertexPairsWithItsNearestUnfusedWallFacesAsBruteForce
   EXPECT_GT(partial, 0u);  // ...and partly filled ones were too
 }
 
+TEST(PathologyContact, OnlyAVertexThatMovedIsRePairedUntilTheWallMoves) {
+  const Model m = small_cavity(Pathology::polyp);
+  State s = make_state(m);
+  // Close the cavity onto the polyp (as above) and pair every slice.
+  Vec3 centre = Vec3::Zero();
+  double count = 0.0;
+  std::vector<std::uint32_t> vertices;
+  for (const std::uint32_t v : m.collide_nodes)
+    if (m.node_group[v] != 0) {
+      centre += m.rest_position(v), count += 1.0;
+      if (m.inv_mass_per_kg[v] > 0.0) vertices.push_back(v);
+    }
+  centre /= count;
+  for (std::uint32_t i = 0; i < m.node_count(); ++i)
+    if (m.inv_mass_per_kg[i] > 0.0 && m.node_group[i] == 0)
+      s.set_position(i, s.position(i) + 0.5 * (centre - s.position(i)));
+  const auto pair_all = [&] {
+    maintain_bvh(m, s);
+    for (std::uint64_t k = 0; k < kPathologySlices; ++k) {
+      s.ticks = k;
+      update_pathology_pairs(m, s);
+    }
+  };
+  const auto pairs_of = [&](std::uint32_t v) {
+    std::vector<std::uint32_t> t;
+    for (std::size_t sl = 0; sl < kPathologySlices; ++sl)
+      for (std::size_t i = 0; i < s.work.slice_pair_count[sl]; ++i)
+        if (s.work.pathology_pairs[sl * kPairsPerSlice + i].node == v)
+          t.push_back(s.work.pathology_pairs[sl * kPairsPerSlice + i].triangle);
+    return t;
+  };
+  pair_all();
+  EXPECT_EQ(s.pair_vertex_updates, vertices.size());
+  // A vertex with pairs moves 0.1 mm (inside the BVH margin, no refit): it alone is re-paired, and
+  // everyone else's pairs stay as they were.
+  std::uint32_t moved = vertices.front();
+  for (const std::uint32_t v : vertices)
+    if (!pairs_of(v).empty()) moved = v;
+  std::vector<std::vector<std::uint32_t>> before;
+  for (const std::uint32_t v : vertices) before.push_back(pairs_of(v));
+  s.x[4 * std::size_t{moved}] += 1e-4f;
+  const std::uint64_t updates = s.pair_vertex_updates;
+  pair_all();
+  EXPECT_EQ(s.pair_vertex_updates, updates + 1);
+  for (std::size_t k = 0; k < vertices.size(); ++k)
+    if (vertices[k] != moved) EXPECT_EQ(pairs_of(vertices[k]), before[k]) << vertices[k];
+  EXPECT_EQ(pairs_of(moved).size(), brute_force_pair_distances(m, s, moved).size());
+  // Nothing moves: nothing is re-paired.
+  pair_all();
+  EXPECT_EQ(s.pair_vertex_updates, updates + 1);
+  // A wall node moves 0.1 mm: a new wall epoch, every vertex re-paired.
+  for (std::uint32_t i = 0; i < m.node_count(); ++i)
+    if (m.inv_mass_per_kg[i] > 0.0 && m.node_group[i] == 0) {
+      s.x[4 * std::size_t{i} + 1] += 1e-4f;
+      break;
+    }
+  pair_all();
+  EXPECT_EQ(s.pair_vertex_updates, updates + 1 + vertices.size());
+}
+
 TEST(PathologyContact, AWallFaceUnderManyVerticesTakesNoMoreThanOneK) {
   // Six pathology vertices behind one wall face, 0.3 mm deep: each pair is divided by the largest
   // summed weight among its nodes, so the face's nodes together take k * depth, not six times that,
