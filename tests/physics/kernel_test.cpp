@@ -376,7 +376,9 @@ TEST(PathologyContact, OnlyAVertexThatMovedIsRePairedUntilTheWallMoves) {
   pair_all();
   EXPECT_EQ(s.pair_vertex_updates, updates + 1);
   for (std::size_t k = 0; k < vertices.size(); ++k)
-    if (vertices[k] != moved) EXPECT_EQ(pairs_of(vertices[k]), before[k]) << vertices[k];
+    if (vertices[k] != moved) {
+      EXPECT_EQ(pairs_of(vertices[k]), before[k]) << vertices[k];
+    }
   EXPECT_EQ(pairs_of(moved).size(), brute_force_pair_distances(m, s, moved).size());
   // Nothing moves: nothing is re-paired.
   pair_all();
