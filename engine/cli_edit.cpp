@@ -16,6 +16,7 @@
 #include "engine/commands.hpp"
 #include "engine/edit_case.hpp"
 #include "engine/edit_view.hpp"
+#include "engine/edit_window.hpp"
 #include "engine/scene_files.hpp"
 #include "engine/scene_setup.hpp"
 #include "scenarios/case.hpp"
@@ -28,7 +29,7 @@ struct EditFlags {
   std::string case_file, seed, save, screenshot, exported;
   std::vector<std::string> sets;
   bool headless = false;
-  int width = 640, height = 480;
+  int width = 0, height = 0;  // [px] 0: 640 x 480 for the screenshot, 800 x 640 for the window
 };
 
 int bad_input(const std::string& message) {
@@ -112,7 +113,19 @@ int run_edit(const EditFlags& f) {
     if (const Status s = set_field(c, set.substr(0, eq), set.substr(eq + 1)); !s) return bad_input(s.error().message);
   }
 
-  (void)f.headless;  // the window comes with engine/edit_window.cpp
+  // A window when a display is there and --headless is not given (--save and --export name the
+  // files its buttons write).
+  const char* display = std::getenv("DISPLAY");
+  if (!f.headless && display != nullptr && *display != '\0') {
+    EditWindowOptions options;
+    if (!f.save.empty()) options.save = f.save;
+    if (!f.exported.empty()) options.exported = f.exported;
+    options.label = f.save.empty() ? std::string("edited case") : f.save;
+    options.screenshot = f.screenshot;
+    options.width = f.width > 0 ? f.width : 800;
+    options.height = f.height > 0 ? f.height : 640;
+    return run_edit_window(std::move(c), options);
+  }
   const std::string label = f.save.empty() ? std::string("edited case") : f.save;
   const EditBuild b = build_edit(c, label);
   if (!b.ok()) {
@@ -142,8 +155,8 @@ int run_edit(const EditFlags& f) {
       return kFailure;
     }
   if (!f.screenshot.empty())
-    if (const auto error =
-            render_edit_png(*b.scene, *b.session, outputs.stage(f.screenshot).string(), f.width, f.height)) {
+    if (const auto error = render_edit_png(*b.scene, *b.session, outputs.stage(f.screenshot).string(),
+                                           f.width > 0 ? f.width : 640, f.height > 0 ? f.height : 480)) {
       std::cerr << "hysim edit: --screenshot " << f.screenshot << ": " << *error << "\n";
       return kFailure;
     }
@@ -176,12 +189,10 @@ void add_edit_command(CLI::App& root, Commands& commands) {
   app->add_option("--export", flags->exported,
                   "Write the fused scene mesh as `hysim scene --out` does (.ply/.obj/.off/.stl)");
   app->add_option("--screenshot", flags->screenshot, "Write the endoscope view as a PNG (offscreen GL)");
-  app->add_option("--width", flags->width, "Screenshot width [px], 64-4096")
-      ->check(CLI::Range(64, 4096))
-      ->capture_default_str();
-  app->add_option("--height", flags->height, "Screenshot height [px], 64-4096")
-      ->check(CLI::Range(64, 4096))
-      ->capture_default_str();
+  app->add_option("--width", flags->width, "View width [px], 64-4096 (default 640 screenshot, 800 window)")
+      ->check(CLI::Range(64, 4096));
+  app->add_option("--height", flags->height, "View height [px], 64-4096 (default 480 screenshot, 640 window)")
+      ->check(CLI::Range(64, 4096));
   app->add_flag("--headless", flags->headless, "No window: apply, build, write and exit");
   commands.push_back({app, [flags] { return run_edit(*flags); }});
 }

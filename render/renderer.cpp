@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "render/geometry.hpp"
+#include "render/imgui_layer.hpp"
 #include "render/overlay.hpp"
 #include "render/shaders.hpp"
 
@@ -240,10 +241,13 @@ struct Renderer::Impl {
   Style style;
   ViewMode mode = ViewMode::endoscope;
   bool open = true;
+  bool ui = false;                 // Dear ImGui set up in this window
+  std::function<void()> ui_frame;  // the caller's widgets, per present()
 
   ~Impl() {
     if (window == nullptr) return;
     glfwMakeContextCurrent(window);
+    if (ui) imgui_layer::shutdown();
     mesh.destroy();
     blobs.destroy();
     tool.destroy();
@@ -395,6 +399,9 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   if (options.width < 64 || options.width > 4096 || options.height < 64 || options.height > 4096)
     return fail(ErrorKind::bad_input, "renderer size " + std::to_string(options.width) + "x" +
                                           std::to_string(options.height) + " px outside [64, 4096]");
+  if (options.ui_width < 0 || options.ui_width > 2048)
+    return fail(ErrorKind::bad_input,
+                "renderer interface band " + std::to_string(options.ui_width) + " px outside [0, 2048]");
   if (!(options.supersampling >= 0.5f && options.supersampling <= 2.0f))
     return fail(ErrorKind::bad_input,
                 "renderer supersampling " + std::to_string(options.supersampling) + " outside [0.5, 2]");
@@ -416,7 +423,8 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   glfwWindowHint(GLFW_VISIBLE, options.window ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
   g_glfw_error.clear();
-  impl->window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+  const int band = options.window ? options.ui_width : 0;
+  impl->window = glfwCreateWindow(options.width + band, options.height, options.title.c_str(), nullptr, nullptr);
   if (impl->window == nullptr) {
     if (--g_glfw_users == 0) glfwTerminate();
     return fail(ErrorKind::device, "no OpenGL 3.3 core context: " + g_glfw_error);
@@ -465,11 +473,18 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
+    if (self->ui && imgui_layer::wants_keyboard()) return;  // typed into a text field
     for (std::size_t k = 0; k < kKeyCount; ++k)
       if (kGlfwKey[k] == key) ++self->presses[k];
     if (key == GLFW_KEY_O) self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
   });
+  if (band > 0) {
+    // After the renderer's key callback, so ImGui's callbacks chain to it.
+    if (!imgui_layer::init(r.window))
+      return fail(ErrorKind::device, "Dear ImGui cannot set up its GLFW/OpenGL3 backends");
+    r.ui = true;
+  }
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     return fail(ErrorKind::internal, "OpenGL error " + std::to_string(error) + " while setting up the renderer");
   return renderer;
@@ -591,10 +606,26 @@ void Renderer::present() {
   glfwMakeContextCurrent(r.window);
   int fw = 0, fh = 0;
   glfwGetFramebufferSize(r.window, &fw, &fh);
+  // The frame fills the window right of the interface band (the band scales with the framebuffer).
+  const int total = r.options.width + (r.ui ? r.options.ui_width : 0);
+  const int x0 = r.ui ? fw * r.options.ui_width / std::max(1, total) : 0;
+  if (r.ui) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fw, fh);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, r.output.fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, r.options.width, r.options.height, 0, 0, fw, fh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBlitFramebuffer(0, 0, r.options.width, r.options.height, x0, 0, fw, fh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (r.ui && r.ui_frame) {
+    glViewport(0, 0, fw, fh);
+    imgui_layer::begin_frame();
+    r.ui_frame();
+    imgui_layer::end_frame();
+  }
   glfwSwapBuffers(r.window);
   glfwPollEvents();
   r.open = glfwWindowShouldClose(r.window) == 0;
@@ -613,6 +644,10 @@ std::uint32_t Renderer::key_presses(Key key) const {
 
 void Renderer::set_title(const std::string& title) {
   if (impl_->options.window) glfwSetWindowTitle(impl_->window, title.c_str());
+}
+
+void Renderer::set_ui(std::function<void()> frame) {
+  if (impl_->ui) impl_->ui_frame = std::move(frame);
 }
 
 int Renderer::width() const { return impl_->options.width; }

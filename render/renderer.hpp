@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,6 +69,9 @@ struct RendererOptions {
   bool window = false;  //!< true: visible GLFW window; false: offscreen (hidden window + FBO)
   std::string title = "hysim";
   float supersampling = 1.0f;  //!< scene-pass resolution relative to the lens's centre magnification, [0.5, 2]
+  //! Window mode: a band this wide [px] on the window's left for a Dear ImGui interface (set_ui),
+  //! the frame shown to its right; 0: no interface, [0, 2048].
+  int ui_width = 0;
 };
 
 class Renderer {
@@ -104,6 +108,11 @@ class Renderer {
   std::uint32_t key_presses(Key key) const;
   //! Window mode: the window's title. Offscreen: no-op.
   void set_title(const std::string& title);
+  //! Window mode with a ui_width band: `frame` runs once per present(), after the frame is shown and
+  //! between Dear ImGui's NewFrame and Render, so it may call any ImGui widget (the GLFW and OpenGL3
+  //! backends are render's: the caller never touches GLFW or GL). While a widget has the keyboard
+  //! (a text field), O and Esc are the widget's. Offscreen or without a band: never called.
+  void set_ui(std::function<void()> frame);
 
   int width() const;
   int height() const;

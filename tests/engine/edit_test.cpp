@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/edit_case.hpp"
@@ -220,6 +222,41 @@ TEST(Edit, ScreenshotIsTheEndoscopeViewAtTheSizeAsked) {
   for (std::size_t i = 0; i < image->rgb.size(); i += 3)
     lit += (image->rgb[i] > 20 || image->rgb[i + 1] > 20 || image->rgb[i + 2] > 20) ? 1 : 0;
   EXPECT_GT(lit, image->rgb.size() / 3 / 10) << "at least a tenth of the pixels lit";
+  fs::remove_all(dir);
+}
+
+// The window opens, builds and draws the scene off its UI thread, and closes on Escape (real key
+// events through xdotool). Needs a display (xvfb-run) and xdotool, else skipped.
+TEST(Edit, TheWindowOpensDrawsAndClosesOnEscape) {
+  if (!have_display()) GTEST_SKIP() << "no display";
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+  const fs::path dir = temp_dir("window");
+  const std::string name = "window_" + std::to_string(::getpid()) + ".toml";
+  const std::string cmd = "cd " + testing::shell_quote(dir.string()) + " && (" +
+                          testing::shell_quote(std::string(HYSIM_BINARY_DIR) + "/engine/hysim") + " edit --save " +
+                          name + " > out.txt 2> err.txt < /dev/null; echo $? > rc.txt) &";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // The first build finishes on the worker while the window draws (bounded wait).
+  bool built = false;
+  for (int i = 0; i < 1200 && !built; ++i) {
+    built = read_file(dir / "out.txt").find("regenerated in") != std::string::npos;
+    if (!built) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(built) << read_file(dir / "err.txt");
+  const std::string focus = "xdotool search --sync --name '" + name + "' windowfocus --sync key Escape";
+  EXPECT_EQ(std::system(focus.c_str()), 0);
+  bool ended = false;
+  for (int i = 0; i < 600 && !ended; ++i) {
+    ended = !read_file(dir / "rc.txt").empty();
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(ended) << "the window did not close on Escape";
+  EXPECT_EQ(read_file(dir / "rc.txt"), "0\n") << read_file(dir / "err.txt");
+  const std::string out = read_file(dir / "out.txt");
+  const auto at = out.find("window closed after ");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_GT(std::stoull(out.substr(at + 20)), 0u) << out;
+  EXPECT_FALSE(fs::exists(dir / name)) << "nothing saved without the Save button";
   fs::remove_all(dir);
 }
 
