@@ -131,11 +131,9 @@ class SqliteHistory final : public HistoryBackend {
 
   Expected<bool> append(const HistoryEntry& e, const std::string& digest) override {
     sqlite3_stmt* st = nullptr;
-    const char* sql =
-        "INSERT OR IGNORE INTO sessions (digest, trainee, case_name, seed, build, date_utc, duration_s, economy, "
-        "resection, safety, visualisation, total, reference_total, complications, report_path, report_json) VALUES "
-        "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)";
-    if (sqlite3_prepare_v2(handle_, sql, -1, &st, nullptr) != SQLITE_OK)
+    const std::string sql = std::string("INSERT OR IGNORE INTO sessions (digest, ") + kSessionColumns +
+                            ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)";
+    if (sqlite3_prepare_v2(handle_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
       return fail("history database " + name_ + ": " + error());
     const auto text = [st](int i, const std::string& s) { sqlite3_bind_text(st, i, s.c_str(), -1, SQLITE_TRANSIENT); };
     const auto real = [st](int i, const std::optional<double>& v) {
@@ -144,19 +142,7 @@ class SqliteHistory final : public HistoryBackend {
       else
         sqlite3_bind_null(st, i);
     };
-    text(1, digest);
-    text(2, e.trainee);
-    text(3, e.case_name);
-    text(4, std::to_string(e.seed));
-    text(5, e.build);
-    text(6, e.date_utc);
-    real(7, e.duration_s);
-    for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
-    real(12, e.total);
-    real(13, e.reference_total);
-    text(14, e.complications);
-    text(15, e.report_path);
-    text(16, e.report_json);
+    bind_session_row(e, digest, std::to_string(e.seed), text, real);
     const int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) return fail("history database " + name_ + ": cannot append (" + error() + ")");
@@ -165,11 +151,10 @@ class SqliteHistory final : public HistoryBackend {
 
   Expected<std::vector<HistoryEntry>> sessions(const std::string& trainee, const std::string& case_name) override {
     sqlite3_stmt* st = nullptr;
-    const char* sql =
-        "SELECT trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, "
-        "total, reference_total, complications, report_path, report_json FROM sessions WHERE (?1 = '' OR trainee = "
-        "?1) AND (?2 = '' OR case_name = ?2) ORDER BY date_utc, id";
-    if (sqlite3_prepare_v2(handle_, sql, -1, &st, nullptr) != SQLITE_OK)
+    const std::string sql = std::string("SELECT ") + kSessionColumns +
+                            " FROM sessions WHERE (?1 = '' OR trainee = ?1) AND (?2 = '' OR case_name = ?2) ORDER BY "
+                            "date_utc, id";
+    if (sqlite3_prepare_v2(handle_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK)
       return fail("history database " + name_ + ": " + error());
     sqlite3_bind_text(st, 1, trainee.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 2, case_name.c_str(), -1, SQLITE_TRANSIENT);
@@ -184,20 +169,7 @@ class SqliteHistory final : public HistoryBackend {
     };
     int rc = 0;
     while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-      HistoryEntry e;
-      e.trainee = str(0);
-      e.case_name = str(1);
-      e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
-      e.build = str(3);
-      e.date_utc = str(4);
-      e.duration_s = sqlite3_column_double(st, 5);
-      for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
-      e.total = sqlite3_column_double(st, 10);
-      e.reference_total = opt(11);
-      e.complications = str(12);
-      e.report_path = str(13);
-      e.report_json = str(14);
-      out.push_back(std::move(e));
+      out.push_back(read_session_row(str, opt));
     }
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) return fail("history database " + name_ + ": " + error());

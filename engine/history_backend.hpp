@@ -5,8 +5,10 @@
 // Internal to engine/history.
 #pragma once
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,52 @@ Expected<std::unique_ptr<HistoryBackend>> open_postgres_history(const std::strin
 
 //! `text` (libpq's reason, which may quote the URI) with the passwords of URI `db` masked.
 std::string without_passwords(std::string text, const std::string& db);
+
+//! The session row's columns after `digest`, in the order both backends write (parameters 2..16)
+//! and read (columns 0..14) them.
+inline constexpr const char* kSessionColumns =
+    "trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, total, "
+    "reference_total, complications, report_path, report_json";
+
+//! Binds one session as parameters 1..16 (digest, then kSessionColumns): text(i, string) and
+//! real(i, optional<double>) bind parameter i.
+template <class Text, class Real>
+void bind_session_row(const HistoryEntry& e, const std::string& digest, const std::string& seed, Text&& text,
+                      Real&& real) {
+  text(1, digest);
+  text(2, e.trainee);
+  text(3, e.case_name);
+  text(4, seed);
+  text(5, e.build);
+  text(6, e.date_utc);
+  real(7, std::optional<double>(e.duration_s));
+  for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
+  real(12, std::optional<double>(e.total));
+  real(13, e.reference_total);
+  text(14, e.complications);
+  text(15, e.report_path);
+  text(16, e.report_json);
+}
+
+//! One session from a row of kSessionColumns: str(c) and opt(c) read column c as text and as an
+//! optional double.
+template <class Str, class Opt>
+HistoryEntry read_session_row(Str&& str, Opt&& opt) {
+  HistoryEntry e;
+  e.trainee = str(0);
+  e.case_name = str(1);
+  e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
+  e.build = str(3);
+  e.date_utc = str(4);
+  e.duration_s = opt(5).value_or(0.0);
+  for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
+  e.total = opt(10).value_or(0.0);
+  e.reference_total = opt(11);
+  e.complications = str(12);
+  e.report_path = str(13);
+  e.report_json = str(14);
+  return e;
+}
 
 //! The refusal of a database written by a newer hysim, the same for every backend.
 inline Error newer_schema_error(const std::string& name, int version) {

@@ -141,10 +141,9 @@ class PostgresHistory final : public HistoryBackend {
   }
 
   Expected<bool> append(const HistoryEntry& e, const std::string& digest) override {
-    const char* sql =
-        "INSERT INTO sessions (digest, trainee, case_name, seed, build, date_utc, duration_s, economy, resection, "
-        "safety, visualisation, total, reference_total, complications, report_path, report_json) VALUES ($1, $2, $3, "
-        "$4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16) ON CONFLICT (digest) DO NOTHING";
+    const std::string sql = std::string("INSERT INTO sessions (digest, ") + kSessionColumns +
+                            ") VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16) ON "
+                            "CONFLICT (digest) DO NOTHING";
     constexpr int n = 16;
     const std::string seed = std::to_string(e.seed);
     std::array<const char*, n> values{};
@@ -165,34 +164,21 @@ class PostgresHistory final : public HistoryBackend {
       reals[k] = float8_bytes(*v);
       values[k] = reals[k].data();
     };
-    text(1, digest);
-    text(2, e.trainee);
-    text(3, e.case_name);
-    text(4, seed);
-    text(5, e.build);
-    text(6, e.date_utc);
-    real(7, e.duration_s);
-    for (int g = 0; g < 4; ++g) real(8 + g, e.groups[g]);
-    real(12, e.total);
-    real(13, e.reference_total);
-    text(14, e.complications);
-    text(15, e.report_path);
-    text(16, e.report_json);
-    Result r(PQexecParams(conn_, sql, n, types.data(), values.data(), lengths.data(), formats.data(), 0));
+    bind_session_row(e, digest, seed, text, real);
+    Result r(PQexecParams(conn_, sql.c_str(), n, types.data(), values.data(), lengths.data(), formats.data(), 0));
     if (PQresultStatus(r.get()) != PGRES_COMMAND_OK) return failure("cannot append", r.get());
     return std::strcmp(PQcmdTuples(r.get()), "0") != 0;
   }
 
   Expected<std::vector<HistoryEntry>> sessions(const std::string& trainee, const std::string& case_name) override {
     // date_utc compared bytewise (COLLATE "C"), as SQLite's BINARY does, whatever the server's locale.
-    const char* sql =
-        "SELECT trainee, case_name, seed, build, date_utc, duration_s, economy, resection, safety, visualisation, "
-        "total, reference_total, complications, report_path, report_json FROM sessions WHERE ($1 = '' OR trainee = "
-        "$1) AND ($2 = '' OR case_name = $2) ORDER BY date_utc COLLATE \"C\", id";
+    const std::string sql = std::string("SELECT ") + kSessionColumns +
+                            " FROM sessions WHERE ($1 = '' OR trainee = $1) AND ($2 = '' OR case_name = $2) ORDER BY "
+                            "date_utc COLLATE \"C\", id";
     const std::array<Oid, 2> types = {kTextOid, kTextOid};
     const std::array<const char*, 2> values = {trainee.c_str(), case_name.c_str()};
     // Every column in binary: text as its bytes, doubles as their bits.
-    Result r(PQexecParams(conn_, sql, 2, types.data(), values.data(), nullptr, nullptr, 1));
+    Result r(PQexecParams(conn_, sql.c_str(), 2, types.data(), values.data(), nullptr, nullptr, 1));
     if (PQresultStatus(r.get()) != PGRES_TUPLES_OK) return failure("cannot be read", r.get());
     const PGresult* res = r.get();
     for (const int c : {5, 6, 7, 8, 9, 10, 11})
@@ -212,20 +198,7 @@ class PostgresHistory final : public HistoryBackend {
         if (PQgetisnull(res, row, c) || PQgetlength(res, row, c) != 8) return std::nullopt;
         return float8_value(PQgetvalue(res, row, c));
       };
-      HistoryEntry e;
-      e.trainee = str(0);
-      e.case_name = str(1);
-      e.seed = std::strtoull(str(2).c_str(), nullptr, 10);
-      e.build = str(3);
-      e.date_utc = str(4);
-      e.duration_s = opt(5).value_or(0.0);
-      for (int g = 0; g < 4; ++g) e.groups[g] = opt(6 + g);
-      e.total = opt(10).value_or(0.0);
-      e.reference_total = opt(11);
-      e.complications = str(12);
-      e.report_path = str(13);
-      e.report_json = str(14);
-      out.push_back(std::move(e));
+      out.push_back(read_session_row(str, opt));
     }
     return out;
   }
