@@ -132,6 +132,23 @@ constexpr double kDefaultFigo2Fraction = 0.6;
 constexpr double kDefaultPolypLengthMm = 10.0;
 constexpr double kDefaultPolypWidthMm = 5.0;
 
+// The octaves a pathology is designed with: its own, or its type's default.
+std::vector<pathology::PerturbationOctave> octaves_of(const PathologyParameters& p) {
+  if (p.octaves) return *p.octaves;
+  return pathology::default_octaves(p.type == PathologyType::myoma ? pathology::PathologyType::myoma
+                                                                   : pathology::PathologyType::polyp);
+}
+
+// "A:L,A:L" (amplitude:length per octave), "none" or "default", as `hysim generate --octaves` takes them.
+std::string octaves_text(const PathologyParameters& p) {
+  if (!p.octaves) return "default";
+  if (p.octaves->empty()) return "none";
+  std::string out;
+  for (const auto& o : *p.octaves)
+    out += (out.empty() ? "" : ",") + number_text(o.amplitude) + ":" + number_text(o.filter_length);
+  return out;
+}
+
 void fill_stalk(PathologyParameters& p) {
   if (p.stalk_width_mm > 0.0 && p.stalk_length_mm > 0.0) return;
   if (p.type == PathologyType::myoma) {
@@ -146,6 +163,7 @@ void fill_stalk(PathologyParameters& p) {
 void make_type(PathologyParameters& p, PathologyType type) {
   if (p.type == type) return;
   p.type = type;
+  p.octaves.reset();  // the new type's default perturbation
   p.stalk_width_mm = p.stalk_length_mm = 0.0;
   if (type == PathologyType::myoma) {
     if (!(p.diameter_mm > 0.0)) p.diameter_mm = kDefaultMyomaDiameterMm;
@@ -234,12 +252,19 @@ void pathology_fields(std::vector<EditField>& out, std::size_t k, const Patholog
     real("stalk_width_mm", scenarios::kStalkWidthMm, "mm");
     real("stalk_length_mm", scenarios::kStalkLengthMm, "mm");
   }
+  out.push_back(make_field(at + "perturbation", FieldKind::text));
+  const auto octaves = octaves_of(p);
+  for (std::size_t o = 0; o < octaves.size(); ++o) {
+    const std::string octave = "perturbation." + std::to_string(o + 1) + ".";
+    real(octave + "amplitude", scenarios::Limit{0.0, 0.25}, "");
+    real(octave + "length", scenarios::Limit{0.01, 0.5}, "");
+  }
 }
 
 // Every key a pathology may have, whatever its type.
 constexpr std::string_view kAllPathologyKeys[] = {
-    "type",        "location", "length_mm",           "width_mm",       "widths_mm",      "base", "split_tip",
-    "diameter_mm", "figo",     "intramural_fraction", "stalk_width_mm", "stalk_length_mm"};
+    "type",        "location", "length_mm",           "width_mm",       "widths_mm",       "base",        "split_tip",
+    "diameter_mm", "figo",     "intramural_fraction", "stalk_width_mm", "stalk_length_mm", "perturbation"};
 
 std::string join_choices(const std::vector<std::string>& choices) {
   std::string out;
@@ -334,6 +359,14 @@ std::string case_text(const EditCase& c) {
       w.key("pathology", "stalk_width_mm", number_text(p.stalk_width_mm));
       w.key("pathology", "stalk_length_mm", number_text(p.stalk_length_mm));
     }
+    if (p.octaves) {
+      std::string list;
+      for (const auto& o : *p.octaves)
+        list += std::string(list.empty() ? "" : ", ") + "{ amplitude = " + number_text(o.amplitude) +
+                ", length = " + number_text(o.filter_length) + " }";
+      w.comment("pathology.perturbation");
+      w.out += "perturbation = [" + list + "]\n";
+    }
   }
   return w.out;
 }
@@ -384,6 +417,16 @@ std::optional<std::string> field_value(const EditCase& c, std::string_view key) 
     if (n == "intramural_fraction") return number_text(p.intramural_fraction);
     if (n == "stalk_width_mm") return number_text(p.stalk_width_mm);
     if (n == "stalk_length_mm") return number_text(p.stalk_length_mm);
+    if (n == "perturbation") return octaves_text(p);
+    if (n.rfind("perturbation.", 0) == 0) {
+      const auto dot = n.find('.', 13);
+      const auto octaves = octaves_of(p);
+      const auto o = base::parse_unsigned(n.substr(13, dot == std::string::npos ? std::string::npos : dot - 13), 1, 8);
+      if (!o || dot == std::string::npos || o.value > octaves.size()) return std::nullopt;
+      const auto& octave = octaves[o.value - 1];
+      if (n.substr(dot + 1) == "amplitude") return number_text(octave.amplitude);
+      if (n.substr(dot + 1) == "length") return number_text(octave.filter_length);
+    }
     return std::nullopt;
   }
   const std::string& s = k->section;
@@ -535,6 +578,35 @@ Status set_field(EditCase& c, std::string_view key, std::string_view value) {
       p.stalk_width_mm = number;
     } else if (n == "stalk_length_mm") {
       p.stalk_length_mm = number;
+    } else if (n == "perturbation") {
+      if (text == "default") {
+        p.octaves.reset();
+      } else if (text == "none") {
+        p.octaves = std::vector<pathology::PerturbationOctave>{};
+      } else {
+        std::vector<pathology::PerturbationOctave> octaves;
+        std::istringstream items(text);
+        std::string item;
+        while (std::getline(items, item, ',')) {
+          const auto colon = item.find(':');
+          const auto amplitude = base::parse_real(item.substr(0, colon));
+          const auto length = colon == std::string::npos ? base::Parsed<double>{0.0, base::NumberProblem::empty}
+                                                         : base::parse_real(item.substr(colon + 1));
+          if (colon == std::string::npos || !amplitude || !length)
+            return fail(name + ": '" + text + "' is not a list of octaves (allowed: AMPLITUDE:LENGTH,... with " +
+                        "amplitude 0 to 0.25 and length 0.01 to 0.5, or none, or default)");
+          octaves.push_back({amplitude.value, length.value});
+        }
+        p.octaves = std::move(octaves);
+      }
+    } else if (n.rfind("perturbation.", 0) == 0) {
+      auto octaves = octaves_of(p);
+      const auto o = base::parse_unsigned(n.substr(13, n.find('.', 13) - 13), 1, octaves.size());
+      if (n.substr(n.rfind('.') + 1) == "amplitude")
+        octaves[o.value - 1].amplitude = number;
+      else
+        octaves[o.value - 1].filter_length = number;
+      p.octaves = std::move(octaves);
     }
     return {};
   }
@@ -584,6 +656,13 @@ std::string edit_key_of(std::string_view key_path) {
     const auto close = out.find(']');
     const auto n = base::parse_unsigned(out.substr(10, close - 10));
     if (close != std::string::npos && n) out = "pathology." + std::to_string(n.value + 1) + out.substr(close + 1);
+  }
+  // An octave of the perturbation is numbered from 1 as well; other list items belong to their key.
+  if (const auto at = out.find("perturbation["); at != std::string::npos) {
+    const auto close = out.find(']', at);
+    const auto n = base::parse_unsigned(out.substr(at + 13, close - at - 13));
+    if (close != std::string::npos && n)
+      out = out.substr(0, at) + "perturbation." + std::to_string(n.value + 1) + out.substr(close + 1);
   }
   if (const auto bracket = out.find('[', 1); bracket != std::string::npos) out = out.substr(0, bracket);
   return out;

@@ -2,12 +2,14 @@
 
 #include <imgui.h>
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -92,9 +94,12 @@ class Builder {
   std::thread thread_;  // last: started once everything it uses exists
 };
 
+// The header a field is under: "case", "task", "fluid", "organ" or "pathology.N".
 std::string section_of(const std::string& key) {
-  const auto dot = key.rfind('.');
-  return dot == std::string::npos ? std::string("case") : key.substr(0, dot);
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return "case";
+  if (key.rfind("pathology.", 0) == 0) return key.substr(0, key.find('.', dot + 1));
+  return key.substr(0, dot);
 }
 
 // The window's state between frames.
@@ -106,16 +111,16 @@ struct EditorUi {
   std::string status;              // the last save or export
   char save_path[512] = {};
   char export_path[512] = {};
-  char briefing[8192] = {};
-  char title[256] = {};
-  bool text_synced = false;
+  std::map<std::string, std::array<char, 8192>> texts;  // text fields' buffers, by key
+  std::string editing;                                  // the text field being typed into
 };
 
 void copy_text(char* out, std::size_t size, const std::string& text) { std::snprintf(out, size, "%s", text.c_str()); }
 
 // One field's control; returns the new value text when the user changed it.
 std::optional<std::string> control(EditorUi& ui, const EditField& f) {
-  const std::string label = f.key.substr(f.key.rfind('.') == std::string::npos ? 0 : f.key.rfind('.') + 1) +
+  const std::string section = section_of(f.key);
+  const std::string label = (f.key.rfind(section + ".", 0) == 0 ? f.key.substr(section.size() + 1) : f.key) +
                             (f.unit.empty() ? "" : " [" + f.unit + "]");
   const std::string value = field_value(ui.document, f.key).value_or("");
   ImGui::PushID(f.key.c_str());
@@ -157,14 +162,18 @@ std::optional<std::string> control(EditorUi& ui, const EditField& f) {
       break;
     }
     case FieldKind::text: {
-      const bool briefing = f.key == "briefing";
-      char* buffer = briefing ? ui.briefing : ui.title;
-      const std::size_t size = briefing ? sizeof ui.briefing : sizeof ui.title;
-      if (briefing)
-        ImGui::InputTextMultiline(label.c_str(), buffer, size, ImVec2(0, 60));
+      // The buffer follows the document except while it is being typed into; applied when left.
+      auto& buffer = ui.texts[f.key];
+      if (ui.editing != f.key) copy_text(buffer.data(), buffer.size(), value);
+      if (f.key == "briefing")
+        ImGui::InputTextMultiline(label.c_str(), buffer.data(), buffer.size(), ImVec2(0, 60));
       else
-        ImGui::InputText(label.c_str(), buffer, size);
-      if (ImGui::IsItemDeactivatedAfterEdit()) out = std::string(buffer);
+        ImGui::InputText(label.c_str(), buffer.data(), buffer.size());
+      if (ImGui::IsItemActive())
+        ui.editing = f.key;
+      else if (ui.editing == f.key)
+        ui.editing.clear();
+      if (ImGui::IsItemDeactivatedAfterEdit()) out = std::string(buffer.data());
       break;
     }
   }
@@ -227,8 +236,6 @@ int run_edit_window(EditCase document, const EditWindowOptions& options) {
   ui.document = std::move(document);
   copy_text(ui.save_path, sizeof ui.save_path, options.save);
   copy_text(ui.export_path, sizeof ui.export_path, options.exported);
-  copy_text(ui.title, sizeof ui.title, ui.document.title);
-  copy_text(ui.briefing, sizeof ui.briefing, ui.document.briefing);
   Builder builder(options.label);
   builder.request(ui.document, ui.generation);
   render::EndoscopeCamera camera;

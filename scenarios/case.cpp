@@ -388,6 +388,57 @@ void parse_split_tip(PathologyEntry& e, const toml::node& node, const PathologyF
                   "true | false | \"random\"");
 }
 
+// The perturbation: a list of { amplitude, length } octaves, fixed values, at most 8, amplitudes
+// summing to at most 0.25 (the designer's limits, pathology::validate).
+void parse_perturbation(PathologyEntry& e, const toml::node& node, const PathologyField&) {
+  const std::string path = e.key_path("perturbation");
+  const std::string allowed =
+      "a list of at most 8 { amplitude = 0 to 0.25, length = 0.01 to 0.5 } (amplitudes summing to at most 0.25), "
+      "or [] for none";
+  const auto* list = node.as_array();
+  if (!list) {
+    e.check.error(node, path, "expected a list of octaves, got " + std::string(type_name(node)), allowed);
+    return;
+  }
+  if (list->size() > 8) {
+    e.check.error(node, path, std::to_string(list->size()) + " octaves", allowed);
+    return;
+  }
+  static constexpr std::array<std::string_view, 2> kOctaveKeys{"amplitude", "length"};
+  std::vector<pathology::PerturbationOctave> octaves;
+  bool ok = true;
+  double total = 0.0;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    const auto* table = list->get(i)->as_table();
+    if (!table) {
+      e.check.error(*list->get(i), item, "expected { amplitude = ..., length = ... }", allowed);
+      ok = false;
+      continue;
+    }
+    const std::size_t before = e.check.count();
+    e.check.check_keys(*table, item, kOctaveKeys);
+    const toml::node* a = table->get("amplitude");
+    const toml::node* l = table->get("length");
+    if (!a) e.check.missing(*list->get(i), item, "amplitude", "", "0 to 0.25 (relative to the local radius)");
+    if (!l) e.check.missing(*list->get(i), item, "length", "", "0.01 to 0.5 (relative to the grid)");
+    std::optional<double> amplitude, length;
+    if (a) amplitude = e.check.number(*a, item + ".amplitude", Limit{0.0, 0.25}, "");
+    if (l) length = e.check.number(*l, item + ".length", Limit{0.01, 0.5}, "");
+    if (e.check.count() != before || !amplitude || !length) {
+      ok = false;
+      continue;
+    }
+    total += *amplitude;
+    octaves.push_back({*amplitude, *length});
+  }
+  if (ok && total > 0.25 + 1e-12) {
+    e.check.error(node, path, "the amplitudes sum to " + num(total), allowed);
+    ok = false;
+  }
+  if (ok) e.spec.perturbation = std::move(octaves);
+}
+
 void parse_figo(PathologyEntry& e, const toml::node& node, const PathologyField&) {
   e.figo_given = true;
   const std::string path = e.key_path("figo");
@@ -412,7 +463,7 @@ void parse_figo(PathologyEntry& e, const toml::node& node, const PathologyField&
 
 // Every key of a [[pathology]] entry and its parser, in the order they are read (widths_mm after
 // width_mm: both give the first width).
-constexpr std::array<PathologyField, 13> kPathologyFields{{
+constexpr std::array<PathologyField, 14> kPathologyFields{{
     {"type", parse_type},
     {"count", parse_count},
     {"location", parse_location},
@@ -426,6 +477,7 @@ constexpr std::array<PathologyField, 13> kPathologyFields{{
     {"intramural_fraction", parse_range, &PathologySpec::intramural_fraction, kIntramuralFraction, ""},
     {"stalk_width_mm", parse_range, &PathologySpec::stalk_width_mm, kStalkWidthMm, "mm"},
     {"stalk_length_mm", parse_range, &PathologySpec::stalk_length_mm, kStalkLengthMm, "mm"},
+    {"perturbation", parse_perturbation},
 }};
 constexpr auto kPathologyKeys = [] {
   std::array<std::string_view, kPathologyFields.size()> keys{};

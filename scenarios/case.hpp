@@ -70,6 +70,9 @@ struct PathologySpec {
   // Peduncle
   std::optional<Range> stalk_width_mm;
   std::optional<Range> stalk_length_mm;
+  //! The surface perturbation's octaves (fixed values); nullopt: the type's default octaves, empty:
+  //! the undistorted design.
+  std::optional<std::vector<pathology::PerturbationOctave>> perturbation;
 };
 
 //! A validated case.

@@ -12,6 +12,7 @@ PathologyParameters materialize(const PathologySpec& spec, PathologyType type, P
                                 const DimPicks& picks) {
   PathologyParameters p;
   p.type = type;
+  p.octaves = spec.perturbation;
   if (type == PathologyType::polyp) {
     p.base = base;
     if (spec.length_mm || !spec.width1_mm) {

@@ -10,6 +10,7 @@ pathology::PathologyParams to_designer(const PathologyParameters& p) {
   constexpr double kM = 1e-3;  // [m/mm]
   pathology::PathologyParams d;
   d.seed = p.shape_seed;
+  d.octaves = p.octaves;
   if (p.type == PathologyType::myoma) {
     d.type = pathology::PathologyType::myoma;
     d.myoma.diameter_m = p.diameter_mm * kM;
@@ -51,6 +52,7 @@ constexpr FlagKey kFlagKeys[] = {
     {"--split-tip", "split_tip"},
     {"--figo", "figo"},
     {"--base", "base"},
+    {"--octaves", "perturbation"},
 };
 
 Inconsistency from_designer(std::string message) {

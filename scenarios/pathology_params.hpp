@@ -32,6 +32,9 @@ struct PathologyParameters {
   double stalk_width_mm = 0.0;   //!< [mm]
   double stalk_length_mm = 0.0;  //!< [mm]
   std::uint64_t shape_seed = 0;  //!< seed of the designer's perturbation (drawn from the session seed)
+  //! The perturbation's octaves (amplitude relative to the local radius, filter length relative to
+  //! the grid); nullopt: the type's default (pathology::default_octaves), empty: undistorted.
+  std::optional<std::vector<pathology::PerturbationOctave>> octaves;
 };
 
 //! Depth of the tip's cleft relative to the length when split_tip is set (the designer allows

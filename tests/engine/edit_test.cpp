@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <chrono>
 #include <string>
 #include <thread>
 #include <vector>
@@ -112,6 +112,17 @@ TEST(EditCase, BadKeysAndValuesNameTheKey) {
   EXPECT_NE(s.error().message.find("did you mean \"bipolar\"?"), std::string::npos) << s.error().message;
   EXPECT_EQ(edit_key_of("pathology[0].widths_mm[1]"), "pathology.1.widths_mm");
   EXPECT_EQ(edit_key_of("organ.ap_depth_mm"), "organ.ap_depth_mm");
+  EXPECT_EQ(edit_key_of("pathology[1].perturbation[0].amplitude"), "pathology.2.perturbation.1.amplitude");
+  s = set_field(c, "pathology.1.perturbation", "0.1;0.2");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("not a list of octaves"), std::string::npos) << s.error().message;
+  // An octave out of the designer's range is validation's located diagnostic.
+  ASSERT_TRUE(set_field(c, "pathology.1.perturbation.1.amplitude", "0.3"));
+  const EditBuild b = build_edit(c, "x.toml");
+  ASSERT_FALSE(b.ok());
+  ASSERT_FALSE(b.diagnostics.empty());
+  EXPECT_EQ(b.error_key, "pathology.1.perturbation.1.amplitude") << b.error->message;
+  EXPECT_NE(b.error->message.find("x.toml:"), std::string::npos) << b.error->message;
 }
 
 // The saved case is a valid case file whose session scene is the editor's scene, to the bit.
@@ -119,9 +130,17 @@ TEST(EditCase, TheSavedTextIsAValidCaseAndASessionBuildsTheSameMesh) {
   EditCase c = default_edit_case();
   ASSERT_TRUE(set_field(c, "pathology.1.diameter_mm", "11"));
   ASSERT_TRUE(set_field(c, "seed", "5"));
+  // The surface perturbation, octave by octave (the type's default octaves until one is set).
+  EXPECT_EQ(field_value(c, "pathology.1.perturbation"), "default");
+  ASSERT_TRUE(set_field(c, "pathology.1.perturbation.1.amplitude", "0.08"));
+  ASSERT_TRUE(set_field(c, "pathology.1.perturbation.2.length", "0.12"));
+  EXPECT_EQ(field_value(c, "pathology.1.perturbation"), "0.08:0.25,0.015:0.12");
   const EditBuild b = build_edit(c, "edited.toml");
   ASSERT_TRUE(b.ok()) << b.error->message;
   EXPECT_NE(b.text.find("# Sphere diameter"), std::string::npos) << "the template's comments";
+  EXPECT_NE(b.text.find("perturbation = [{ amplitude = 0.08, length = 0.25 }, { amplitude = 0.015, length = 0.12 }]"),
+            std::string::npos)
+      << b.text;
   const scenarios::CaseLoad load = scenarios::parse_case(b.text, "edited.toml");
   ASSERT_TRUE(load.ok()) << scenarios::format_all(load.diagnostics);
   ASSERT_TRUE(load.spec->seed);

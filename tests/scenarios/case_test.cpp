@@ -245,7 +245,8 @@ TEST(CaseTemplate, DocumentsEveryKey) {
                           "figo",
                           "intramural_fraction",
                           "stalk_width_mm",
-                          "stalk_length_mm"})
+                          "stalk_length_mm",
+                          "perturbation"})
     EXPECT_NE(text.find(std::string(key) + (key[0] == '[' ? "" : " =")), std::string::npos) << key;
 }
 
