@@ -251,7 +251,8 @@ TEST(Edit, TheWindowOpensDrawsAndClosesOnEscape) {
   if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
   const fs::path dir = temp_dir("window");
   const std::string name = "window_" + std::to_string(::getpid()) + ".toml";
-  const std::string cmd = "cd " + testing::shell_quote(dir.string()) + " && (" +
+  // timeout: a window that never closes still ends, and the test with it.
+  const std::string cmd = "cd " + testing::shell_quote(dir.string()) + " && (timeout 300 " +
                           testing::shell_quote(std::string(HYSIM_BINARY_DIR) + "/engine/hysim") + " edit --save " +
                           name + " > out.txt 2> err.txt < /dev/null; echo $? > rc.txt) &";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
@@ -262,7 +263,7 @@ TEST(Edit, TheWindowOpensDrawsAndClosesOnEscape) {
     if (!built) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_TRUE(built) << read_file(dir / "err.txt");
-  const std::string focus = "xdotool search --sync --name '" + name + "' windowfocus --sync key Escape";
+  const std::string focus = "timeout 60 xdotool search --sync --name '" + name + "' windowfocus --sync key Escape";
   EXPECT_EQ(std::system(focus.c_str()), 0);
   bool ended = false;
   for (int i = 0; i < 600 && !ended; ++i) {
