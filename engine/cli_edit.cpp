@@ -81,8 +81,11 @@ std::string blame(const std::vector<std::string>& sets, const std::string& key) 
   for (auto it = sets.rbegin(); it != sets.rend() && !key.empty(); ++it) {
     std::string k = it->substr(0, it->find('='));
     if (k == "session.seed") k = "seed";
-    if (k == key || (key.rfind(k, 0) == 0 && key.size() > k.size() && key[k.size()] == '.'))
-      return "--set " + *it + ": ";
+    // The key itself, a part of it (widths_mm[1]), or the whole it is part of (an octave's sum).
+    const auto within = [](const std::string& part, const std::string& whole) {
+      return part.rfind(whole, 0) == 0 && part.size() > whole.size() && part[whole.size()] == '.';
+    };
+    if (k == key || within(key, k) || within(k, key)) return "--set " + *it + ": ";
   }
   return {};
 }
