@@ -12,20 +12,6 @@ namespace {
 
 Vec3 node(const State& s, std::uint32_t i) { return s.position(i); }
 
-// Squared distance [m^2] from p to the box of triangle tri at positions x (4 floats per node): a
-// lower bound of the squared distance to the triangle itself.
-double box_distance2(const float* x, const std::array<std::uint32_t, 3>& tri, const Vec3& p) {
-  double d2 = 0.0;
-  for (std::size_t k = 0; k < 3; ++k) {
-    const double a = x[4 * std::size_t{tri[0]} + k], b = x[4 * std::size_t{tri[1]} + k],
-                 c = x[4 * std::size_t{tri[2]} + k];
-    const double below = std::min({a, b, c}) - p[k], above = p[k] - std::max({a, b, c});
-    const double gap = std::max({below, above, 0.0});
-    d2 += gap * gap;
-  }
-  return d2;
-}
-
 // A bound compared with a closest-point distance is trusted only beyond this relative margin (both
 // are rounded), so the bound never drops a triangle the exact test would keep.
 constexpr double kBoundSlack = 1.0 + 1e-9;
@@ -43,14 +29,14 @@ void grow(Box& box, const Vec3& p, double r) {
   }
 }
 
-// Copies the (x, y, z) rows of `nodes` from x into ref (the positions a later drift is measured from).
-void remember_rows(const std::vector<std::uint32_t>& nodes, const float* x, std::vector<float>& ref) {
-  for (const std::uint32_t v : nodes)
-    for (std::size_t c = 0; c < 3; ++c) ref[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
-}
-
+// Copies the (x, y, z) row of node v, or of each of `nodes`, from x into ref (the positions a later drift
+// is measured from).
 void remember_row(std::uint32_t v, const float* x, std::vector<float>& ref) {
   for (std::size_t c = 0; c < 3; ++c) ref[4 * std::size_t{v} + c] = x[4 * std::size_t{v} + c];
+}
+
+void remember_rows(const std::vector<std::uint32_t>& nodes, const float* x, std::vector<float>& ref) {
+  for (const std::uint32_t v : nodes) remember_row(v, x, ref);
 }
 
 // Node v has moved more than kPairDrift from its pair reference (NaN counts as moved).
@@ -373,6 +359,7 @@ struct NearFace {
   std::uint32_t triangle;
 };
 
+// Squared distance [m^2] from p to box b: a lower bound of the squared distance to whatever b holds.
 double point_box_distance2(const Box& b, const Vec3& p) {
   double d2 = 0.0;
   for (std::size_t k = 0; k < 3; ++k) {
@@ -380,6 +367,18 @@ double point_box_distance2(const Box& b, const Vec3& p) {
     d2 += gap * gap;
   }
   return d2;
+}
+
+// The box of triangle tri at positions x (4 floats per node).
+Box triangle_box(const float* x, const std::array<std::uint32_t, 3>& tri) {
+  Box b;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const float a = x[4 * std::size_t{tri[0]} + k], c = x[4 * std::size_t{tri[1]} + k],
+                e = x[4 * std::size_t{tri[2]} + k];
+    b.lo[k] = std::min({a, c, e});
+    b.hi[k] = std::max({a, c, e});
+  }
+  return b;
 }
 
 std::size_t nearest_wall_faces(const Model& m, State& s, std::uint32_t v, const Vec3& x,
@@ -421,7 +420,7 @@ std::size_t nearest_wall_faces(const Model& m, State& s, std::uint32_t v, const 
       const auto& tri = m.triangles[t];
       if (m.triangle_group[t] != 0 || tri[0] == v || tri[1] == v || tri[2] == v) continue;
       if (sc.fused_stamp[t] == sc.fused_mark) continue;
-      if (box_distance2(s.x.data(), tri, x) > limit2()) continue;
+      if (point_box_distance2(triangle_box(s.x.data(), tri), x) > limit2()) continue;
       const TrianglePoint now = closest_on_triangle(x, node(s, tri[0]), node(s, tri[1]), node(s, tri[2]));
       const double d = (now.point - x).norm();
       if (d > kPathologyReach) continue;
