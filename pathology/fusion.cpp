@@ -357,96 +357,101 @@ double free_depth(const WorkMesh& work, const Placement& place) {
   return nearest;
 }
 
-Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, const Placement& place,
-                                        FusionStages* stages) {
-  const std::string what = describe(path) + " at " + to_string(place.region);
-  if (place.vertex >= w.mesh.vertex_count() || !w.cavity[place.vertex] || w.locked[place.vertex]) {
-    return fail(ErrorKind::internal, what + ": the origin point is not a free point of the cavity surface");
-  }
-  const Eigen::Matrix3d R = frame(place);
+namespace {
+
+// The hole the base needs: the pathology's frame at p and the removed ellipse's semi-axes.
+struct HolePlan {
+  Eigen::Matrix3d R;         // columns ex, ey, ez (the pathology's frame at p)
+  double rim_spacing_m = 0;  // mean spacing of the pathology's rim points [m]
+  double semi_axis_a_m = 0;  // removed ellipse on the tangent plane [m]
+  double semi_axis_b_m = 0;
+};
+
+// Where the base sits: Sigma, the rim's mean height over the tangent plane (the local level).
+struct SurfaceLevel {
+  double sigma_m = 0;  // [m] along the axis from p (negative: below)
+  Vec3 origin_m;       // [m] p moved onto Sigma
+};
+
+// The two rims in the tangent plane: R_organ projected, R_pathology with its outward normals.
+struct ProjectedRims {
+  std::vector<Vec2> organ, pathology, pathology_normals;
+};
+
+// The relaxation network: pathology surface nodes, then skeleton nodes, then the fixed organ rim.
+struct RimNetwork {
+  SpringNetwork net;
+  std::size_t surface_nodes = 0;
+  std::vector<Vec3> start_positions_m;  // before any relaxation [m]
+};
+
+// Stage: the hole for the base: the ellipse grown by a gap of about two rim spacings (at least
+// 15 %). A myoma cut below its equator overhangs its base: the hole takes in the overhang of its
+// lower half, so the fixed organ rim and the strip lie under it rather than through it (a stiff
+// myoma is not bent down onto the rim; docs/fusion.md).
+HolePlan plan_hole(const Pathology& path, const Placement& place) {
+  HolePlan plan;
+  plan.R = frame(place);
   const double a = path.socket_semi_axis_x_m, b = path.socket_semi_axis_y_m;
   const auto n_rim = static_cast<double>(path.rim.size());
-  const double rim_spacing = 2.0 * std::numbers::pi * std::sqrt(0.5 * (a * a + b * b)) / n_rim;
-  // Hole: the base ellipse grown by a gap of about two rim spacings (at least 15 %).
-  const double gap = std::max(2.0 * rim_spacing, 0.15 * std::max(a, b));
-  // A myoma cut below its equator overhangs its base: the hole takes in the overhang of its lower
-  // half, so the fixed organ rim and the strip lie under it rather than through it (a stiff myoma
-  // is not bent down onto the rim; docs/fusion.md).
+  plan.rim_spacing_m = 2.0 * std::numbers::pi * std::sqrt(0.5 * (a * a + b * b)) / n_rim;
+  const double gap = std::max(2.0 * plan.rim_spacing_m, 0.15 * std::max(a, b));
   double overhang = 1.0;
   if (path.type == PathologyType::myoma && a > 0 && b > 0) {
     for (const Vec3& x : path.surface.vertices_m)
       if (x.z() < 0.5 * path.height_m)
         overhang = std::max(overhang, std::sqrt((x.x() / a) * (x.x() / a) + (x.y() / b) * (x.y() / b)));
   }
-  const double ha = overhang * a + gap, hb = overhang * b + gap;
+  plan.semi_axis_a_m = overhang * a + gap;
+  plan.semi_axis_b_m = overhang * b + gap;
+  return plan;
+}
 
-  // The height must fit the free cavity depth in front of the origin.
-  const double depth = free_depth(w, place);
-  if (path.height_m > 0.9 * depth) {
-    return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: height " + mm(path.height_m) +
-                                             " exceeds 90 % of the free " + "depth " + mm(depth) +
-                                             " in front of the wall" + kRoomHint);
-  }
-  // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
-  const std::vector<Triangle> before_triangles =
-      path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
-  auto clock = std::chrono::steady_clock::now();
-  auto lap = [&clock]() {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - clock).count();
-    clock = now;
-    return ms;
-  };
-  double refine_ms = 0, cut_ms = 0, strip_ms = 0, relax_ms = 0;
-
-  // Refine around p to the rim's resolution, graded outwards.
-  const double radius = 2.0 * std::max(ha, hb) + 4.0 * rim_spacing;
-  refine_around(w, place.origin_m, radius, [&](double d) {
-    return d < std::max(ha, hb) + rim_spacing ? 1.2 * rim_spacing
-                                              : 1.2 * rim_spacing + 0.6 * (d - std::max(ha, hb) - rim_spacing);
-  });
-  refine_ms = lap();
-  // The origin vertex may have been split around: take the nearest free cavity vertex.
+// Stage: refine around p to the rim's resolution, graded outwards; the origin vertex may have been
+// split around, so the placement moves to the nearest free cavity vertex.
+Placement refine_at(WorkMesh& w, const Placement& place, const HolePlan& plan) {
+  const double spacing = plan.rim_spacing_m, h = std::max(plan.semi_axis_a_m, plan.semi_axis_b_m);
+  const double radius = 2.0 * h + 4.0 * spacing;
+  refine_around(w, place.origin_m, radius,
+                [&](double d) { return d < h + spacing ? 1.2 * spacing : 1.2 * spacing + 0.6 * (d - h - spacing); });
   Placement at = place;
-  {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v) {
-      if (!w.cavity[v] || w.locked[v]) continue;
-      const double d = (w.mesh.vertices_m[v] - place.origin_m).squaredNorm();
-      if (d < best) best = d, at.vertex = v;
-    }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v) {
+    if (!w.cavity[v] || w.locked[v]) continue;
+    const double d = (w.mesh.vertices_m[v] - place.origin_m).squaredNorm();
+    if (d < best) best = d, at.vertex = v;
   }
-  auto hole = cut_hole(w, at, R, ha, hb, what);
-  if (!hole) return hole.error();
-  const std::vector<std::uint32_t>& rim = hole->rim;
-  cut_ms = lap();
+  return at;
+}
 
-  // Transform T: Sigma at the rim's mean height over the tangent plane (the local surface level).
-  double sigma = 0;
-  for (auto v : rim) sigma += (R.transpose() * (w.mesh.vertices_m[v] - place.origin_m)).z();
-  sigma /= static_cast<double>(rim.size());
-  // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
-  if (sigma + path.height_m > 0.9 * depth) {
-    return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: its top at " +
-                                             mm(sigma + path.height_m) +
-                                             " from the wall exceeds 90 % of the free depth " + mm(depth) + kRoomHint);
-  }
-  const Vec3 origin = place.origin_m + sigma * R.col(2);
-  auto to_local = [&](const Vec3& x) { return Vec3(R.transpose() * (x - origin)); };
-  auto to_organ = [&](const Vec3& x) { return Vec3(origin + R * x); };
+// Stage: Sigma from the hole's rim (transform T's level).
+SurfaceLevel surface_level(const WorkMesh& w, const Placement& place, const HolePlan& plan,
+                           const std::vector<std::uint32_t>& rim) {
+  SurfaceLevel level;
+  for (auto v : rim) level.sigma_m += (plan.R.transpose() * (w.mesh.vertices_m[v] - place.origin_m)).z();
+  level.sigma_m /= static_cast<double>(rim.size());
+  level.origin_m = place.origin_m + level.sigma_m * plan.R.col(2);
+  return level;
+}
 
-  // Project R_organ onto Sigma by rotating each point about its closest pathology rim segment.
+// Stage: project R_organ onto Sigma by rotating each point about its closest pathology rim segment.
+ProjectedRims project_rims(const WorkMesh& w, const Pathology& path, const HolePlan& plan, const SurfaceLevel& level,
+                           const std::vector<std::uint32_t>& rim) {
   const std::size_t n = path.rim.size(), m_rim = rim.size();
-  std::vector<Vec2> q(n), qn(n), p2(m_rim);
+  ProjectedRims out;
+  out.pathology.resize(n);
+  out.pathology_normals.resize(n);
+  out.organ.resize(m_rim);
+  auto& q = out.pathology;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3& x = path.surface.vertices_m[path.rim[j]];
     q[j] = Vec2(x.x(), x.y());
     Vec2 nn(path.normals[path.rim[j]].x(), path.normals[path.rim[j]].y());
     if (nn.norm() < 1e-6) nn = q[j];
-    qn[j] = nn.normalized();
+    out.pathology_normals[j] = nn.normalized();
   }
   for (std::size_t i = 0; i < m_rim; ++i) {
-    const Vec3 l = to_local(w.mesh.vertices_m[rim[i]]);
+    const Vec3 l = plan.R.transpose() * (w.mesh.vertices_m[rim[i]] - level.origin_m);
     double best = std::numeric_limits<double>::infinity();
     Vec2 projected = Vec2(l.x(), l.y());
     for (std::size_t j = 0; j < n; ++j) {
@@ -462,38 +467,41 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
         projected = Vec2(foot.x(), foot.y()) + rho * outward;
       }
     }
-    p2[i] = projected;
+    out.organ[i] = projected;
   }
-  const RimStrip strip = triangulate_rims(p2, q, qn);
-  strip_ms = lap();
+  return out;
+}
 
-  // Merge: pathology vertices (transformed), its triangles, the strip; drop the hole's triangles.
+// Stage: merge: the pathology's vertices (transformed) and triangles, the strip; the hole's
+// triangles dropped and its rim locked. Returns the fused record without relaxation results.
+FusedPathology merge(WorkMesh& w, const Pathology& path, const Placement& place, const HolePlan& plan,
+                     const SurfaceLevel& level, const Hole& hole, const RimStrip& strip, FusionStages* stages) {
+  const std::vector<std::uint32_t>& rim = hole.rim;
+  const std::size_t m_rim = rim.size();
   FusedPathology fused;
   fused.type = path.type;
   fused.params = path.params;
   fused.region = place.region;
   fused.origin_m = place.origin_m;
-  fused.axis = R.col(2);
-  fused.socket_depth_m = -sigma;
+  fused.axis = plan.R.col(2);
+  fused.socket_depth_m = -level.sigma_m;
   fused.height_m = path.height_m;
-  fused.hole_semi_axes_m[0] = ha;
-  fused.hole_semi_axes_m[1] = hb;
+  fused.hole_semi_axes_m[0] = plan.semi_axis_a_m;
+  fused.hole_semi_axes_m[1] = plan.semi_axis_b_m;
   const auto base = static_cast<std::uint32_t>(w.mesh.vertex_count());
   fused.first_vertex = base;
   fused.vertex_count = static_cast<std::uint32_t>(path.surface.vertex_count());
   for (std::size_t v = 0; v < path.surface.vertex_count(); ++v) {
-    w.add_vertex(to_organ(path.surface.vertices_m[v]),
+    w.add_vertex(level.origin_m + plan.R * path.surface.vertices_m[v],
                  path.surface.tissue.empty() ? Tissue(path.type == PathologyType::myoma ? Tissue::myoma : Tissue::polyp)
                                              : path.surface.tissue[v],
                  place.region, false, true);
   }
-  {
-    std::vector<Triangle> kept;
-    kept.reserve(w.mesh.triangle_count() + path.surface.triangle_count() + m_rim + n);
-    for (std::size_t t = 0; t < w.mesh.triangle_count(); ++t)
-      if (!hole->removed[t]) kept.push_back(w.mesh.triangles[t]);
-    w.mesh.triangles = std::move(kept);
-  }
+  std::vector<Triangle> kept;
+  kept.reserve(w.mesh.triangle_count() + path.surface.triangle_count() + m_rim + path.rim.size());
+  for (std::size_t t = 0; t < w.mesh.triangle_count(); ++t)
+    if (!hole.removed[t]) kept.push_back(w.mesh.triangles[t]);
+  w.mesh.triangles = std::move(kept);
   for (auto v : rim) w.locked[v] = 1;
   for (const Triangle& t : path.surface.triangles) w.mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   if (stages) stages->before_merge = w.mesh;
@@ -506,13 +514,25 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   if (stages) stages->rim_connections = w.mesh;
   for (auto v : rim) fused.organ_rim.push_back(v);
   for (auto v : path.rim) fused.pathology_rim.push_back(base + v);
+  return fused;
+}
 
-  // Relaxation network: pathology surface + skeleton free, organ rim fixed.
+// Stage: relax: the pathology's surface and skeleton free, the organ rim fixed, pulled onto the
+// rim by zero-length springs, softened until no strip or pathology triangle flips or loses more
+// than half its quality (the pull must not crumple the pathology's lower rings onto themselves).
+// Records the pull's stiffness and the relaxation's figures in `fused`.
+RimNetwork relax_rim_springs(const WorkMesh& w, const Pathology& path, const HolePlan& plan, const SurfaceLevel& level,
+                             const RimStrip& strip, FusedPathology& fused) {
+  const std::vector<std::uint32_t>& rim = fused.organ_rim;
+  const std::size_t m_rim = rim.size();
+  const std::uint32_t base = fused.first_vertex;
+  RimNetwork out;
+  SpringNetwork& net = out.net;
   const std::size_t ns = path.surface.vertex_count();
-  SpringNetwork net;
+  out.surface_nodes = ns;
   net.position_m.reserve(ns + path.skeleton_m.size() + m_rim);
   for (std::size_t v = 0; v < ns; ++v) net.position_m.push_back(w.mesh.vertices_m[base + v]);
-  for (const auto& s : path.skeleton_m) net.position_m.push_back(to_organ(s));
+  for (const auto& s : path.skeleton_m) net.position_m.push_back(level.origin_m + plan.R * s);
   const auto rim_node0 = static_cast<std::uint32_t>(net.position_m.size());
   for (auto v : rim) net.position_m.push_back(w.mesh.vertices_m[v]);
   net.fixed.assign(net.position_m.size(), 0);
@@ -523,9 +543,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   const std::size_t pathology_springs = net.springs.size();
   const double k_surface = mean_stiffness(model, physics::SpringKind::surface);
-  const std::vector<Vec3> start_positions = net.position_m;
-  // Zero-length springs, softened until no strip or pathology triangle flips or loses more than
-  // half its quality: the pull must not crumple the pathology's lower rings onto themselves.
+  out.start_positions_m = net.position_m;
   std::vector<Triangle> watched;  // strip triangles, then the pathology's, as network node ids
   for (const auto& t : strip.triangles) {
     auto node = [&](std::uint32_t k) { return k < m_rim ? rim_node0 + k : path.rim[k - m_rim]; };
@@ -545,7 +563,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     quality_before.push_back(watched_quality(t));
     normal_before.push_back(watched_normal(t));
   }
-  const double tolerance = 1e-3 * rim_spacing;
+  const double tolerance = 1e-3 * plan.rim_spacing_m;
   double factor = 0.25;
   RelaxResult relaxed;
   bool relaxed_ok = false;
@@ -560,7 +578,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   };
   for (int attempt = 0; attempt < 4 && !relaxed_ok; ++attempt, factor *= 0.5) {
     pull = factor;
-    net.position_m = start_positions;
+    net.position_m = out.start_positions_m;
     net.springs.resize(pathology_springs);
     for (const auto& c : strip.connections)
       net.springs.push_back({rim_node0 + c[0], path.rim[c[1]], 0.0, factor * k_surface});
@@ -570,167 +588,188 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   if (!relaxed_ok) {  // no pull at all: the strip as the DP made it
     pull = 0.0;
-    net.position_m = start_positions;
+    net.position_m = out.start_positions_m;
     net.springs.resize(pathology_springs);
     relaxed = RelaxResult{};
   }
-  relax_ms = lap();
   fused.fusion_stiffness_n_per_m = pull > 0 ? pull * k_surface : 0.25 * k_surface;
   fused.relax_diagnostic_force_n = max_free_force(net);
   fused.relax_iterations = relaxed.iterations;
   fused.relax_residual_n = relaxed.residual_n;
+  return out;
+}
 
-  // Collisions, Table 1. The corrections relax to 1e-3 of the rim spacing (~1 um), like the rim
-  // springs: far below what is seen or felt; 10 nm cost hundreds of sweeps per round.
-  const double clearance = std::max(1e-4, 0.5 * rim_spacing);
-  const double collision_tolerance = 1e-3 * rim_spacing;
-  if (path.type == PathologyType::myoma) {
-    // Myoma: every pathology point fixed; the cavity surface is corrected by organ edge springs.
-    const TriangleMesh closed = closed_pathology(
-        std::vector<Vec3>(net.position_m.begin(), net.position_m.begin() + static_cast<std::ptrdiff_t>(ns)), path);
-    const MeshQuery myoma(closed);
-    const Sphere sphere = enclosing(net.position_m, 0, ns);
-    const Vec3 centre = sphere.centre;
-    const double bound = sphere.radius_m;
-    const double reach = bound + 4.0 * rim_spacing + w.wall_thickness_m;
-    std::vector<std::uint32_t> region_nodes;  // organ vertices that may move
-    std::unordered_map<std::uint32_t, std::uint32_t> node_of;
-    const auto organ_count = static_cast<std::uint32_t>(base);
-    for (std::uint32_t v = 0; v < organ_count; ++v) {
-      if (!w.cavity[v] || w.locked[v] || (v < hole->removed_v.size() && hole->removed_v[v])) continue;
-      if ((w.mesh.vertices_m[v] - centre).norm() < reach && !w.locked[v]) {
-        node_of[v] = static_cast<std::uint32_t>(region_nodes.size());
-        region_nodes.push_back(v);
-      }
+}  // namespace
+
+namespace {
+
+// What a collision stage moved: how many points, and the largest move.
+struct CollisionOutcome {
+  std::size_t corrected = 0;
+  double max_move_m = 0.0;  // [m]
+};
+
+// The corrections relax to 1e-3 of the rim spacing (~1 um), like the rim springs: far below what
+// is seen or felt; 10 nm cost hundreds of sweeps per round.
+double clearance_of(const HolePlan& plan) { return std::max(1e-4, 0.5 * plan.rim_spacing_m); }
+
+// Stage: myoma collisions (Table 1): every pathology point fixed; the cavity surface near it is
+// pushed out of the myoma and corrected by the organ's edge springs, at most half a wall thickness.
+Expected<CollisionOutcome> resolve_myoma_collisions(WorkMesh& w, const Pathology& path, const RimNetwork& network,
+                                                    const Hole& hole, const HolePlan& plan, std::uint32_t base,
+                                                    const std::string& what) {
+  const std::size_t ns = network.surface_nodes;
+  const double clearance = clearance_of(plan), collision_tolerance = 1e-3 * plan.rim_spacing_m;
+  const TriangleMesh closed =
+      closed_pathology(std::vector<Vec3>(network.net.position_m.begin(),
+                                         network.net.position_m.begin() + static_cast<std::ptrdiff_t>(ns)),
+                       path);
+  const MeshQuery myoma(closed);
+  const Sphere sphere = enclosing(network.net.position_m, 0, ns);
+  const Vec3 centre = sphere.centre;
+  const double bound = sphere.radius_m;
+  const double reach = bound + 4.0 * plan.rim_spacing_m + w.wall_thickness_m;
+  std::vector<std::uint32_t> region_nodes;  // organ vertices that may move
+  std::unordered_map<std::uint32_t, std::uint32_t> node_of;
+  for (std::uint32_t v = 0; v < base; ++v) {
+    if (!w.cavity[v] || w.locked[v] || (v < hole.removed_v.size() && hole.removed_v[v])) continue;
+    if ((w.mesh.vertices_m[v] - centre).norm() < reach && !w.locked[v]) {
+      node_of[v] = static_cast<std::uint32_t>(region_nodes.size());
+      region_nodes.push_back(v);
     }
-    std::vector<Vec3> original(region_nodes.size());
-    for (std::size_t k = 0; k < region_nodes.size(); ++k) original[k] = w.mesh.vertices_m[region_nodes[k]];
-    SpringNetwork organ_net;
-    std::vector<std::uint8_t> contact(region_nodes.size(), 0);
-    std::size_t corrected = 0;
-    for (int round = 0; round < 8; ++round) {
-      bool any = false;
-      for (std::size_t k = 0; k < region_nodes.size(); ++k) {
-        const Vec3 x = w.mesh.vertices_m[region_nodes[k]];
-        // Outside the bounding sphere by more than the clearance: neither inside nor too close.
-        if ((x - centre).norm() > bound + clearance) continue;
-        const auto c = myoma.closest(x);
-        if (myoma.inside(x) || c.distance_m < clearance) {
-          if (std::getenv("HYSIM_DEBUG_FUSION") && round == 0)
-            std::fprintf(stderr, "contact v %u sd %g mm dist-to-centre %g mm bound %g\n", region_nodes[k],
-                         c.signed_distance_m * 1e3, (x - centre).norm() * 1e3, bound * 1e3);
-          // Out along the surface normal of the closest point, or radially from the centre.
-          Vec3 out = myoma.face_normal(c.triangle);
-          if ((x - centre).dot(out) < 0) out = (x - centre).normalized();
-          w.mesh.vertices_m[region_nodes[k]] = c.point + clearance * out;
-          if (!contact[k]) ++corrected;
-          contact[k] = 1;
-          any = true;
-        }
-      }
-      if (!any) break;
-      // Relax the organ's edge springs with the contact points held.
-      organ_net = SpringNetwork{};
-      std::unordered_map<std::uint32_t, std::uint32_t> local_of = node_of;
-      organ_net.position_m.reserve(region_nodes.size());
-      for (auto v : region_nodes) organ_net.position_m.push_back(w.mesh.vertices_m[v]);
-      organ_net.fixed = contact;
-      std::unordered_set<std::uint64_t> seen;
-      for (const Triangle& t : w.mesh.triangles) {
-        for (std::size_t e = 0; e < 3; ++e) {
-          const std::uint32_t va = t[e], vb = t[(e + 1) % 3];
-          const std::uint64_t key = undirected(va, vb);
-          if (!seen.insert(key).second) continue;
-          auto ia = local_of.find(va), ib = local_of.find(vb);
-          if (ia == local_of.end() && ib == local_of.end()) continue;
-          // Edges to vertices outside the region: add the outside vertex as a fixed node.
-          for (auto* it : {&ia, &ib}) {
-            if (*it == local_of.end()) {
-              const std::uint32_t outside = (it == &ia) ? va : vb;
-              const auto idx = static_cast<std::uint32_t>(organ_net.position_m.size());
-              organ_net.position_m.push_back(w.mesh.vertices_m[outside]);
-              organ_net.fixed.push_back(1);
-              *it = local_of.emplace(outside, idx).first;
-            }
-          }
-          const Vec3 ra = ia->second < original.size() ? original[ia->second] : organ_net.position_m[ia->second];
-          const Vec3 rb = ib->second < original.size() ? original[ib->second] : organ_net.position_m[ib->second];
-          organ_net.springs.push_back({ia->second, ib->second, (ra - rb).norm(), 1.0});
-        }
-      }
-      relax(organ_net, 300, collision_tolerance);
-      for (std::size_t k = 0; k < region_nodes.size(); ++k)
-        w.mesh.vertices_m[region_nodes[k]] = organ_net.position_m[k];
-    }
-    double largest = 0;
-    for (std::size_t k = 0; k < region_nodes.size(); ++k)
-      largest = std::max(largest, (w.mesh.vertices_m[region_nodes[k]] - original[k]).norm());
-    fused.collision_corrected = corrected;
-    fused.collision_max_move_m = largest;
-    if (largest > 0.5 * w.wall_thickness_m) {
-      return fail(ErrorKind::does_not_fit, what + " pushes the cavity wall by " + mm(largest) +
-                                               ", more than half the wall thickness " + mm(w.wall_thickness_m) +
-                                               ": the cavity is too small for it here");
-    }
-  } else {
-    // Polyp: the organ stays; only the polyp's springs relax around the points pushed back.
-    // The organ as it was, restricted to the triangles near the polyp: a point whose closest
-    // surface is nearer than `reach` finds it among them, so its pseudonormal sign is exact; a
-    // point farther than half a wall from every surface is in the free cavity (the height check
-    // above keeps the polyp from crossing a whole wall).
-    const double reach = 0.5 * w.wall_thickness_m;
-    const Sphere sphere = enclosing(net.position_m, 0, ns);
-    const Vec3 centre = sphere.centre;
-    const double bound = sphere.radius_m;
-    // A triangle within `reach` of a point within `bound` has a corner within bound + reach plus
-    // one edge; the longest edge near the polyp covers that (and the rounds move it by a clearance).
-    double longest_edge = 0.0;
-    for (const Triangle& t : before_triangles) {
-      bool close = false;
-      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * reach;
-      if (!close) continue;
-      for (std::size_t k = 0; k < 3; ++k)
-        longest_edge = std::max(longest_edge, (w.mesh.vertices_m[t[k]] - w.mesh.vertices_m[t[(k + 1) % 3]]).norm());
-    }
-    TriangleMesh nearby;
-    nearby.vertices_m = w.mesh.vertices_m;
-    const double keep = bound + reach + longest_edge + clearance;
-    for (const Triangle& t : before_triangles) {
-      bool close = false;
-      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < keep;
-      if (close) nearby.triangles.push_back(t);
-    }
-    const std::optional<MeshQuery> before =
-        nearby.triangles.empty() ? std::nullopt : std::optional<MeshQuery>(std::in_place, nearby);
-    const std::uint32_t points = path.params.points;
-    std::vector<std::uint8_t> contact(ns, 0);
-    std::size_t corrected = 0;
-    double largest = 0;
-    for (int round = 0; round < 8; ++round) {
-      bool any = false;
-      for (std::uint32_t v = 2 * points; v < ns && before; ++v) {
-        const auto c = before->closest(net.position_m[v]);
-        if (c.distance_m < reach && c.signed_distance_m < clearance) {
-          const Vec3 target = c.point + clearance * before->face_normal(c.triangle);
-          largest = std::max(largest, (target - start_positions[v]).norm());
-          net.position_m[v] = target;
-          if (!contact[v]) ++corrected;
-          contact[v] = 1;
-          net.fixed[v] = 1;
-          any = true;
-        }
-      }
-      if (!any) break;
-      relax(net, 300, collision_tolerance);
-    }
-    fused.collision_corrected = corrected;
-    fused.collision_max_move_m = largest;
-    fused.relax_residual_n = max_free_force(net);
   }
-  for (std::size_t v = 0; v < ns; ++v) w.mesh.vertices_m[base + v] = net.position_m[v];
-  for (std::size_t k = 0; k < path.skeleton_m.size(); ++k) fused.skeleton_m.push_back(net.position_m[ns + k]);
+  std::vector<Vec3> original(region_nodes.size());
+  for (std::size_t k = 0; k < region_nodes.size(); ++k) original[k] = w.mesh.vertices_m[region_nodes[k]];
+  SpringNetwork organ_net;
+  std::vector<std::uint8_t> contact(region_nodes.size(), 0);
+  CollisionOutcome outcome;
+  for (int round = 0; round < 8; ++round) {
+    bool any = false;
+    for (std::size_t k = 0; k < region_nodes.size(); ++k) {
+      const Vec3 x = w.mesh.vertices_m[region_nodes[k]];
+      // Outside the bounding sphere by more than the clearance: neither inside nor too close.
+      if ((x - centre).norm() > bound + clearance) continue;
+      const auto c = myoma.closest(x);
+      if (myoma.inside(x) || c.distance_m < clearance) {
+        // Out along the surface normal of the closest point, or radially from the centre.
+        Vec3 out = myoma.face_normal(c.triangle);
+        if ((x - centre).dot(out) < 0) out = (x - centre).normalized();
+        w.mesh.vertices_m[region_nodes[k]] = c.point + clearance * out;
+        if (!contact[k]) ++outcome.corrected;
+        contact[k] = 1;
+        any = true;
+      }
+    }
+    if (!any) break;
+    // Relax the organ's edge springs with the contact points held.
+    organ_net = SpringNetwork{};
+    std::unordered_map<std::uint32_t, std::uint32_t> local_of = node_of;
+    organ_net.position_m.reserve(region_nodes.size());
+    for (auto v : region_nodes) organ_net.position_m.push_back(w.mesh.vertices_m[v]);
+    organ_net.fixed = contact;
+    std::unordered_set<std::uint64_t> seen;
+    for (const Triangle& t : w.mesh.triangles) {
+      for (std::size_t e = 0; e < 3; ++e) {
+        const std::uint32_t va = t[e], vb = t[(e + 1) % 3];
+        const std::uint64_t key = undirected(va, vb);
+        if (!seen.insert(key).second) continue;
+        auto ia = local_of.find(va), ib = local_of.find(vb);
+        if (ia == local_of.end() && ib == local_of.end()) continue;
+        // Edges to vertices outside the region: add the outside vertex as a fixed node.
+        for (auto* it : {&ia, &ib}) {
+          if (*it == local_of.end()) {
+            const std::uint32_t outside = (it == &ia) ? va : vb;
+            const auto idx = static_cast<std::uint32_t>(organ_net.position_m.size());
+            organ_net.position_m.push_back(w.mesh.vertices_m[outside]);
+            organ_net.fixed.push_back(1);
+            *it = local_of.emplace(outside, idx).first;
+          }
+        }
+        const Vec3 ra = ia->second < original.size() ? original[ia->second] : organ_net.position_m[ia->second];
+        const Vec3 rb = ib->second < original.size() ? original[ib->second] : organ_net.position_m[ib->second];
+        organ_net.springs.push_back({ia->second, ib->second, (ra - rb).norm(), 1.0});
+      }
+    }
+    relax(organ_net, 300, collision_tolerance);
+    for (std::size_t k = 0; k < region_nodes.size(); ++k) w.mesh.vertices_m[region_nodes[k]] = organ_net.position_m[k];
+  }
+  for (std::size_t k = 0; k < region_nodes.size(); ++k)
+    outcome.max_move_m = std::max(outcome.max_move_m, (w.mesh.vertices_m[region_nodes[k]] - original[k]).norm());
+  if (outcome.max_move_m > 0.5 * w.wall_thickness_m) {
+    return fail(ErrorKind::does_not_fit, what + " pushes the cavity wall by " + mm(outcome.max_move_m) +
+                                             ", more than half the wall thickness " + mm(w.wall_thickness_m) +
+                                             ": the cavity is too small for it here");
+  }
+  return outcome;
+}
 
-  // Scene springs: the designer's, then the zero-length fusion springs.
+// Stage: polyp collisions (Table 1): the organ stays; the polyp's points that entered the wall
+// (the organ as it was before this fusion, `before`) are pushed back and held, and its springs
+// relax around them.
+CollisionOutcome resolve_polyp_collisions(const WorkMesh& w, const Pathology& path, const std::vector<Triangle>& before,
+                                          const HolePlan& plan, RimNetwork& network) {
+  SpringNetwork& net = network.net;
+  const std::size_t ns = network.surface_nodes;
+  const double clearance = clearance_of(plan), collision_tolerance = 1e-3 * plan.rim_spacing_m;
+  // The organ as it was, restricted to the triangles near the polyp: a point whose closest surface
+  // is nearer than `reach` finds it among them, so its pseudonormal sign is exact; a point farther
+  // than half a wall from every surface is in the free cavity (the height check keeps the polyp
+  // from crossing a whole wall).
+  const double reach = 0.5 * w.wall_thickness_m;
+  const Sphere sphere = enclosing(net.position_m, 0, ns);
+  const Vec3 centre = sphere.centre;
+  const double bound = sphere.radius_m;
+  // A triangle within `reach` of a point within `bound` has a corner within bound + reach plus one
+  // edge; the longest edge near the polyp covers that (and the rounds move it by a clearance).
+  double longest_edge = 0.0;
+  for (const Triangle& t : before) {
+    bool close = false;
+    for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * reach;
+    if (!close) continue;
+    for (std::size_t k = 0; k < 3; ++k)
+      longest_edge = std::max(longest_edge, (w.mesh.vertices_m[t[k]] - w.mesh.vertices_m[t[(k + 1) % 3]]).norm());
+  }
+  TriangleMesh nearby;
+  nearby.vertices_m = w.mesh.vertices_m;
+  const double keep = bound + reach + longest_edge + clearance;
+  for (const Triangle& t : before) {
+    bool close = false;
+    for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < keep;
+    if (close) nearby.triangles.push_back(t);
+  }
+  const std::optional<MeshQuery> organ =
+      nearby.triangles.empty() ? std::nullopt : std::optional<MeshQuery>(std::in_place, nearby);
+  const std::uint32_t points = path.params.points;
+  std::vector<std::uint8_t> contact(ns, 0);
+  CollisionOutcome outcome;
+  for (int round = 0; round < 8; ++round) {
+    bool any = false;
+    for (std::uint32_t v = 2 * points; v < ns && organ; ++v) {
+      const auto c = organ->closest(net.position_m[v]);
+      if (c.distance_m < reach && c.signed_distance_m < clearance) {
+        const Vec3 target = c.point + clearance * organ->face_normal(c.triangle);
+        outcome.max_move_m = std::max(outcome.max_move_m, (target - network.start_positions_m[v]).norm());
+        net.position_m[v] = target;
+        if (!contact[v]) ++outcome.corrected;
+        contact[v] = 1;
+        net.fixed[v] = 1;
+        any = true;
+      }
+    }
+    if (!any) break;
+    relax(net, 300, collision_tolerance);
+  }
+  return outcome;
+}
+
+// Stage: the relaxed pathology back into the mesh, and its scene springs: the designer's, then the
+// zero-length fusion springs.
+void write_back(WorkMesh& w, const Pathology& path, const RimNetwork& network, FusedPathology& fused) {
+  const std::size_t ns = network.surface_nodes;
+  const std::uint32_t base = fused.first_vertex;
+  for (std::size_t v = 0; v < ns; ++v) w.mesh.vertices_m[base + v] = network.net.position_m[v];
+  for (std::size_t k = 0; k < path.skeleton_m.size(); ++k) fused.skeleton_m.push_back(network.net.position_m[ns + k]);
+  const physics::Model& model = path.model;
   for (std::size_t s = 0; s < model.spring_count(); ++s) {
     auto map = [&](std::uint32_t node) {
       return node < ns ? base + node : kSkeletonNode | (node - static_cast<std::uint32_t>(ns));
@@ -739,36 +778,118 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
                              model.spring_k_n_per_m[s], model.spring_c_n_s_per_m[s], model.spring_kind[s],
                              model.spring_material[s]});
   }
+}
+
+void add_fusion_springs(const RimStrip& strip, const Pathology& path, FusedPathology& fused) {
   const physics::Material material =
       path.type == PathologyType::myoma ? physics::Material::myoma : physics::Material::polyp;
   for (const auto& c : strip.connections) {
-    fused.springs.push_back({rim[c[0]], base + path.rim[c[1]], 0.0, fused.fusion_stiffness_n_per_m, 0.0,
-                             physics::SpringKind::fusion, material});
+    fused.springs.push_back({fused.organ_rim[c[0]], fused.first_vertex + path.rim[c[1]], 0.0,
+                             fused.fusion_stiffness_n_per_m, 0.0, physics::SpringKind::fusion, material});
   }
-  // Local check: the new surface and what surrounds it must not intersect.
-  {
-    const Sphere sphere = enclosing(w.mesh.vertices_m, base, ns);
-    const Vec3 centre = sphere.centre;
-    double bound = sphere.radius_m;
-    for (auto v : rim) bound = std::max(bound, (w.mesh.vertices_m[v] - centre).norm());
-    TriangleMesh near;
-    near.vertices_m = w.mesh.vertices_m;
-    for (const Triangle& t : w.mesh.triangles) {
-      bool close = false;
-      for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * rim_spacing;
-      if (close) near.triangles.push_back(t);
-    }
-    if (auto hits = self_intersections(near, 1); hits.any()) {
-      return fail(ErrorKind::does_not_fit, what + " collides with the cavity wall here (" +
-                                               std::to_string(hits.pair_count) +
-                                               " intersecting triangle pairs after fusion)");
-    }
+}
+
+// Stage: the local check: the new surface and what surrounds it must not intersect.
+Status check_fused_surface(const WorkMesh& w, const FusedPathology& fused, const HolePlan& plan,
+                           const std::string& what) {
+  const Sphere sphere = enclosing(w.mesh.vertices_m, fused.first_vertex, fused.vertex_count);
+  const Vec3 centre = sphere.centre;
+  double bound = sphere.radius_m;
+  for (auto v : fused.organ_rim) bound = std::max(bound, (w.mesh.vertices_m[v] - centre).norm());
+  TriangleMesh near;
+  near.vertices_m = w.mesh.vertices_m;
+  for (const Triangle& t : w.mesh.triangles) {
+    bool close = false;
+    for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * plan.rim_spacing_m;
+    if (close) near.triangles.push_back(t);
   }
-  fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, lap()};
+  if (auto hits = self_intersections(near, 1); hits.any()) {
+    return fail(ErrorKind::does_not_fit, what + " collides with the cavity wall here (" +
+                                             std::to_string(hits.pair_count) +
+                                             " intersecting triangle pairs after fusion)");
+  }
+  return Status::ok();
+}
+
+// The height must fit the free cavity depth in front of the origin: from p before the hole is cut,
+// from Sigma (`level_m` above p) once it is.
+Status check_room(const Pathology& path, double depth_m, std::optional<double> level_m, const std::string& what) {
+  if (!level_m) {
+    if (!(path.height_m > 0.9 * depth_m)) return Status::ok();
+    return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: height " + mm(path.height_m) +
+                                             " exceeds 90 % of the free " + "depth " + mm(depth_m) +
+                                             " in front of the wall" + kRoomHint);
+  }
+  if (!(*level_m + path.height_m > 0.9 * depth_m)) return Status::ok();
+  return fail(ErrorKind::does_not_fit, what + " is larger than the cavity here: its top at " +
+                                           mm(*level_m + path.height_m) +
+                                           " from the wall exceeds 90 % of the free depth " + mm(depth_m) + kRoomHint);
+}
+
+// Milliseconds since the last lap.
+class Laps {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, const Placement& place,
+                                        FusionStages* stages) {
+  const std::string what = describe(path) + " at " + to_string(place.region);
+  if (place.vertex >= w.mesh.vertex_count() || !w.cavity[place.vertex] || w.locked[place.vertex]) {
+    return fail(ErrorKind::internal, what + ": the origin point is not a free point of the cavity surface");
+  }
+  const HolePlan plan = plan_hole(path, place);
+  const double depth = free_depth(w, place);
+  if (auto room = check_room(path, depth, std::nullopt, what); !room) return room.error();
+  // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
+  const std::vector<Triangle> before_triangles =
+      path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
+  Laps laps;
+  const Placement at = refine_at(w, place, plan);
+  const double refine_ms = laps.lap();
+  auto hole = cut_hole(w, at, plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, what);
+  if (!hole) return hole.error();
+  const double cut_ms = laps.lap();
+  // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
+  const SurfaceLevel level = surface_level(w, place, plan, hole->rim);
+  if (auto room = check_room(path, depth, level.sigma_m, what); !room) return room.error();
+  const ProjectedRims rims = project_rims(w, path, plan, level, hole->rim);
+  const RimStrip strip = triangulate_rims(rims.organ, rims.pathology, rims.pathology_normals);
+  const double strip_ms = laps.lap();
+  FusedPathology fused = merge(w, path, place, plan, level, *hole, strip, stages);
+  RimNetwork network = relax_rim_springs(w, path, plan, level, strip, fused);
+  const double relax_ms = laps.lap();
+  if (path.type == PathologyType::myoma) {
+    auto moved = resolve_myoma_collisions(w, path, network, *hole, plan, fused.first_vertex, what);
+    if (!moved) {
+      fused.collision_corrected = 0;
+      return moved.error();
+    }
+    fused.collision_corrected = moved->corrected;
+    fused.collision_max_move_m = moved->max_move_m;
+  } else {
+    const CollisionOutcome moved = resolve_polyp_collisions(w, path, before_triangles, plan, network);
+    fused.collision_corrected = moved.corrected;
+    fused.collision_max_move_m = moved.max_move_m;
+    fused.relax_residual_n = max_free_force(network.net);
+  }
+  write_back(w, path, network, fused);
+  add_fusion_springs(strip, path, fused);
+  if (auto checked = check_fused_surface(w, fused, plan, what); !checked) return checked.error();
+  fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, laps.lap()};
   if (stages) stages->after_relaxation = w.mesh;
   return fused;
 }
-
 std::vector<std::int64_t> compact(WorkMesh& w, std::vector<FusedPathology>& fused) {
   const std::size_t nv = w.mesh.vertex_count();
   std::vector<std::int64_t> map(nv, -1);
