@@ -10,6 +10,8 @@ hysim_add_module(engine
   SOURCES ${engine_sources}
   DEPENDS base physics pathology haptics render scenarios CLI11::CLI11 SQLite::SQLite3 PkgConfig::LIBPQ)
 add_dependencies(hysim_engine hysim_version_header)
+# The case library the window's start screen lists (engine/trainee_ui.cpp); $HYSIM_CASE_DIR overrides at run time.
+target_compile_definitions(hysim_engine PRIVATE HYSIM_CASE_LIBRARY_DIR="${PROJECT_SOURCE_DIR}/scenarios/cases")
 target_include_directories(hysim_engine PUBLIC "${HYSIM_GENERATED_DIR}")
 
 add_executable(hysim main.cpp)

@@ -119,7 +119,7 @@ int run_render(const RenderFlags& f) {
                                               : render::InstrumentKind::none;
   instrument.extension_m = 0.001f * f.extension_mm;
   instrument.jaw_opening_deg = f.jaw_opening_deg;
-  render::Overlay overlay;
+  render::Hud overlay;  // the HUD (--overlay)
   overlay.visible = f.overlay;
   overlay.elapsed_s = f.elapsed_s;
   overlay.force_n = f.force_n;

@@ -32,6 +32,8 @@ void add_run_command(CLI::App& root, Commands& commands) {
                   "History database: an SQLite FILE or postgresql://... (default: $HYSIM_HISTORY_DB, else "
                   "$XDG_DATA_HOME/hysim/history.sqlite)");
   app->add_flag("--no-history", o->no_history, "Keep this session out of the history");
+  app->add_flag("--no-menus", o->no_menus,
+                "Window: no start screen, pause menu or debrief; Esc closes the window (scripts, demonstrations)");
   commands.push_back({app, [o, seed_text] {
                         if (!seed_text->empty()) {
                           const auto seed = scenarios::parse_seed(*seed_text, "--seed");

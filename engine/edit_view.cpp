@@ -36,7 +36,7 @@ std::optional<std::string> render_edit_png(const pathology::Scene& scene, const 
   render::Renderer& r = *renderer.value();
   const RenderScene view = edit_render_scene(scene);
   if (auto status = r.upload(view.view()); !status) return status.error().message;
-  if (auto status = r.draw(edit_start_camera(scene, session), render::Instrument{}, render::Overlay{}); !status)
+  if (auto status = r.draw(edit_start_camera(scene, session), render::Instrument{}, render::Hud{}); !status)
     return status.error().message;
   if (auto status = render::save_png(r.read_pixels(), png); !status) return status.error().message;
   return std::nullopt;

@@ -328,7 +328,7 @@ int run_edit_window(EditCase document, const EditWindowOptions& options) {
       }
     }
     if (ui.shown) {
-      if (auto s = r.draw(camera, render::Instrument{}, render::Overlay{}); !s) {
+      if (auto s = r.draw(camera, render::Instrument{}, render::Hud{}); !s) {
         std::cerr << "hysim edit: " << s.error().message << "\n";
         return kFailure;
       }

@@ -199,7 +199,8 @@ KeyboardConfig keyboard_config(const Simulation& sim) {
   return {.tick_s = sim.options().tick_s,
           .resect = sim.resection() != nullptr,
           .max_extension_m = sim.scene().scope.max_extension_m,
-          .extension_speed_m_per_s = sim.scene().scope.extension_speed_m_per_s};
+          .extension_speed_m_per_s = sim.scene().scope.extension_speed_m_per_s,
+          .insertion_speed_m_per_s = sim.scene().scope.insertion_speed_m_per_s};
 }
 
 TickInputs KeyboardInput::next(std::uint64_t, double t) {
@@ -211,7 +212,15 @@ TickInputs KeyboardInput::next(std::uint64_t, double t) {
   auto& e = in.endoscope;
   e.connected = true;
   e.time_s = t;
-  e.translation_rate = keys.translation_rate;
+  // The wheel's queue is delivered at the full insertion rate, as far as a tick allows.
+  insertion_queue_m_ += (keys.wheel_notches - wheel_seen_) * kWheelNotchM;
+  wheel_seen_ = keys.wheel_notches;
+  const double step_m = std::max(config_.insertion_speed_m_per_s, 1e-9) * dt;
+  const double wheel_rate = std::clamp(insertion_queue_m_ / step_m, -1.0, 1.0);
+  insertion_queue_m_ -= wheel_rate * step_m;
+  e.translation_rate = {std::clamp(keys.translation_rate[0] + keys.drag_rate[0], -1.0, 1.0),
+                        std::clamp(keys.translation_rate[1] + keys.drag_rate[1], -1.0, 1.0),
+                        std::clamp(keys.translation_rate[2] + wheel_rate, -1.0, 1.0)};
   e.rotation_rate = {keys.extension_rate, 0.0, keys.roll_rate};
   e.inflow = inflow_;
   e.outflow = outflow_;

@@ -118,6 +118,10 @@ struct KeyState {
   bool pedal = false;                        //!< C held: the cut pedal (a resection)
   bool coag = false;                         //!< V held: the coagulation pedal (a resection)
   std::uint32_t switch_presses = 0;          //!< X presses since the window opened (a resection)
+  //! The mouse: a left-button drag tilts as a joystick would, a rate from the offset to the press
+  //! point, each in [-1, 1] (added to the arrows', then clamped).
+  std::array<double, 2> drag_rate{};
+  double wheel_notches = 0.0;  //!< wheel notches since the window opened (+: insert), over the view only
 };
 
 //! How the keyboard turns key states into a session's inputs.
@@ -126,7 +130,11 @@ struct KeyboardConfig {
   bool resect = false;                     //!< a resect case: instrument controls as docs/haptics.md
   double max_extension_m = 0.030;          //!< the scope's instrument travel [m]
   double extension_speed_m_per_s = 0.015;  //!< instrument speed with E or D held [m/s]
+  double insertion_speed_m_per_s = 0.02;   //!< the scope's insertion speed at full rate [m/s]
 };
+
+//! Insertion per wheel notch [m]: delivered over the next ticks at the scope's insertion speed.
+inline constexpr double kWheelNotchM = 0.002;
 //! The keyboard's configuration for a loaded session.
 KeyboardConfig keyboard_config(const Simulation& sim);
 
@@ -139,6 +147,9 @@ inline constexpr double kKeyValveSpeedPerS = 1.0;
 //! into one tick with kSwitchBit down followed by one with it up. A resection's sample is what a
 //! device script gives (docs/haptics.md): gripper = extension 0..1, kCutPedalBit while C is held,
 //! kCoagPedalBit while V is held, kGraspBit while Space is held, kSwitchBit once per press of X.
+//! The mouse acts the same way: the drag's rate is held until the next frame, and each wheel notch
+//! queues kWheelNotchM of insertion that the ticks deliver at the full insertion rate, so neither
+//! depends on the frame rate.
 class KeyboardInput final : public InputSource {
  public:
   explicit KeyboardInput(const KeyboardConfig& config = {}) : config_(config) {}
@@ -154,6 +165,8 @@ class KeyboardInput final : public InputSource {
   haptics::LatestSlot<KeyState> slot_;
   double inflow_ = 1.0, outflow_ = 0.3;  // valves at the start: inflow open, outflow partly open
   double extension_m_ = 0.0;
+  double wheel_seen_ = 0.0;         // notches already queued
+  double insertion_queue_m_ = 0.0;  // wheel insertion not yet delivered [m] (negative: retraction)
   std::uint32_t switches_sent_ = 0;
   bool switch_down_ = false;
 };

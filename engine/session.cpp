@@ -24,6 +24,7 @@
 #include "engine/sight.hpp"
 #include "engine/simulation.hpp"
 #include "engine/tick_protection.hpp"
+#include "engine/trainee_ui.hpp"
 #include "hysim/default_case.hpp"
 #include "scenarios/case.hpp"
 #include "scenarios/recording.hpp"
@@ -40,12 +41,23 @@ constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
 // worker in both drives: unpaced, the tick may wait for it (nothing is real time); paced (window
 // or realtime), it never blocks and a full queue skips a pass (reported). In the paced modes the
 // tick thread is protected and pinned to tick_cpu, which the caller already keeps itself off.
-int drive(LoadedSession& l, InputSource& input, KeyboardInput* keyboard, bool window, bool realtime, int tick_cpu,
-          std::uint64_t ticks, TickHooks& hooks, SightTracker& sight, std::ostream& out, std::ostream& err) {
+// `window` set: in that window (its drive says how it ended); else headless.
+int drive(LoadedSession& l, InputSource& input, KeyboardInput* keyboard, render::Renderer* window,
+          WindowDrive* window_drive, bool realtime, int tick_cpu, std::uint64_t ticks, TickHooks& hooks,
+          SightTracker& sight, std::ostream& out, std::ostream& err) {
   const bool paced = window || realtime;
   SightWorker worker(sight, *l.sim, paced ? SightWorker::WhenFull::skip : SightWorker::WhenFull::wait, tick_cpu);
   if (!window) return drive_headless(*l.sim, input, realtime, tick_cpu, ticks, hooks, worker, out, err);
-  return drive_window(*l.sim, input, keyboard, l.session.briefing, tick_cpu, ticks, hooks, worker, out, err);
+  window_drive->hud = hud_context(*l.sim, l.session.briefing);
+  return drive_window(*l.sim, input, keyboard, *window, *window_drive, tick_cpu, ticks, hooks, worker, out, err);
+}
+
+// The debrief's heading: how the session ended.
+std::string debrief_heading(const Simulation& sim, WindowEnd end) {
+  if (sim.fluid_monitor().stop()) return "The procedure was stopped: the fluid deficit passed the stop level.";
+  if (sim.stopped()) return "The procedure was stopped: a perforation.";  // the case's on_perforation = "end"
+  if (end == WindowEnd::ended) return "Session ended.";
+  return "The session is over.";
 }
 
 // Every file the session will write is checked before the scene is built: a folder in the way,
@@ -91,7 +103,8 @@ std::optional<ReferenceScore> demonstration_reference(const std::string& case_na
   DemoInput demo(*l.sim);
   TickHooks hooks;
   SightTracker sight(*l.sim);
-  drive(l, demo, nullptr, false, false, -1, static_cast<std::uint64_t>(1800.0 / tick_s), hooks, sight, quiet, quiet);
+  drive(l, demo, nullptr, nullptr, nullptr, false, -1, static_cast<std::uint64_t>(1800.0 / tick_s), hooks, sight, quiet,
+        quiet);
   const ProcedureScore score = score_session(session_report_input(l, case_name, sight));
   ReferenceScore ref;
   for (std::size_t g = 0; g < kScoreGroupCount; ++g) {
@@ -150,6 +163,34 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
     if (spec.device_damping_n_s_per_m > 0) sim_options.haptic.device_damping_n_s_per_m = spec.device_damping_n_s_per_m;
     o.realtime = true;  // real devices live in wall-clock time
   }
+  // The trainee's screens: in a window the keyboard (or a device) drives, unless --no-menus. The
+  // start screen only when nothing chose the session yet (no --case, no --seed) and the keyboard
+  // drives it; the window opens now (the tick's core kept free from here on).
+  const bool menus = window && !o.no_menus && (keyboard || dynamic_cast<DeviceInput*>(input.get()));
+  std::optional<KeepOffCpu> off_tick_core;
+  std::unique_ptr<render::Renderer> view;
+  if (menus && keyboard && o.case_path.empty() && !o.seed) {
+    off_tick_core.emplace(choose_tick_cpu());
+    int rc = kExitOk;
+    view = open_session_window(off_tick_core->cpu(), true, rc, err);
+    if (!view) return rc;
+    const auto choice = run_start_screen(*view, case_library(case_library_dir()),
+                                         history_target(o.trainee, o.db, !o.no_history).trainee);
+    if (!choice) {
+      out << "hysim: the start screen was closed: no session\n";
+      return kExitOk;
+    }
+    o.trainee = choice->trainee;
+    if (!choice->case_path.empty()) {
+      auto load = scenarios::load_case_file(choice->case_path);
+      if (!load.ok()) {
+        err << scenarios::format_all(load.diagnostics);
+        return kExitBadInput;
+      }
+      o.case_path = case_name = choice->case_path;
+      case_text = load.spec->text;
+    }
+  }
   LoadedSession l;
   if (const int rc = load_session(case_name, case_text, o.seed, sim_options, l, out, err); rc != kExitOk) return rc;
   if (!input && o.input == "demo") {
@@ -173,7 +214,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
 
   // A paced session keeps this thread and every thread it starts from here on (recording writer,
   // sight worker, renderer) off the core the tick will take.
-  const KeepOffCpu off_tick_core(window || o.realtime ? choose_tick_cpu() : -1);
+  if (!off_tick_core) off_tick_core.emplace(window || o.realtime ? choose_tick_cpu() : -1);
   std::unique_ptr<scenarios::RecordingWriter> writer;
   if (!o.record.empty()) {
     scenarios::RecordingHeader header;
@@ -203,7 +244,13 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   hooks.writer = writer.get();
   SightTracker sight(*l.sim);
   const InterruptGuard interrupt_guard;
-  int rc = drive(l, *input, keyboard, window, o.realtime, off_tick_core.cpu(), ticks, hooks, sight, out, err);
+  int rc = kExitOk;  // a window that cannot be opened: exit 1, the (empty) session's outputs still written
+  if (window && !view) view = open_session_window(off_tick_core->cpu(), menus, rc, err);
+  WindowDrive window_drive;
+  window_drive.menus = menus;
+  if (rc == kExitOk)
+    rc = drive(l, *input, keyboard, view.get(), &window_drive, o.realtime, off_tick_core->cpu(), ticks, hooks, sight,
+               out, err);
   if (interrupted()) {
     out << "hysim: interrupted (signal " << interrupt_signal() << ") after " << l.sim->ticks()
         << " ticks: closing the session\n";
@@ -221,8 +268,14 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   std::optional<ReferenceScore> reference;
   if (o.reference && !interrupted())
     reference = demonstration_reference(case_name, case_text, l.session.seed, sim_options.tick_s, out);
-  return std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, reference,
-                             history_target(o.trainee, o.db, !o.no_history), out, err));
+  rc = std::max(rc, finish(l, case_name, sight, o.report, o.screenshot, reference,
+                           history_target(o.trainee, o.db, !o.no_history), out, err));
+  // The debrief, once the report is written: until the trainee closes it.
+  if (view && menus && window_drive.end != WindowEnd::quit && view->window_open() && !interrupted()) {
+    const ReportInput in = session_report_input(l, case_name, sight);
+    run_debrief(*view, debrief_heading(*l.sim, window_drive.end), debrief_rows(in, score_session(in), o.report));
+  }
+  return rc;
 }
 
 int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err) {
@@ -258,7 +311,13 @@ int replay_session(const ReplayOptions& o, std::ostream& out, std::ostream& err)
   SightTracker sight(*l.sim);
   const bool window = !o.headless && have_display();
   const KeepOffCpu off_tick_core(window ? choose_tick_cpu() : -1);
-  int rc = drive(l, input, nullptr, window, window, off_tick_core.cpu(), input.size(), hooks, sight, out, err);
+  std::unique_ptr<render::Renderer> view;
+  int rc = kExitOk;
+  if (window) view = open_session_window(off_tick_core.cpu(), false, rc, err);
+  WindowDrive window_drive;
+  if (rc == kExitOk)
+    rc = drive(l, input, nullptr, view.get(), &window_drive, window, off_tick_core.cpu(), input.size(), hooks, sight,
+               out, err);
   if (rec->truncated) {
     out << "hysim: the recording was cut off; replayed up to its last whole record";
     if (rec->tail_bytes > 0)

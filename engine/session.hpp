@@ -26,6 +26,7 @@ struct RunOptions {
   std::string trainee;                 //!< who trains (the history's key); empty: $USER, else "anonymous"
   std::string db;                      //!< history database; empty: the default (engine/history.hpp)
   bool no_history = false;             //!< keep this session out of the history
+  bool no_menus = false;               //!< a window without start screen, pause menu or debrief (Esc closes)
 };
 
 struct ReplayOptions {

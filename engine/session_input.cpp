@@ -1,5 +1,7 @@
 #include "engine/session_input.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -22,6 +24,41 @@ KeyState keyboard_state(const render::Renderer& window) {
   s.pedal = window.key_down(Key::c);
   s.coag = window.key_down(Key::v);
   s.switch_presses = window.key_presses(Key::x);
+  return s;
+}
+
+void MouseControls::update(const render::MouseState& m, float scale, bool active) {
+  const double s = scale >= 1.0f ? scale : 1.0;
+  if (!active) {
+    scroll_seen_ = m.scroll_notches;
+    dragging_ = false;
+    rate_ = {};
+    return;
+  }
+  // The wheel: only notches turned over the view count (over a menu they scroll the menu).
+  const double delta = m.scroll_notches - scroll_seen_;
+  scroll_seen_ = m.scroll_notches;
+  if (!m.over_ui) notches_ += delta;
+  // The drag: starts with a press over the view, ends with the release.
+  if (!m.left) dragging_ = false;
+  if (m.left && !dragging_ && !m.over_ui) {
+    dragging_ = true;
+    press_x_px_ = m.x_px;
+    press_y_px_ = m.y_px;
+  }
+  const auto rate = [&](double offset_px) {
+    const double beyond = std::max(0.0, std::abs(offset_px) - kDragDeadZonePx * s);
+    return std::copysign(std::min(1.0, beyond / (kDragFullRatePx * s)), offset_px);
+  };
+  rate_ = dragging_ ? std::array<double, 2>{-rate(m.x_px - press_x_px_), -rate(m.y_px - press_y_px_)}
+                    : std::array<double, 2>{};
+}
+
+KeyState window_controls(const render::Renderer& window, MouseControls& mouse) {
+  KeyState s = keyboard_state(window);
+  mouse.update(window.mouse(), window.content_scale());
+  s.drag_rate = mouse.drag_rate();
+  s.wheel_notches = mouse.wheel_notches();
   return s;
 }
 

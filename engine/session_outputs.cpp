@@ -39,7 +39,8 @@ int write_screenshot(const std::string& path, const Simulation& sim, const std::
     return kExitFailure;
   }
   r.style().blood = blood_of(s);
-  if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s), overlay_of(s, briefing));
+  if (auto st = r.draw(camera_of(s.pose, sim.scene().scope.oblique_deg), instrument_of(s),
+                       hud_of(s, hud_context(sim, briefing)));
       !st) {
     err << "--screenshot " << path << ": " << st.error().message << "\n";
     return kExitFailure;

@@ -52,39 +52,69 @@ render::EndoscopeCamera camera_of(const ScopePose& pose, double oblique_deg) {
 
 render::Instrument instrument_of(const Snapshot& s) {
   render::Instrument i;
-  if (!s.resect) return i;
-  i.kind = s.instrument == Instrument::grasper ? render::InstrumentKind::grasper : render::InstrumentKind::loop;
+  i.kind =
+      s.resect && s.instrument != Instrument::grasper ? render::InstrumentKind::loop : render::InstrumentKind::grasper;
   i.extension_m = static_cast<float>(std::clamp(s.extension_m, 0.0, 0.040));
   i.jaw_opening_deg = s.grasp ? 0.0f : 25.0f;
   return i;
 }
 
-std::vector<std::string> resection_status(const Snapshot& s) {
-  if (!s.resect) return {};
-  std::string control;
-  switch (s.instrument) {
-    case Instrument::loop_electrode:
-      control = s.pedal ? "CUT" : s.coag ? "COAG" : "pedal up";
-      break;
-    case Instrument::cold_loop:
-      control = s.pedal ? "pedal down, no current" : "pedal up";
-      break;
-    case Instrument::grasper:
-      control = s.grasp ? "jaws CLOSED" : "jaws open";
-      break;
+namespace {
+
+std::string upper(std::string text) {
+  for (char& ch : text) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return text;
+}
+
+std::string mm_ss(double t_s) {
+  const int t = static_cast<int>(std::max(0.0, t_s));
+  char text[16];
+  std::snprintf(text, sizeof text, "%02d:%02d", t / 60, t % 60);
+  return text;
+}
+
+}  // namespace
+
+std::vector<render::HudLine> status_lines(const Snapshot& s) {
+  using render::Tone;
+  std::vector<render::HudLine> lines;
+  char text[128];
+  if (s.resect) {
+    std::string control;
+    Tone tone = Tone::normal;
+    switch (s.instrument) {
+      case Instrument::loop_electrode:
+        control = s.pedal ? "CUT" : s.coag ? "COAG" : "pedal up";
+        if (s.pedal || s.coag) tone = Tone::caution;
+        break;
+      case Instrument::cold_loop:
+        control = s.pedal ? "pedal down, no current" : "pedal up";
+        break;
+      case Instrument::grasper:
+        control = s.grasp ? "jaws CLOSED" : "jaws open";
+        break;
+    }
+    lines.push_back({upper(to_string(s.instrument)) + "  " + control, tone});
+    std::snprintf(text, sizeof text, "EXT %.1f mm  REMOVED %.1f %%  CHIPS %u", 1000.0 * s.extension_m,
+                  100.0 * s.removed_fraction, static_cast<unsigned>(s.chips_left));
+    lines.push_back({text, Tone::normal});
+  } else {
+    std::snprintf(text, sizeof text, "GRASPER  %s  EXT %.1f mm", s.grasp ? "jaws CLOSED" : "jaws open",
+                  1000.0 * s.extension_m);
+    lines.push_back({text, Tone::normal});
   }
-  std::string name = to_string(s.instrument);
-  for (char& ch : name) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  char progress[96];
-  std::snprintf(progress, sizeof progress, "EXT %.1f mm  REMOVED %.1f %%  CHIPS %u", 1000.0 * s.extension_m,
-                100.0 * s.removed_fraction, static_cast<unsigned>(s.chips_left));
-  char fluid[112];
-  std::snprintf(fluid, sizeof fluid, "%s  DEFICIT %.0f mL  (warn %.0f, stop %.0f)",
+  std::snprintf(text, sizeof text, "%s  DEFICIT %.0f mL  (warn %.0f, stop %.0f)",
                 std::string(scenarios::to_string(s.medium)).c_str(), s.deficit_ml, s.warning_ml, s.stop_ml);
-  char blood[112];
-  std::snprintf(blood, sizeof blood, "BLEEDERS %u open, %u bleeding  VIEW %.0f %%", s.bleeders_open, s.bleeders_flowing,
-                100.0 * s.view_transmittance);
-  return {name + "  " + control, progress, fluid, blood};
+  const Tone fluid = s.fluid_stopped || (s.stop_ml > 0.0 && s.deficit_ml >= s.stop_ml) ? Tone::danger
+                     : s.warning_ml > 0.0 && s.deficit_ml >= s.warning_ml              ? Tone::caution
+                                                                                       : Tone::normal;
+  lines.push_back({text, fluid});
+  if (s.resect) {
+    std::snprintf(text, sizeof text, "BLEEDERS %u open, %u bleeding  VIEW %.0f %%", s.bleeders_open, s.bleeders_flowing,
+                  100.0 * s.view_transmittance);
+    lines.push_back({text, s.bleeders_flowing > 0 ? Tone::caution : Tone::normal});
+  }
+  return lines;
 }
 
 render::BloodInFluid blood_of(const Snapshot& s) {
@@ -101,38 +131,50 @@ render::BloodInFluid blood_of(const Snapshot& s) {
   return b;
 }
 
-std::string resection_alert(const Snapshot& s) {
-  if (!s.resect) return {};
+std::string alert_line(const Snapshot& s) {
   // The gravest first: the procedure stopped for the fluid, a perforation, the deficit's warning.
   char line[112];
   if (s.fluid_stopped) {
     std::snprintf(line, sizeof line, "FLUID OVERLOAD: deficit %.0f mL, stop level %.0f mL", s.deficit_ml, s.stop_ml);
     return line;
   }
-  if (s.perforation_t_s >= 0.0) {
-    const int t = static_cast<int>(s.perforation_t_s);
-    std::snprintf(line, sizeof line, "PERFORATION at %02d:%02d: the cut reached the serosa", t / 60, t % 60);
-    return line;
-  }
+  if (s.perforation_t_s >= 0.0)
+    return "PERFORATION at " + mm_ss(s.perforation_t_s) +
+           (s.resect ? ": the cut reached the serosa" : ": the scope went through the uterine wall");
   if (s.deficit_ml >= s.warning_ml && s.warning_ml > 0.0) {
     std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml, s.warning_ml);
     return line;
   }
-  if (s.view_transmittance < 0.5 && s.bleeders_flowing > 0)
+  if (s.resect && s.view_transmittance < 0.5 && s.bleeders_flowing > 0)
     return "BLEEDING clouds the view: raise the pressure, or coagulate (V)";
   return {};
 }
 
-render::Overlay overlay_of(const Snapshot& s, const std::string& briefing) {
-  render::Overlay o;
-  o.visible = true;
-  o.elapsed_s = static_cast<float>(s.time_s);
-  o.force_n = static_cast<float>(s.force_n);
-  o.pressure_pa = static_cast<float>(s.pressure_pa);
-  o.briefing = briefing;
-  o.status = resection_status(s);
-  o.alert = resection_alert(s);
-  return o;
+HudContext hud_context(const Simulation& sim, const std::string& briefing) {
+  HudContext c;
+  c.briefing = briefing;
+  c.force_risk_n = sim.options().metrics.perforation_force_n;
+  c.force_limit_n = sim.options().haptic.max_force_n;
+  c.mean_arterial_pressure_pa = sim.distension().config().mean_arterial_pressure_pa;
+  return c;
+}
+
+render::Hud hud_of(const Snapshot& s, const HudContext& context) {
+  render::Hud h;
+  h.visible = true;
+  h.elapsed_s = static_cast<float>(s.time_s);
+  h.force_n = static_cast<float>(s.force_n);
+  h.force_risk_n = static_cast<float>(context.force_risk_n);
+  h.force_limit_n = static_cast<float>(context.force_limit_n);
+  h.force_max_n = std::max(4.0f, 1.2f * h.force_limit_n);
+  h.pressure_pa = static_cast<float>(s.pressure_pa);
+  if (context.mean_arterial_pressure_pa > 0.0)
+    h.pressure_warn_pa = static_cast<float>(context.mean_arterial_pressure_pa);
+  h.briefing = context.briefing;
+  h.status = status_lines(s);
+  h.alert = alert_line(s);
+  h.perforated = s.perforation_t_s >= 0.0;
+  return h;
 }
 
 }  // namespace hysim::engine

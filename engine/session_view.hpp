@@ -1,6 +1,6 @@
 // What the renderer is given of a running session: the scene mesh with the snapshot's positions and
-// a resection's chips, the camera at the scope's pose, the instrument of a resection, and the
-// head-up overlay (the screenshot and the window use them). Everything from a Snapshot only.
+// a resection's chips, the camera at the scope's pose, the instrument, and the head-up display
+// (the screenshot and the window use them). Everything from a Snapshot (and the session's levels).
 #pragma once
 
 #include <string>
@@ -26,19 +26,34 @@ struct SessionMeshView {
 //! The endoscope camera at `pose`, the lens "up" given before the oblique tilt the renderer applies.
 render::EndoscopeCamera camera_of(const ScopePose& pose, double oblique_deg);
 
-//! The instrument drawn for a snapshot: a resection's loop or grasper at its extension; none else.
+//! The instrument drawn for a snapshot: a resection's loop or grasper at its extension; in any
+//! other session the grasper at the extension the E/D keys (or the device) give, its jaws shut
+//! while Space (the gripper) is held.
 render::Instrument instrument_of(const Snapshot& s);
 
-//! A resection's HUD lines: the instrument and its control (the pedal: CUT only when the loop
-//! electrode is energised; the grasper's jaws), then extension [mm], removed fraction [%] and chips
-//! left. Empty for a snapshot of another task.
-std::vector<std::string> resection_status(const Snapshot& s);
-//! The red HUD message once a resection perforated the wall; empty before and in other tasks.
-std::string resection_alert(const Snapshot& s);
+//! The HUD's status lines: the instrument and its control (a resection: CUT only when the loop
+//! electrode is energised; the grasper's jaws), the extension [mm] (a resection: removed fraction
+//! [%] and chips left), the fluid deficit against its levels (caution past the warning, danger past
+//! the stop) and (a resection) the bleeding.
+std::vector<render::HudLine> status_lines(const Snapshot& s);
+//! The HUD's alert for any session, the gravest first: the procedure stopped for the fluid, a
+//! perforation ("PERFORATION at mm:ss"), the deficit past its warning, bleeding that clouds the
+//! view; empty when none.
+std::string alert_line(const Snapshot& s);
 
-//! The trainee's overlay for a snapshot: time, force, pressure, the briefing and (a resection) the
-//! status lines and the perforation alert.
-render::Overlay overlay_of(const Snapshot& s, const std::string& briefing);
+//! What the HUD needs beyond a snapshot: the briefing and the session's force and pressure levels.
+struct HudContext {
+  std::string briefing;
+  double force_risk_n = 2.5;                 //!< [N] the perforation-risk threshold (MetricsConfig)
+  double force_limit_n = 3.3;                //!< [N] the device's force limit (HapticParams)
+  double mean_arterial_pressure_pa = 13332;  //!< [Pa] the pressure gauge turns amber above it
+};
+//! The HUD context of a loaded simulation.
+HudContext hud_context(const Simulation& sim, const std::string& briefing);
+
+//! The trainee's HUD for a snapshot: time, force, pressure, the briefing, the status lines, the
+//! alert, and the perforation's red tint.
+render::Hud hud_of(const Snapshot& s, const HudContext& context);
 //! The blood in the fluid the view draws (a resection's bleeders; none otherwise).
 render::BloodInFluid blood_of(const Snapshot& s);
 

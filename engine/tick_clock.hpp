@@ -53,6 +53,9 @@ class TickClock {
   //! At time now [ns]: the number of ticks due (0..max_catch_up). Deadlines further behind than the
   //! cap are dropped (counted) and the schedule re-anchored, so lateness never accumulates.
   int due(std::int64_t now_ns);
+  //! After a pause (no ticks wanted meanwhile): the next deadline one period after now [ns], none of
+  //! the paused time counted as dropped or late.
+  void resume_at(std::int64_t now_ns) { next_ns_ = now_ns + period_ns_; }
   //! Absolute time [ns] of the next deadline, for clock_nanosleep(TIMER_ABSTIME).
   std::int64_t next_deadline_ns() const { return next_ns_; }
   //! Simulated time [s] after the ticks run so far: exactly ticks * period.

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "render/geometry.hpp"
+#include "render/hud.hpp"
 #include "render/imgui_layer.hpp"
-#include "render/overlay.hpp"
 #include "render/shaders.hpp"
 
 namespace hysim::render {
@@ -209,9 +209,10 @@ glm::mat4 shaft_matrix(const EndoscopeCamera& camera) {
 }
 
 // GLFW's code of each Key, in the enum's order.
-constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP,    GLFW_KEY_DOWN, GLFW_KEY_W, GLFW_KEY_S,
-                            GLFW_KEY_Q,    GLFW_KEY_A,     GLFW_KEY_E,     GLFW_KEY_D,    GLFW_KEY_I, GLFW_KEY_K,
-                            GLFW_KEY_L,    GLFW_KEY_J,     GLFW_KEY_SPACE, GLFW_KEY_C,    GLFW_KEY_X, GLFW_KEY_V};
+constexpr int kGlfwKey[] = {GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP, GLFW_KEY_DOWN,   GLFW_KEY_W,
+                            GLFW_KEY_S,    GLFW_KEY_Q,     GLFW_KEY_A,  GLFW_KEY_E,      GLFW_KEY_D,
+                            GLFW_KEY_I,    GLFW_KEY_K,     GLFW_KEY_L,  GLFW_KEY_J,      GLFW_KEY_SPACE,
+                            GLFW_KEY_C,    GLFW_KEY_X,     GLFW_KEY_V,  GLFW_KEY_ESCAPE, GLFW_KEY_ENTER};
 static_assert(std::size(kGlfwKey) == kKeyCount);
 
 // Blob spheres: coarse (they are a few pixels to a few dozen across), normals outward.
@@ -226,8 +227,8 @@ bool same_instrument(const Instrument& a, const Instrument& b) {
 struct Renderer::Impl {
   RendererOptions options;
   GLFWwindow* window = nullptr;
-  GLuint scene_program = 0, lens_program = 0, overlay_program = 0;
-  GLuint empty_vao = 0, overlay_vao = 0, overlay_vbo = 0;
+  GLuint scene_program = 0, lens_program = 0;
+  GLuint empty_vao = 0;
   GpuMesh mesh, tool, scope, blobs;
   SceneMesh blob_mesh;  // this frame's blobs as spheres, rebuilt on upload (storage reused)
   std::array<std::uint32_t, kKeyCount> presses{};
@@ -241,23 +242,24 @@ struct Renderer::Impl {
   Style style;
   ViewMode mode = ViewMode::endoscope;
   bool open = true;
-  bool ui = false;                 // Dear ImGui set up in this window
-  std::function<void()> ui_frame;  // the caller's widgets, per present()
+  bool ui = false;                    // a band for the caller's interface in this window
+  std::unique_ptr<ImguiLayer> imgui;  // the HUD's and the interface's; a window's made at creation
+  std::function<void()> ui_frame;     // the caller's widgets, per present() (band) or draw() (over the frame)
+  double scroll_notches = 0.0;        // vertical wheel notches since the window opened
+  float scale = 1.0f;                 // content scale of the interface
 
   ~Impl() {
     if (window == nullptr) return;
     glfwMakeContextCurrent(window);
-    if (ui) imgui_layer::shutdown();
+    imgui.reset();
     mesh.destroy();
     blobs.destroy();
     tool.destroy();
     scope.destroy();
     scene.destroy();
     output.destroy();
-    if (overlay_vbo != 0) glDeleteBuffers(1, &overlay_vbo);
-    const GLuint vaos[2] = {empty_vao, overlay_vao};
-    glDeleteVertexArrays(2, vaos);
-    for (const GLuint p : {scene_program, lens_program, overlay_program})
+    glDeleteVertexArrays(1, &empty_vao);
+    for (const GLuint p : {scene_program, lens_program})
       if (p != 0) glDeleteProgram(p);
     glfwMakeContextCurrent(nullptr);
     glfwDestroyWindow(window);
@@ -368,22 +370,21 @@ struct Renderer::Impl {
     draw_scene_pass(proj * view, eye, glm::normalize(centre - eye), 1, camera);
   }
 
-  void draw_overlay(const Overlay& overlay) {
-    const std::vector<OverlayVertex> vertices = build_overlay(overlay, options.width, options.height);
-    if (vertices.empty()) return;
+  // The HUD and (over the frame, in a window) the caller's interface, in one ImGui frame drawn
+  // 1:1 into the output frame. An offscreen renderer makes its ImGui context on first use.
+  Status draw_imgui(const Hud& hud) {
+    const bool interface = options.window && options.ui_over_frame && ui_frame;
+    if (!hud.visible && !interface) return {};
+    if (!imgui) imgui = ImguiLayer::create(window, false, scale);
+    if (!imgui) return fail(ErrorKind::device, "Dear ImGui cannot set up its OpenGL3 backend");
     glBindFramebuffer(GL_FRAMEBUFFER, output.fbo);
     glViewport(0, 0, options.width, options.height);
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glUseProgram(overlay_program);
-    glUniform2f(loc(overlay_program, "u_size"), static_cast<float>(options.width), static_cast<float>(options.height));
-    glBindVertexArray(overlay_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(OverlayVertex)), vertices.data(),
-                 GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
-    glDisable(GL_BLEND);
+    imgui->begin_frame(options.width, options.height);
+    if (hud.visible) draw_hud(hud, hud_layout(hud, options.width, options.height, scale));
+    if (interface) ui_frame();
+    imgui->end_frame();
+    return {};
   }
 };
 
@@ -447,20 +448,7 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   auto lens = link(shaders::kLensVertex, shaders::kLensFragment, "lens");
   if (!lens) return lens.error();
   r.lens_program = lens.value();
-  auto overlay = link(shaders::kOverlayVertex, shaders::kOverlayFragment, "overlay");
-  if (!overlay) return overlay.error();
-  r.overlay_program = overlay.value();
   glGenVertexArrays(1, &r.empty_vao);
-  glGenVertexArrays(1, &r.overlay_vao);
-  glGenBuffers(1, &r.overlay_vbo);
-  glBindVertexArray(r.overlay_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, r.overlay_vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(OverlayVertex),
-                        reinterpret_cast<const void*>(offsetof(OverlayVertex, r)));
-  glBindVertexArray(0);
   r.mesh.create();
   r.blobs.create();
   r.tool.create();
@@ -473,17 +461,29 @@ Expected<std::unique_ptr<Renderer>> Renderer::create(const RendererOptions& opti
   glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
-    if (self->ui && imgui_layer::wants_keyboard()) return;  // typed into a text field
+    if (self->imgui && self->imgui->wants_keyboard()) return;  // typed into a text field
     for (std::size_t k = 0; k < kKeyCount; ++k)
       if (kGlfwKey[k] == key) ++self->presses[k];
     if (key == GLFW_KEY_O) self->mode = self->mode == ViewMode::endoscope ? ViewMode::outside : ViewMode::endoscope;
-    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    if (key == GLFW_KEY_ESCAPE && self->options.escape_closes) glfwSetWindowShouldClose(w, GLFW_TRUE);
   });
-  if (band > 0) {
-    // After the renderer's key callback, so ImGui's callbacks chain to it.
-    if (!imgui_layer::init(r.window))
-      return fail(ErrorKind::device, "Dear ImGui cannot set up its GLFW/OpenGL3 backends");
-    r.ui = true;
+  glfwSetScrollCallback(r.window, [](GLFWwindow* w, double, double dy) {
+    static_cast<Impl*>(glfwGetWindowUserPointer(w))->scroll_notches += dy;
+  });
+  if (options.window) {
+    // High-DPI: the monitor's content scale, less what the framebuffer's own scale already gives.
+    float sx = 1.0f, sy = 1.0f;
+    glfwGetWindowContentScale(r.window, &sx, &sy);
+    int fw = 0, fh = 0, ww = 0, wh = 0;
+    glfwGetFramebufferSize(r.window, &fw, &fh);
+    glfwGetWindowSize(r.window, &ww, &wh);
+    const float framebuffer_scale = ww > 0 && fw > 0 ? static_cast<float>(fw) / static_cast<float>(ww) : 1.0f;
+    const float content = std::isfinite(sx) && sx > 0.0f ? sx : 1.0f;
+    r.scale = std::clamp(content / framebuffer_scale, 1.0f, 4.0f);
+    // After the renderer's key and scroll callbacks, so ImGui's callbacks chain to them.
+    r.imgui = ImguiLayer::create(r.window, true, r.scale);
+    if (!r.imgui) return fail(ErrorKind::device, "Dear ImGui cannot set up its GLFW/OpenGL3 backends");
+    r.ui = band > 0;
   }
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     return fail(ErrorKind::internal, "OpenGL error " + std::to_string(error) + " while setting up the renderer");
@@ -547,7 +547,7 @@ Status Renderer::upload(const MeshView& view) {
   return {};
 }
 
-Status Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay) {
+Status Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrument, const Hud& hud) {
   if (const std::string problem = check_camera(camera); !problem.empty()) return fail(ErrorKind::bad_input, problem);
   if (!(instrument.extension_m >= 0.0f && instrument.extension_m <= 0.040f))
     return fail(ErrorKind::bad_input,
@@ -569,7 +569,7 @@ Status Renderer::draw(const EndoscopeCamera& camera, const Instrument& instrumen
   } else {
     r.draw_outside(camera);
   }
-  r.draw_overlay(overlay);
+  if (auto status = r.draw_imgui(hud); !status) return status;
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
@@ -622,11 +622,12 @@ void Renderer::present() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (r.ui && r.ui_frame) {
     glViewport(0, 0, fw, fh);
-    imgui_layer::begin_frame();
+    r.imgui->begin_window_frame();
     r.ui_frame();
-    imgui_layer::end_frame();
+    r.imgui->end_frame();
   }
   glfwSwapBuffers(r.window);
+  if (r.imgui) r.imgui->make_current();  // ImGui's GLFW callbacks feed the current context
   glfwPollEvents();
   r.open = glfwWindowShouldClose(r.window) == 0;
 }
@@ -642,12 +643,39 @@ std::uint32_t Renderer::key_presses(Key key) const {
   return impl_->options.window ? impl_->presses[static_cast<std::size_t>(key)] : 0;
 }
 
+MouseState Renderer::mouse() const {
+  const Impl& r = *impl_;
+  MouseState m;
+  if (!r.options.window) return m;
+  double x = 0.0, y = 0.0;
+  glfwGetCursorPos(r.window, &x, &y);
+  // Window coordinates to output pixels (the frame fills the window right of a band).
+  int ww = 0, wh = 0;
+  glfwGetWindowSize(r.window, &ww, &wh);
+  const int band = r.ui ? r.options.ui_width : 0;
+  const double sx = ww > 0 ? static_cast<double>(r.options.width + band) / ww : 1.0;
+  const double sy = wh > 0 ? static_cast<double>(r.options.height) / wh : 1.0;
+  m.x_px = static_cast<float>(x * sx - band);
+  m.y_px = static_cast<float>(y * sy);
+  m.left = glfwGetMouseButton(r.window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  m.right = glfwGetMouseButton(r.window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+  m.scroll_notches = r.scroll_notches;
+  m.over_ui = r.imgui && r.imgui->wants_mouse();
+  return m;
+}
+
+float Renderer::content_scale() const { return impl_->scale; }
+
+void Renderer::close() {
+  if (impl_->options.window) glfwSetWindowShouldClose(impl_->window, GLFW_TRUE);
+}
+
 void Renderer::set_title(const std::string& title) {
   if (impl_->options.window) glfwSetWindowTitle(impl_->window, title.c_str());
 }
 
 void Renderer::set_ui(std::function<void()> frame) {
-  if (impl_->ui) impl_->ui_frame = std::move(frame);
+  if (impl_->ui || (impl_->options.window && impl_->options.ui_over_frame)) impl_->ui_frame = std::move(frame);
 }
 
 int Renderer::width() const { return impl_->options.width; }

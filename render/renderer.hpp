@@ -1,5 +1,6 @@
 // The endoscope view: an OpenGL 3.3 core renderer of a MeshView seen through the hysteroscope,
-// offscreen (hidden GLFW window + framebuffer object) or in a window, with instrument and overlay.
+// offscreen (hidden GLFW window + framebuffer object) or in a window, with instrument and the
+// Dear ImGui head-up display (render/hud.hpp).
 // All calls on the thread that created it (the GL context is current there). docs/render.md.
 #pragma once
 
@@ -12,6 +13,7 @@
 
 #include "base/expected.hpp"
 #include "render/camera.hpp"
+#include "render/hud.hpp"
 #include "render/image.hpp"
 #include "render/mesh_view.hpp"
 
@@ -24,19 +26,6 @@ struct Instrument {
   InstrumentKind kind = InstrumentKind::none;
   float extension_m = 0.010f;     //!< [m] how far the instrument tip is ahead of the lens, [0, 40] mm
   float jaw_opening_deg = 25.0f;  //!< [deg] grasper jaw opening, [0, 60]
-};
-
-//! The trainee's head-up display; drawn on the black field around the round image.
-struct Overlay {
-  bool visible = false;
-  float elapsed_s = 0.0f;            //!< [s] session time
-  float force_n = 0.0f;              //!< [N] force on the instrument
-  float force_max_n = 4.0f;          //!< [N] full scale of the force gauge (device limit)
-  float pressure_pa = 0.0f;          //!< [Pa] distension pressure (shown in mmHg)
-  float pressure_max_pa = 20000.0f;  //!< [Pa] full scale of the pressure gauge (150 mmHg)
-  std::string briefing;              //!< task briefing, a few lines ('\n' separates lines; long ones wrap)
-  std::vector<std::string> status;   //!< lines above the force gauge (a resection's instrument and progress)
-  std::string alert;                 //!< a warning shown in red above the status lines (empty: none)
 };
 
 //! Blood in the distension fluid (a resection's bleeders): light along a path of length d through
@@ -60,8 +49,16 @@ struct Style {
 enum class ViewMode : std::uint8_t { endoscope, outside };
 
 //! Keys a window reports as held (the session's keyboard layout is the engine's, docs/session.md).
-enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space, c, x, v };
-inline constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::v) + 1;
+enum class Key : std::uint8_t { left, right, up, down, w, s, q, a, e, d, i, k, l, j, space, c, x, v, escape, enter };
+inline constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::enter) + 1;
+
+//! The mouse over a window, as of the last present().
+struct MouseState {
+  float x_px = 0.0f, y_px = 0.0f;    //!< [px] cursor in the output frame's pixels (y down)
+  bool left = false, right = false;  //!< buttons held
+  double scroll_notches = 0.0;       //!< vertical wheel notches since the window opened (+: away from the user)
+  bool over_ui = false;              //!< the cursor is over a Dear ImGui window (the interface has the mouse)
+};
 
 struct RendererOptions {
   int width = 640;      //!< [px] output frame, [64, 4096]
@@ -72,6 +69,12 @@ struct RendererOptions {
   //! Window mode: a band this wide [px] on the window's left for a Dear ImGui interface (set_ui),
   //! the frame shown to its right; 0: no interface, [0, 2048].
   int ui_width = 0;
+  //! Window mode without a band: the caller's Dear ImGui interface (set_ui) is drawn over the
+  //! whole frame, in the same ImGui frame as the HUD (a start screen, a pause menu, a debrief).
+  bool ui_over_frame = false;
+  //! Window mode: Esc closes the window (the editor); false: Esc is only counted (key_presses), the
+  //! caller decides (the session's pause menu).
+  bool escape_closes = true;
 };
 
 class Renderer {
@@ -87,8 +90,9 @@ class Renderer {
   //! kept). Normals are recomputed (area-weighted) unless the view carries them.
   Status upload(const MeshView& mesh);
 
-  //! Draws the last uploaded mesh in the current view mode into the output frame.
-  Status draw(const EndoscopeCamera& camera, const Instrument& instrument, const Overlay& overlay);
+  //! Draws the last uploaded mesh in the current view mode into the output frame, then the HUD
+  //! when it is visible and (ui_over_frame, in a window) the caller's interface, with Dear ImGui.
+  Status draw(const EndoscopeCamera& camera, const Instrument& instrument, const Hud& hud);
 
   //! The output frame, top row first.
   Image read_pixels() const;
@@ -97,7 +101,8 @@ class Renderer {
   ViewMode view_mode() const;
   void set_view_mode(ViewMode mode);
 
-  //! Window mode: shows the frame, handles keys (O toggles the outside view, Esc closes). Offscreen: no-op.
+  //! Window mode: shows the frame, handles keys (O toggles the outside view, Esc closes unless
+  //! escape_closes is false). Offscreen: no-op.
   void present();
   //! False once the user closed the window; always true offscreen.
   bool window_open() const;
@@ -106,12 +111,20 @@ class Renderer {
   //! Window mode: how many times `key` went down since the window opened (every press counts, however
   //! short, as of the last present()). Offscreen: 0.
   std::uint32_t key_presses(Key key) const;
+  //! Window mode: the mouse as of the last present(). Offscreen: all zero.
+  MouseState mouse() const;
+  //! The content scale the interface is drawn at: the monitor's scale (GLFW) over the framebuffer's
+  //! own scale (which the backend already applies), in [1, 4]; 1 offscreen.
+  float content_scale() const;
+  //! Window mode: asks the window to close (window_open() turns false after the next present()).
+  void close();
   //! Window mode: the window's title. Offscreen: no-op.
   void set_title(const std::string& title);
   //! Window mode with a ui_width band: `frame` runs once per present(), after the frame is shown and
   //! between Dear ImGui's NewFrame and Render, so it may call any ImGui widget (the GLFW and OpenGL3
-  //! backends are render's: the caller never touches GLFW or GL). While a widget has the keyboard
-  //! (a text field), O and Esc are the widget's. Offscreen or without a band: never called.
+  //! backends are render's: the caller never touches GLFW or GL). With ui_over_frame: once per
+  //! draw(), over the frame, after the HUD. While a widget has the keyboard (a text field), the
+  //! keys are the widget's. Offscreen, or a window with neither: never called.
   void set_ui(std::function<void()> frame);
 
   int width() const;

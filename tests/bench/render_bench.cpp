@@ -40,21 +40,38 @@ Fixture make_fixture(int width, int height) {
   return f;
 }
 
-// One full frame: upload (normals recomputed), draw with instrument and overlay, read back.
+// The HUD of a resection in progress: briefing, four status lines and a perforation banner with the
+// view's red tint (the most the HUD draws).
+render::Hud busy_hud() {
+  render::Hud hud;
+  hud.visible = true;
+  hud.elapsed_s = 125.0f;
+  hud.force_n = 2.8f;
+  hud.pressure_pa = 11000.0f;
+  hud.briefing = "Resect the polyp at the right cornu.\nKeep the fluid deficit below the warning level.";
+  hud.status = {{"LOOP ELECTRODE  CUT", render::Tone::caution},
+                {"EXT 12.3 mm  REMOVED 34.5 %  CHIPS 3", render::Tone::normal},
+                {"glycine-1.5  DEFICIT 420 mL  (warn 750, stop 1000)", render::Tone::normal},
+                {"BLEEDERS 2 open, 1 bleeding  VIEW 80 %", render::Tone::caution}};
+  hud.alert = "PERFORATION at 01:05: the cut reached the serosa";
+  hud.perforated = true;
+  return hud;
+}
+
+// One full frame: upload (normals recomputed), draw with the instrument, with the Dear ImGui HUD
+// (range 2 = 1) or without (0), read back. The HUD's share is the difference of the two.
 void BM_FrameDefaultOrgan(benchmark::State& state) {
   Fixture f = make_fixture(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   if (!f.renderer) {
     state.SkipWithError(f.error.c_str());
     return;
   }
-  render::Overlay overlay;
-  overlay.visible = true;
-  overlay.briefing = "Inspect both ostia";
+  const render::Hud hud = state.range(2) != 0 ? busy_hud() : render::Hud{};
   const render::Instrument tool{render::InstrumentKind::grasper, 0.010f, 25.0f};
   float roll = 0.0f;
   for (auto _ : state) {
     f.camera.lens_rotation_deg = roll += 1.0f;  // a moving scope, so nothing is cached between frames
-    if (!f.renderer->upload(f.scene.view()) || !f.renderer->draw(f.camera, tool, overlay)) {
+    if (!f.renderer->upload(f.scene.view()) || !f.renderer->draw(f.camera, tool, hud)) {
       state.SkipWithError("render failed");
       return;
     }
@@ -63,7 +80,29 @@ void BM_FrameDefaultOrgan(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(f.scene.tissue.size());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FrameDefaultOrgan)->Args({640, 480})->Args({1024, 768})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameDefaultOrgan)
+    ->ArgNames({"w", "h", "hud"})
+    ->Args({640, 480, 1})
+    ->Args({1024, 768, 1})
+    ->Args({1280, 1024, 0})
+    ->Args({1280, 1024, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The HUD's layout alone at 1280x1024 (CPU: wrapping and boxes), without drawing.
+void BM_HudLayout(benchmark::State& state) {
+  Fixture f = make_fixture(1280, 1024);
+  if (!f.renderer) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  const render::Hud hud = busy_hud();
+  for (auto _ : state) {
+    const render::HudLayout layout = render::hud_layout(hud, 1280, 1024, 1.0f);
+    benchmark::DoNotOptimize(layout.status_lines.data());
+  }
+}
+BENCHMARK(BM_HudLayout)->Unit(benchmark::kMicrosecond);
 
 // The CPU side of a frame alone: copying the snapshot and recomputing normals.
 void BM_UploadDefaultOrgan(benchmark::State& state) {

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -240,22 +241,26 @@ TEST(SessionInput, AWindowResectionSessionPlayedByKeysRecordsTheirBitsAndReplays
   fs::create_directories(dir);
   const fs::path record = dir / "keys.hyrec";
   // The trainee's hands, once the session's window is up: the pedal held a second, two presses of
-  // X (cold loop, grasper), the grasper closed half a second, then Esc ends the session.
+  // X (cold loop, grasper), the grasper closed half a second, then Esc (the pause menu), Enter (End
+  // session: the report, then the debrief), Enter (the debrief closes).
   const std::string keys =
       "( xdotool search --sync --onlyvisible --name '^hysim' windowfocus --sync && sleep 0.5 && xdotool keydown c && "
       "sleep 1 && xdotool keyup c && sleep 0.3 && xdotool key x && sleep 0.3 && xdotool key x && sleep 0.3 && "
-      "xdotool keydown space && sleep 0.5 && xdotool keyup space && sleep 0.3 && xdotool key Escape ) "
-      "> /dev/null 2>&1 &";
+      "xdotool keydown space && sleep 0.5 && xdotool keyup space && sleep 0.3 && xdotool key Escape && sleep 0.5 && "
+      "xdotool key Return && sleep 2 && xdotool key Return ) > /dev/null 2>&1 &";
   ASSERT_EQ(std::system(keys.c_str()), 0);
   RunOptions o;
   o.case_path = std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/resect-polyp-sessile.toml";
   o.seed = 1;
   o.input = "keyboard";
-  o.ticks = 30000;  // a bound only: Esc ends it
+  o.ticks = 30000;  // a bound only: the pause menu ends it
   o.record = record.string();
+  o.report = (dir / "report").string();
+  o.no_history = true;
   std::ostringstream out, err;
   ASSERT_EQ(run_session(o, out, err), 0) << err.str();
   ASSERT_NE(out.str().find("window closed"), std::string::npos) << out.str();
+  EXPECT_TRUE(fs::exists(dir / "report" / "report.json")) << "End session writes the report";
   auto rec = scenarios::read_recording(record);
   ASSERT_TRUE(rec) << rec.error().message;
   const auto pedal = runs_of(*rec, kCutPedalBit), grasp = runs_of(*rec, kGraspBit), sw = runs_of(*rec, kSwitchBit);
@@ -279,6 +284,47 @@ TEST(SessionInput, AWindowResectionSessionPlayedByKeysRecordsTheirBitsAndReplays
   EXPECT_NE(rout.str().find("all match"), std::string::npos) << rout.str();
   std::cout << "keys session: pedal " << pedal[0].second << " ticks, switches at " << sw[0].first << " and "
             << sw[1].first << ", grasp " << grasp[0].second << " ticks\n";
+  fs::remove_all(dir);
+}
+
+// Esc pauses a window session: no tick runs until the pause menu's End session. Two seconds
+// paused, half a second running before: the session simulates far less than its wall time.
+TEST(SessionInput, EscPausesTheTicksUntilThePauseMenuEndsTheSession) {
+  if (!have_display()) GTEST_SKIP() << "no display";
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hysim_pause_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string t0 = (dir / "t0").string(), t1 = (dir / "t1").string();
+  const std::string keys =
+      "( xdotool search --sync --onlyvisible --name '^hysim' windowfocus --sync && date +%s.%N > " + t0 +
+      " && sleep 0.5 && xdotool key Escape && sleep 2 && xdotool key Return && date +%s.%N > " + t1 +
+      " && sleep 2 && xdotool key Escape ) > /dev/null 2>&1 &";
+  ASSERT_EQ(std::system(keys.c_str()), 0);
+  RunOptions o;
+  o.case_path = std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/normal-cavity.toml";
+  o.seed = 1;
+  o.input = "keyboard";
+  o.ticks = 60000;  // a bound only
+  o.no_history = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(run_session(o, out, err), 0) << err.str();
+  const std::string text = out.str();
+  const auto at = text.find("window closed after ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const double simulated_s = 1e-3 * std::stod(text.substr(at + 20));
+  const auto read_time = [](const std::string& path) {
+    std::ifstream in(path);
+    double t = 0.0;
+    in >> t;
+    return t;
+  };
+  const double wall_s = read_time(t1) - read_time(t0);
+  ASSERT_GT(wall_s, 2.0) << "the key script ran";
+  EXPECT_LT(simulated_s, wall_s - 1.5) << "no tick while paused (" << simulated_s << " s simulated in " << wall_s
+                                       << " s)";
+  EXPECT_GT(simulated_s, 0.1) << "it ran before the pause";
+  std::cout << "pause: " << simulated_s << " s simulated in " << wall_s << " s of wall time, 2 s paused\n";
   fs::remove_all(dir);
 }
 

@@ -1,7 +1,7 @@
 // What the window shows of a session snapshot: a resection's HUD lines name the instrument, say
 // CUT only while the pedal energises the loop electrode, give the grasper's jaws, the extension in
-// mm, the removed fraction in % and the chips left; a perforation gives a red alert from then on;
-// a snapshot of another task has neither, and no instrument is drawn for it. A session's snapshot
+// mm, the removed fraction in % and the chips left; a perforation gives a red alert from then on,
+// in any session; another task shows the grasper and the fluid. A session's snapshot
 // carries the resection's chips and its perforation, and the view draws each chip where it is.
 #include "engine/session_view.hpp"
 
@@ -65,53 +65,60 @@ Snapshot resection_snapshot() {
 
 TEST(SessionView, ResectionHudNamesInstrumentPedalExtensionRemovedAndChips) {
   Snapshot s = resection_snapshot();
-  const auto lines = resection_status(s);
+  const auto lines = status_lines(s);
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0], "LOOP ELECTRODE  CUT");
-  EXPECT_EQ(lines[1], "EXT 12.3 mm  REMOVED 34.5 %  CHIPS 3");
-  EXPECT_EQ(lines[2], "glycine-1.5  DEFICIT 123 mL  (warn 750, stop 1000)");
-  EXPECT_EQ(lines[3], "BLEEDERS 2 open, 1 bleeding  VIEW 40 %");
+  EXPECT_EQ(lines[0].text, "LOOP ELECTRODE  CUT");
+  EXPECT_EQ(lines[0].tone, render::Tone::caution);
+  EXPECT_EQ(lines[1].text, "EXT 12.3 mm  REMOVED 34.5 %  CHIPS 3");
+  EXPECT_EQ(lines[2].text, "glycine-1.5  DEFICIT 123 mL  (warn 750, stop 1000)");
+  EXPECT_EQ(lines[2].tone, render::Tone::normal);
+  EXPECT_EQ(lines[3].text, "BLEEDERS 2 open, 1 bleeding  VIEW 40 %");
   s.pedal = false;
-  EXPECT_EQ(resection_status(s)[0], "LOOP ELECTRODE  pedal up");
+  EXPECT_EQ(status_lines(s)[0].text, "LOOP ELECTRODE  pedal up");
   s.coag = true;
-  EXPECT_EQ(resection_status(s)[0], "LOOP ELECTRODE  COAG");
+  EXPECT_EQ(status_lines(s)[0].text, "LOOP ELECTRODE  COAG");
   s.coag = false;
   // The cold loop carries no current: the pedal never reads CUT.
   s.instrument = Instrument::cold_loop;
   s.pedal = true;
-  EXPECT_EQ(resection_status(s)[0], "COLD LOOP  pedal down, no current");
+  EXPECT_EQ(status_lines(s)[0].text, "COLD LOOP  pedal down, no current");
   s.instrument = Instrument::grasper;
   s.grasp = true;
-  EXPECT_EQ(resection_status(s)[0], "GRASPER  jaws CLOSED");
+  EXPECT_EQ(status_lines(s)[0].text, "GRASPER  jaws CLOSED");
   s.grasp = false;
-  EXPECT_EQ(resection_status(s)[0], "GRASPER  jaws open");
+  EXPECT_EQ(status_lines(s)[0].text, "GRASPER  jaws open");
   for (const Instrument i : {Instrument::loop_electrode, Instrument::cold_loop, Instrument::grasper}) {
     s.instrument = i;
     for (const bool pedal : {false, true}) {
       s.pedal = pedal;
-      EXPECT_EQ(resection_status(s)[0].find("CUT") != std::string::npos, pedal && i == Instrument::loop_electrode);
+      EXPECT_EQ(status_lines(s)[0].text.find("CUT") != std::string::npos, pedal && i == Instrument::loop_electrode);
     }
   }
 }
 
 TEST(SessionView, ACloudedViewWithABleederFlowingIsAnAlert) {
   Snapshot s = resection_snapshot();  // 40 % of the light left, a bleeder flowing
-  EXPECT_EQ(resection_alert(s), "BLEEDING clouds the view: raise the pressure, or coagulate (V)");
+  EXPECT_EQ(alert_line(s), "BLEEDING clouds the view: raise the pressure, or coagulate (V)");
   s.bleeders_flowing = 0;
-  EXPECT_TRUE(resection_alert(s).empty());
+  EXPECT_TRUE(alert_line(s).empty());
 }
 
 TEST(SessionView, APerforationIsARedAlertFromThenOn) {
   Snapshot s = resection_snapshot();
   s.view_transmittance = 1.0;
-  EXPECT_TRUE(resection_alert(s).empty());
-  EXPECT_TRUE(overlay_of(s, "b").alert.empty());
+  EXPECT_TRUE(alert_line(s).empty());
+  EXPECT_TRUE(hud_of(s, {.briefing = "b"}).alert.empty());
+  EXPECT_FALSE(hud_of(s, {.briefing = "b"}).perforated);
   s.perforation_t_s = 65.4;
-  EXPECT_EQ(resection_alert(s), "PERFORATION at 01:05: the cut reached the serosa");
-  const render::Overlay o = overlay_of(s, "brief");
-  EXPECT_EQ(o.alert, resection_alert(s));
-  EXPECT_EQ(o.status, resection_status(s));
+  EXPECT_EQ(alert_line(s), "PERFORATION at 01:05: the cut reached the serosa");
+  const render::Hud o = hud_of(s, {.briefing = "brief", .force_risk_n = 2.5, .force_limit_n = 3.3});
+  EXPECT_EQ(o.alert, alert_line(s));
+  EXPECT_TRUE(o.perforated) << "the red banner and tint";
+  ASSERT_EQ(o.status.size(), status_lines(s).size());
   EXPECT_EQ(o.briefing, "brief");
+  EXPECT_FLOAT_EQ(o.force_risk_n, 2.5f);
+  EXPECT_FLOAT_EQ(o.force_limit_n, 3.3f);
+  EXPECT_GT(o.force_max_n, o.force_limit_n) << "the red band shows";
 }
 
 // The fluid deficit: past the warning level an alert says so; past the stop level the overload
@@ -119,20 +126,38 @@ TEST(SessionView, APerforationIsARedAlertFromThenOn) {
 TEST(SessionView, TheFluidDeficitWarnsThenStops) {
   Snapshot s = resection_snapshot();
   s.deficit_ml = 760.0;
-  EXPECT_EQ(resection_alert(s), "FLUID DEFICIT 760 mL: past warning 750 mL");
+  EXPECT_EQ(alert_line(s), "FLUID DEFICIT 760 mL: past warning 750 mL");
+  EXPECT_EQ(status_lines(s)[2].tone, render::Tone::caution);
   s.perforation_t_s = 65.4;
-  EXPECT_EQ(resection_alert(s), "PERFORATION at 01:05: the cut reached the serosa");
+  EXPECT_EQ(alert_line(s), "PERFORATION at 01:05: the cut reached the serosa");
   s.deficit_ml = 1003.0;
   s.fluid_stopped = true;
-  EXPECT_EQ(resection_alert(s), "FLUID OVERLOAD: deficit 1003 mL, stop level 1000 mL");
+  EXPECT_EQ(alert_line(s), "FLUID OVERLOAD: deficit 1003 mL, stop level 1000 mL");
 }
 
-TEST(SessionView, OtherTasksHaveNoResectionHudAndNoInstrumentDrawn) {
+// Any session: a perforation is the red alert, the grasper is drawn at its extension with its jaws
+// shut while gripped; the status names the grasper and the fluid.
+TEST(SessionView, OtherTasksShowTheGrasperAndAPerforation) {
   Snapshot s;
-  s.perforation_t_s = 3.0;  // not a resection: ignored
-  EXPECT_TRUE(resection_status(s).empty());
-  EXPECT_TRUE(resection_alert(s).empty());
-  EXPECT_EQ(instrument_of(s).kind, render::InstrumentKind::none);
+  s.warning_ml = 2500.0;
+  s.stop_ml = 3000.0;
+  EXPECT_TRUE(alert_line(s).empty());
+  s.perforation_t_s = 3.0;
+  EXPECT_EQ(alert_line(s), "PERFORATION at 00:03: the scope went through the uterine wall");
+  EXPECT_TRUE(hud_of(s, {}).perforated);
+  s.extension_m = 0.008;
+  EXPECT_EQ(instrument_of(s).kind, render::InstrumentKind::grasper);
+  EXPECT_FLOAT_EQ(instrument_of(s).extension_m, 0.008f);
+  EXPECT_GT(instrument_of(s).jaw_opening_deg, 0.0f);
+  s.grasp = true;
+  EXPECT_EQ(instrument_of(s).jaw_opening_deg, 0.0f);
+  const auto lines = status_lines(s);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].text, "GRASPER  jaws CLOSED  EXT 8.0 mm");
+  EXPECT_EQ(lines[1].text, "saline  DEFICIT 0 mL  (warn 2500, stop 3000)");
+  s.deficit_ml = 3100.0;
+  s.fluid_stopped = true;
+  EXPECT_EQ(status_lines(s)[1].tone, render::Tone::danger);
   // A resection draws its instrument at its extension, the grasper's jaws shut when closed.
   s = resection_snapshot();
   EXPECT_EQ(instrument_of(s).kind, render::InstrumentKind::loop);
@@ -178,7 +203,7 @@ TEST(SessionView, TheSnapshotCarriesTheChipsAndThePerforation) {
   EXPECT_EQ(s.perforation_t_s, r.complications().front().t_s);
   EXPECT_GE(s.perforation_t_s, 0.0);
   // The window shows it: a red alert, and each chip as a myoma-coloured blob where it is.
-  EXPECT_NE(resection_alert(s).find("PERFORATION"), std::string::npos);
+  EXPECT_NE(alert_line(s).find("PERFORATION"), std::string::npos);
   SessionMeshView view(sim.scene());
   const render::MeshView v = view.view(s);
   ASSERT_EQ(v.blobs.size(), s.chip_count);

@@ -13,7 +13,7 @@
 #include <string>
 #include <thread>
 
-#include "render/overlay.hpp"
+#include "render/hud.hpp"
 #include "render/support/render_support.hpp"
 
 namespace hysim::render {
@@ -22,7 +22,7 @@ namespace {
 using test::make_renderer;
 
 Image render(Renderer& r, const SceneMesh& scene, const EndoscopeCamera& camera, const Instrument& tool = {},
-             const Overlay& overlay = {}) {
+             const Hud& overlay = {}) {
   EXPECT_TRUE(r.upload(scene.view()));
   const Status status = r.draw(camera, tool, overlay);
   EXPECT_TRUE(status) << (status ? "" : status.error().message);
@@ -164,38 +164,39 @@ TEST(Renderer, AChipInFrontHidesTheWallInItsTissueColourWhereItIs) {
   EXPECT_FALSE(r->upload(view));
 }
 
-TEST(Renderer, ResectionStatusAndARedAlertAreDrawnInTheirBoxes) {
+TEST(Renderer, TheHudsStatusAndARedPerforationBannerAreDrawnInTheirBoxes) {
   constexpr int kWidth = 640, kHeight = 480;
   auto r = make_renderer(kWidth, kHeight);
   ASSERT_TRUE(r);
-  Overlay overlay;
-  overlay.visible = true;
-  const Image plain = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
-  overlay.status = {"LOOP ELECTRODE  CUT", "EXT 12.0 mm  REMOVED 34.5 %  CHIPS 3"};
-  overlay.alert = "PERFORATION at 01:05: the cut reached the serosa";
-  const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
-  int status_boxes = 0;
-  for (const OverlayBox& b : overlay_boxes(overlay, kWidth, kHeight)) {
-    if (b.part != OverlayBox::Part::status && b.part != OverlayBox::Part::alert) continue;
+  Hud hud;
+  hud.visible = true;
+  const Image plain = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, hud);
+  hud.status = {{"LOOP ELECTRODE  CUT", Tone::caution}, {"EXT 12.0 mm  REMOVED 34.5 %  CHIPS 3", Tone::normal}};
+  hud.alert = "PERFORATION at 01:05: the cut reached the serosa";
+  hud.perforated = true;
+  const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, hud);
+  const HudLayout layout = hud_layout(hud, kWidth, kHeight, 1.0f);
+  ASSERT_EQ(layout.status_lines.size(), 2u);
+  for (const Rect* b : {&layout.status, &layout.alert}) {
     int bright = 0, red = 0, changed = 0;
-    for (int y = static_cast<int>(b.rect.y); y < static_cast<int>(b.rect.y + b.rect.h); ++y)
-      for (int x = static_cast<int>(b.rect.x); x < static_cast<int>(b.rect.x + b.rect.w); ++x) {
+    for (int y = static_cast<int>(b->y); y < static_cast<int>(b->bottom()); ++y)
+      for (int x = static_cast<int>(b->x); x < static_cast<int>(b->right()); ++x) {
         const std::uint8_t* p = image.at(x, y);
-        bright += test::luma(image, x, y) > 200.0f;
-        red += p[0] > 150 && p[1] < 60 && p[2] < 60;
+        bright += test::luma(image, x, y) > 200.0f || (p[0] > 200 && p[1] > 150);
+        red += p[0] > 120 && p[1] < 60 && p[2] < 60;
         changed += std::abs(test::luma(image, x, y) - test::luma(plain, x, y)) > 10.0f;
       }
-    const int area = static_cast<int>(b.rect.w * b.rect.h);
-    EXPECT_GT(bright, area / 20) << "text in box at y " << b.rect.y;  // white or light-blue letters
-    if (b.part == OverlayBox::Part::alert) {
-      EXPECT_GT(red, area / 2) << "a red alert";
-    } else {
-      ++status_boxes;
-      EXPECT_LT(red, area / 50);
-      EXPECT_GT(changed, area / 20);
+    const int area = static_cast<int>(b->w * b->h);
+    EXPECT_GT(bright, area / 25) << "text in the box at y " << b->y;
+    EXPECT_GT(changed, area / 20);
+    if (b == &layout.alert) {
+      EXPECT_GT(red, area / 2) << "a red banner";
     }
   }
-  EXPECT_EQ(status_boxes, 2);
+  // The perforation tints the view: the centre of the image is redder than without it.
+  const std::uint8_t* tinted = image.at(kWidth / 2, kHeight / 2);
+  const std::uint8_t* clear = plain.at(kWidth / 2, kHeight / 2);
+  EXPECT_GT(tinted[0] - tinted[1], clear[0] - clear[1]);
 }
 
 // A small white landmark (a myoma bead) in an otherwise empty scene; its image centroid [px].
@@ -326,36 +327,41 @@ TEST(Renderer, InstrumentAppearsAtTheBottomOfTheView) {
   }
 }
 
-TEST(Renderer, OverlayGaugesShowForceAndPressure) {
+// The force gauge fills in proportion and takes the colour of its band: green below the 2.5 N
+// perforation-risk threshold, amber up to the 3.3 N device limit, red at and above it.
+TEST(Renderer, HudGaugesShowForceInItsBandAndPressure) {
   constexpr int kWidth = 640, kHeight = 480;
   auto r = make_renderer(kWidth, kHeight);
   ASSERT_TRUE(r);
-  const OverlayLayout layout = overlay_layout(kWidth, kHeight);
-  Overlay overlay;
-  overlay.visible = true;
-  overlay.elapsed_s = 95.0f;
-  overlay.briefing = "Remove the polyp at the fundus\nKeep pressure below 100 mmHg";
-  for (const float fraction : {0.25f, 0.7f, 1.0f}) {
-    overlay.force_n = fraction * overlay.force_max_n;
-    overlay.pressure_pa = 0.5f * overlay.pressure_max_pa;
-    const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, overlay);
-    // Count lit pixels along the gauge's middle row.
+  Hud hud;
+  hud.visible = true;
+  hud.elapsed_s = 95.0f;
+  hud.briefing = "Remove the polyp at the fundus\nKeep pressure below 100 mmHg";
+  const HudLayout layout = hud_layout(hud, kWidth, kHeight, 1.0f);
+  const Rect force = gauge_bar(layout.force, layout), pressure = gauge_bar(layout.pressure, layout);
+  for (const float force_n : {1.0f, 2.8f, 3.6f}) {
+    hud.force_n = force_n;
+    hud.pressure_pa = 0.5f * hud.pressure_max_pa;
+    const Image image = render(*r, make_cavity_phantom(), test::phantom_pose(), {}, hud);
+    // Count lit pixels along the bar's middle row (not the white tick marks at the thresholds).
     const auto filled = [&](const Rect& g) {
       int n = 0;
       const int y = static_cast<int>(g.y + 0.5f * g.h);
-      for (int x = static_cast<int>(g.x); x < static_cast<int>(g.x + g.w); ++x) n += test::luma(image, x, y) > 60.0f;
+      for (int x = static_cast<int>(g.x); x < static_cast<int>(g.right()); ++x) {
+        const std::uint8_t* p = image.at(x, y);
+        n += test::luma(image, x, y) > 60.0f && !(p[0] > 200 && p[1] > 200 && p[2] > 200);
+      }
       return n;
     };
-    EXPECT_NEAR(filled(layout.force_gauge), fraction * layout.force_gauge.w, 2.0f) << fraction;
-    EXPECT_NEAR(filled(layout.pressure_gauge), 0.5f * layout.pressure_gauge.w, 2.0f);
-    // Red band at full scale, green at a quarter.
-    const std::uint8_t* p = image.at(static_cast<int>(layout.force_gauge.x + 2),
-                                     static_cast<int>(layout.force_gauge.y + 0.5f * layout.force_gauge.h));
-    if (fraction == 1.0f) {
-      EXPECT_GT(p[0], 2 * p[1]);
-    }
-    if (fraction == 0.25f) {
-      EXPECT_GT(p[1], 2 * p[0]);
+    EXPECT_NEAR(filled(force), force_n / hud.force_max_n * force.w, 2.0f) << force_n;
+    EXPECT_NEAR(filled(pressure), 0.5f * pressure.w, 2.0f);
+    const std::uint8_t* p = image.at(static_cast<int>(force.x + 2), static_cast<int>(force.y + 0.5f * force.h));
+    if (force_n == 1.0f) {
+      EXPECT_GT(p[1], 2 * p[0]) << "green";
+    } else if (force_n == 2.8f) {
+      EXPECT_TRUE(p[0] > 200 && p[1] > 120 && p[2] < 80) << "amber";
+    } else {
+      EXPECT_TRUE(p[0] > 200 && p[1] < 80) << "red";
     }
   }
 }
@@ -409,7 +415,7 @@ TEST(Renderer, GoldenImagesOfTheFixedScene) {
   camera.oblique_deg = 12.0f;
   camera.lens_rotation_deg = 15.0f;
   const SceneMesh scene = test::golden_scene();
-  Overlay overlay;
+  Hud overlay;
   overlay.visible = true;
   overlay.elapsed_s = 83.0f;
   overlay.force_n = 1.3f;
