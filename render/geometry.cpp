@@ -1,5 +1,6 @@
 #include "render/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
@@ -122,6 +123,108 @@ SceneMesh make_cavity_phantom(const PhantomOptions& o) {
     m.ostia.push_back(Ostium{{p.x, p.y, p.z}, 0.0018f});
   }
   return m;
+}
+
+void compute_vertex_normals(std::span<const float> p, std::span<const std::uint32_t> indices,
+                            std::vector<float>& normals) {
+  const std::size_t n = p.size() / 3, triangles = indices.size() / 3;
+  const auto at = [&](std::uint32_t v) { return glm::vec3(p[3 * v], p[3 * v + 1], p[3 * v + 2]); };
+  const auto get = [](const std::vector<float>& a, std::uint32_t v) {
+    return glm::vec3(a[3 * v], a[3 * v + 1], a[3 * v + 2]);
+  };
+  const auto add = [](std::vector<float>& a, std::uint32_t v, const glm::vec3& x) {
+    for (int k = 0; k < 3; ++k) a[3 * v + static_cast<std::size_t>(k)] += x[k];
+  };
+  const auto normalise = [n](std::vector<float>& a) {
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::vec3 x(a[3 * v], a[3 * v + 1], a[3 * v + 2]);
+      const float len = glm::length(x);
+      const glm::vec3 u = len > 0.0f ? x / len : glm::vec3(0.0f, 0.0f, 1.0f);
+      for (int k = 0; k < 3; ++k) a[3 * v + static_cast<std::size_t>(k)] = u[k];
+    }
+  };
+  const auto corner = [&](std::size_t t, int k) { return indices[3 * t + static_cast<std::size_t>(k)]; };
+  std::vector<glm::vec3> face(triangles);  // each triangle's cross product: normal times twice its area
+  for (std::size_t t = 0; t < triangles; ++t)
+    face[t] = glm::cross(at(corner(t, 1)) - at(corner(t, 0)), at(corner(t, 2)) - at(corner(t, 0)));
+  // Area-weighted: the sum of each incident triangle's cross product.
+  const auto area_weighted = [&](const std::vector<float>* sign) {
+    normals.assign(3 * n, 0.0f);
+    for (std::size_t t = 0; t < triangles; ++t)
+      for (int k = 0; k < 3; ++k) add(normals, corner(t, k), sign ? (*sign)[t] * face[t] : face[t]);
+    normalise(normals);
+  };
+  area_weighted(nullptr);
+  // Folds: the surface's orientation at large, the normals averaged twice over each vertex's
+  // neighbours; a triangle facing against it has been turned over (a crumpled sliver) and counts
+  // with its normal reversed. Where nothing is turned over the normals stay area-weighted.
+  std::vector<float> reference = normals, sum;
+  for (int pass = 0; pass < 2; ++pass) {
+    sum = reference;
+    for (std::size_t t = 0; t < triangles; ++t)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          if (a != b) add(sum, corner(t, a), get(reference, corner(t, b)));
+    normalise(sum);
+    reference.swap(sum);
+  }
+  std::vector<float> sign(triangles, 1.0f);
+  bool folded = false;
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const glm::vec3 large = get(reference, corner(t, 0)) + get(reference, corner(t, 1)) + get(reference, corner(t, 2));
+    if (glm::dot(face[t], large) < 0.0f) {
+      sign[t] = -1.0f;
+      folded = true;
+    }
+  }
+  if (!folded) return;
+  area_weighted(&sign);
+  // The crumpled patch itself: the corners of every turned-over triangle and of the triangles
+  // around them take the large-scale normal, so the creases of the crumple do not shade as a star.
+  std::vector<std::uint8_t> crumpled(n, 0);
+  for (std::size_t t = 0; t < triangles; ++t)
+    if (sign[t] < 0.0f)
+      for (int k = 0; k < 3; ++k) crumpled[corner(t, k)] = 1;
+  std::vector<std::uint8_t> near = crumpled;
+  for (std::size_t t = 0; t < triangles; ++t)
+    if (crumpled[corner(t, 0)] != 0 || crumpled[corner(t, 1)] != 0 || crumpled[corner(t, 2)] != 0)
+      for (int k = 0; k < 3; ++k) near[corner(t, k)] = 1;
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (near[v] != 0)
+      for (int k = 0; k < 3; ++k)
+        normals[3 * v + static_cast<std::size_t>(k)] = reference[3 * v + static_cast<std::size_t>(k)];
+}
+
+bool closed_oriented(std::span<const std::uint32_t> indices) {
+  if (indices.empty() || indices.size() % 3 != 0) return false;
+  std::vector<std::uint64_t> edges;
+  edges.reserve(indices.size());
+  const auto key = [](std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; };
+  for (std::size_t t = 0; t < indices.size(); t += 3)
+    for (std::size_t k = 0; k < 3; ++k) edges.push_back(key(indices[t + k], indices[t + (k + 1) % 3]));
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;  // an edge twice one way
+  for (const std::uint64_t e : edges) {
+    const auto a = static_cast<std::uint32_t>(e >> 32), b = static_cast<std::uint32_t>(e & 0xffffffffu);
+    if (a == b || !std::binary_search(edges.begin(), edges.end(), key(b, a))) return false;
+  }
+  return true;
+}
+
+double winding_number(std::span<const float> p, std::span<const std::uint32_t> indices, const glm::vec3& point_m) {
+  // Van Oosterom and Strackee's signed solid angle of each triangle, in double precision.
+  const auto rel = [&](std::uint32_t v) {
+    return glm::dvec3(p[3 * v], p[3 * v + 1], p[3 * v + 2]) - glm::dvec3(point_m);
+  };
+  double sum = 0.0;
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const glm::dvec3 a = rel(indices[t]), b = rel(indices[t + 1]), c = rel(indices[t + 2]);
+    const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    const double num = glm::dot(a, glm::cross(b, c));
+    const double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+    sum += 2.0 * std::atan2(num, den);
+  }
+  return sum / (4.0 * glm::pi<double>());
 }
 
 }  // namespace hysim::render

@@ -2,7 +2,9 @@
 // instrument and the scope; `view()` lends them out as a MeshView.
 #pragma once
 
+#include <cstdint>
 #include <glm/vec3.hpp>
+#include <span>
 #include <vector>
 
 #include "render/mesh_view.hpp"
@@ -46,5 +48,23 @@ struct PhantomOptions {
   int segments = 96;
 };
 SceneMesh make_cavity_phantom(const PhantomOptions& options = {});
+
+//! Unit vertex normals of a triangle mesh (3 floats per vertex into `normals`): area-weighted face
+//! normals, except at a vertex whose incident faces are folded over against its neighbours (its
+//! normal points against the mean of its neighbours' normals, as where a pole's thin triangles
+//! crumple under deformation): there the neighbours' mean, so no vertex normal flips and no
+//! interpolated normal passes through zero (docs/render.md, "Normals"). Deterministic.
+void compute_vertex_normals(std::span<const float> positions_m, std::span<const std::uint32_t> indices,
+                            std::vector<float>& normals);
+
+//! Whether the triangles form closed, consistently oriented surfaces: every directed edge (a, b)
+//! occurs once and its reverse (b, a) once. Only then is a winding number an inside test.
+bool closed_oriented(std::span<const std::uint32_t> indices);
+
+//! Generalised winding number of a point [m] with respect to the triangles (sum of signed solid
+//! angles over 4 pi): about 0 outside a closed oriented surface, +1 inside a solid whose faces
+//! wind counter-clockwise seen from outside it, -1 inside one wound the other way.
+double winding_number(std::span<const float> positions_m, std::span<const std::uint32_t> indices,
+                      const glm::vec3& point_m);
 
 }  // namespace hysim::render

@@ -238,6 +238,10 @@ struct Renderer::Impl {
   std::vector<float> normals;  // scratch for recomputed normals, reused every frame
   std::vector<Tissue> tissue;  // scratch when the view has no labels
   std::vector<Ostium> ostia;
+  std::vector<float> positions_m;      // the mesh as uploaded [m], for the inside test
+  std::vector<std::uint32_t> indices;  // its triangles
+  bool closed = false;                 // closed_oriented(indices)
+  bool cull_back_faces = false;        // this scene pass draws the mesh's front faces only
   glm::vec3 box_min{0.0f}, box_max{0.0f};
   Style style;
   ViewMode mode = ViewMode::endoscope;
@@ -307,7 +311,13 @@ struct Renderer::Impl {
       glUniform1f(loc(scene_program, "u_alpha"), 0.35f);
     }
     glUniformMatrix4fv(loc(scene_program, "u_model"), 1, GL_FALSE, glm::value_ptr(identity));
+    if (cull_back_faces) {
+      glEnable(GL_CULL_FACE);
+      glFrontFace(GL_CCW);
+      glCullFace(GL_BACK);
+    }
     mesh.draw();
+    glDisable(GL_CULL_FACE);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }
@@ -332,7 +342,12 @@ struct Renderer::Impl {
     glViewport(0, 0, size, size);
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    // With the lens in the fluid (outside the closed tissue surface: winding number 0) every
+    // surface it can see faces it; a back face is seen from inside tissue, e.g. the organ's outer
+    // surface where the scope has pressed the cavity wall past it, and is not drawn.
+    cull_back_faces = closed && std::abs(winding_number(positions_m, indices, f.position)) < 0.5;
     draw_scene_pass(proj * view, f.position, f.forward, 0, camera);
+    cull_back_faces = false;
 
     // Lens pass: distortion and round mask into the output frame.
     glBindFramebuffer(GL_FRAMEBUFFER, output.fbo);
@@ -498,26 +513,7 @@ Status Renderer::upload(const MeshView& view) {
   const std::size_t n = view.vertex_count();
   const float* normals = view.normals.data();
   if (view.normals.empty()) {
-    // Area-weighted vertex normals: the sum of each incident triangle's cross product.
-    r.normals.assign(3 * n, 0.0f);
-    const float* p = view.positions_m.data();
-    for (std::size_t t = 0; t + 2 < view.indices.size(); t += 3) {
-      const std::uint32_t i[3] = {view.indices[t], view.indices[t + 1], view.indices[t + 2]};
-      const glm::vec3 a(p[3 * i[0]], p[3 * i[0] + 1], p[3 * i[0] + 2]);
-      const glm::vec3 b(p[3 * i[1]], p[3 * i[1] + 1], p[3 * i[1] + 2]);
-      const glm::vec3 c(p[3 * i[2]], p[3 * i[2] + 1], p[3 * i[2] + 2]);
-      const glm::vec3 cross = glm::cross(b - a, c - a);
-      for (const std::uint32_t v : i)
-        for (int k = 0; k < 3; ++k) r.normals[3 * v + static_cast<std::size_t>(k)] += cross[k];
-    }
-    for (std::size_t v = 0; v < n; ++v) {
-      glm::vec3 nv(r.normals[3 * v], r.normals[3 * v + 1], r.normals[3 * v + 2]);
-      const float len = glm::length(nv);
-      nv = len > 0.0f ? nv / len : glm::vec3(0.0f, 0.0f, 1.0f);
-      r.normals[3 * v] = nv.x;
-      r.normals[3 * v + 1] = nv.y;
-      r.normals[3 * v + 2] = nv.z;
-    }
+    compute_vertex_normals(view.positions_m, view.indices, r.normals);
     normals = r.normals.data();
   }
   const Tissue* tissue = view.tissue.data();
@@ -526,6 +522,12 @@ Status Renderer::upload(const MeshView& view) {
     tissue = r.tissue.data();
   }
   r.mesh.upload(view.positions_m.data(), normals, tissue, n, view.indices.data(), view.indices.size());
+  // A CPU copy for the endoscope's inside test (draw); closedness only when the triangles change.
+  r.positions_m.assign(view.positions_m.begin(), view.positions_m.end());
+  if (!std::equal(view.indices.begin(), view.indices.end(), r.indices.begin(), r.indices.end())) {
+    r.indices.assign(view.indices.begin(), view.indices.end());
+    r.closed = closed_oriented(r.indices);
+  }
   r.ostia.assign(view.ostia.begin(), view.ostia.end());
   SceneMesh& b = r.blob_mesh;
   b.positions_m.clear();

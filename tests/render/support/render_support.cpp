@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -98,6 +99,89 @@ SceneMesh golden_scene() {
   scene.add_ellipsoid({-0.006f, 0.002f, -0.034f}, glm::vec3(0.0045f), Tissue::myoma, 32, 48);
   scene.add_ellipsoid({0.0065f, -0.003f, -0.036f}, {0.0028f, 0.0028f, 0.0055f}, Tissue::polyp, 32, 48);
   return scene;
+}
+
+std::uint32_t OrganPhantom::cavity_vertex(int ring, int j) const {
+  const int column = ((j % segments) + segments) % segments;
+  return static_cast<std::uint32_t>(1 + (ring - 1) * segments + column);
+}
+
+namespace {
+
+// A closed ellipsoid: a pole vertex, rings - 1 rings of `segments` vertices, the other pole; the
+// triangles face out (inward = false) or into the ellipsoid. Returns the index of its first vertex.
+std::uint32_t add_closed_ellipsoid(SceneMesh& m, const glm::vec3& c, const glm::vec3& r, Tissue label, int rings,
+                                   int segments, bool inward) {
+  const auto base = static_cast<std::uint32_t>(m.vertex_count());
+  const float pi = 3.14159265358979323846f;
+  const auto push = [&](const glm::vec3& u) {
+    const glm::vec3 p = c + r * u, n = glm::normalize(u / r) * (inward ? -1.0f : 1.0f);
+    m.positions_m.insert(m.positions_m.end(), {p.x, p.y, p.z});
+    m.normals.insert(m.normals.end(), {n.x, n.y, n.z});
+    m.tissue.push_back(label);
+  };
+  push({0.0f, 0.0f, 1.0f});
+  for (int i = 1; i < rings; ++i) {
+    const float theta = pi * static_cast<float>(i) / static_cast<float>(rings);
+    for (int j = 0; j < segments; ++j) {
+      const float phi = 2.0f * pi * static_cast<float>(j) / static_cast<float>(segments);
+      push({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+    }
+  }
+  push({0.0f, 0.0f, -1.0f});
+  const std::uint32_t south = static_cast<std::uint32_t>(m.vertex_count()) - 1;
+  const auto id = [&](int i, int j) {
+    return base + 1 + static_cast<std::uint32_t>((i - 1) * segments + (j % segments));
+  };
+  const auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t d) {
+    if (inward) std::swap(b, d);
+    m.indices.insert(m.indices.end(), {a, b, d});
+  };
+  for (int j = 0; j < segments; ++j) tri(base, id(1, j), id(1, j + 1));
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      tri(id(i, j), id(i + 1, j), id(i, j + 1));
+      tri(id(i, j + 1), id(i + 1, j), id(i + 1, j + 1));
+    }
+  for (int j = 0; j < segments; ++j) tri(south, id(rings - 1, j + 1), id(rings - 1, j));
+  return base;
+}
+
+}  // namespace
+
+OrganPhantom make_organ_phantom() {
+  OrganPhantom o;
+  add_closed_ellipsoid(o.mesh, o.cavity_centre_m, o.cavity_radii_m, Tissue::endometrium, o.rings, o.segments, true);
+  o.fundus_pole = static_cast<std::uint32_t>(o.mesh.vertex_count()) - 1;
+  add_closed_ellipsoid(o.mesh, o.cavity_centre_m, o.cavity_radii_m + glm::vec3(o.wall_m), Tissue::myometrium, o.rings,
+                       o.segments, false);
+  return o;
+}
+
+void crumple_fundus(OrganPhantom& o) {
+  constexpr float kShiftM = 0.0003f;
+  for (const int j : {o.segments / 8, o.segments / 8 + o.segments / 2}) {
+    const std::uint32_t v = o.cavity_vertex(o.rings - 1, j);
+    const float phi = 2.0f * 3.14159265358979323846f * static_cast<float>(j) / static_cast<float>(o.segments);
+    const glm::vec3 along =
+        glm::normalize(glm::vec3(-o.cavity_radii_m.x * std::sin(phi), o.cavity_radii_m.y * std::cos(phi), 0.0f));
+    for (int k = 0; k < 3; ++k) o.mesh.positions_m[3 * v + static_cast<std::size_t>(k)] += kShiftM * along[k];
+  }
+  o.mesh.normals.clear();  // deformed: the renderer recomputes them, as for a session's snapshot
+}
+
+void push_right_wall(OrganPhantom& o, float depth_m) {
+  constexpr float kPatchRadiusM = 0.008f;
+  const std::uint32_t cavity_end = o.fundus_pole + 1;
+  for (std::uint32_t v = 0; v < cavity_end; ++v) {
+    float* p = &o.mesh.positions_m[3 * v];
+    if (p[0] <= 0.0f) continue;
+    const float r = std::hypot(p[1] - o.cavity_centre_m.y, p[2] - o.cavity_centre_m.z);
+    if (r >= kPatchRadiusM) continue;
+    const float s = 1.0f - (r / kPatchRadiusM) * (r / kPatchRadiusM);
+    p[0] += depth_m * s * s;
+  }
+  o.mesh.normals.clear();
 }
 
 std::string golden_path(const std::string& name) {
