@@ -155,22 +155,47 @@ void compute_vertex_normals(std::span<const float> p, std::span<const std::uint3
     normalise(normals);
   };
   area_weighted(nullptr);
-  // Folds: the surface's orientation at large, the normals averaged twice over each vertex's
-  // neighbours; a triangle facing against it has been turned over (a crumpled sliver) and counts
-  // with its normal reversed. Where nothing is turned over the normals stay area-weighted.
+  // Folds show as a triangle whose corner normals are more than 90 deg apart (the interpolated
+  // normal passes through zero); without one, the area-weighted normals are kept.
+  constexpr std::uint8_t kSuspect = 5;
+  std::vector<std::uint8_t> level(n, 0);  // kSuspect at such corners, one less per ring around them
+  bool any = false;
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const glm::vec3 a = get(normals, corner(t, 0)), b = get(normals, corner(t, 1)), c = get(normals, corner(t, 2));
+    if (std::min({glm::dot(a, b), glm::dot(b, c), glm::dot(c, a)}) >= 0.0f) continue;
+    for (int k = 0; k < 3; ++k) level[corner(t, k)] = kSuspect;
+    any = true;
+  }
+  if (!any) return;
+  for (std::uint8_t l = kSuspect; l > 1; --l)
+    for (std::size_t t = 0; t < triangles; ++t)
+      if (std::max({level[corner(t, 0)], level[corner(t, 1)], level[corner(t, 2)]}) >= l)
+        for (int k = 0; k < 3; ++k)
+          level[corner(t, k)] = std::max(level[corner(t, k)], static_cast<std::uint8_t>(l - 1));
+  // The surface's orientation at large about them: the normals averaged twice over each vertex's
+  // neighbours (the first pass out to 3 rings, the second to 2, which only needs the first's).
+  // A triangle facing against it has been turned over (a crumpled sliver) and counts with its
+  // normal reversed.
   std::vector<float> reference = normals, sum;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (std::uint8_t needed : {std::uint8_t{2}, std::uint8_t{3}}) {
     sum = reference;
     for (std::size_t t = 0; t < triangles; ++t)
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          if (a != b) add(sum, corner(t, a), get(reference, corner(t, b)));
-    normalise(sum);
-    reference.swap(sum);
+        if (level[corner(t, a)] >= needed)
+          for (int b = 0; b < 3; ++b)
+            if (a != b) add(sum, corner(t, a), get(reference, corner(t, b)));
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (level[v] < needed) continue;
+      const glm::vec3 x = get(sum, v);
+      const float len = glm::length(x);
+      const glm::vec3 u = len > 0.0f ? x / len : glm::vec3(0.0f, 0.0f, 1.0f);
+      for (int k = 0; k < 3; ++k) reference[3 * v + static_cast<std::size_t>(k)] = u[k];
+    }
   }
   std::vector<float> sign(triangles, 1.0f);
   bool folded = false;
   for (std::size_t t = 0; t < triangles; ++t) {
+    if (std::min({level[corner(t, 0)], level[corner(t, 1)], level[corner(t, 2)]}) < 4) continue;
     const glm::vec3 large = get(reference, corner(t, 0)) + get(reference, corner(t, 1)) + get(reference, corner(t, 2));
     if (glm::dot(face[t], large) < 0.0f) {
       sign[t] = -1.0f;
@@ -185,12 +210,12 @@ void compute_vertex_normals(std::span<const float> p, std::span<const std::uint3
   for (std::size_t t = 0; t < triangles; ++t)
     if (sign[t] < 0.0f)
       for (int k = 0; k < 3; ++k) crumpled[corner(t, k)] = 1;
-  std::vector<std::uint8_t> near = crumpled;
+  std::vector<std::uint8_t> patch = crumpled;
   for (std::size_t t = 0; t < triangles; ++t)
     if (crumpled[corner(t, 0)] != 0 || crumpled[corner(t, 1)] != 0 || crumpled[corner(t, 2)] != 0)
-      for (int k = 0; k < 3; ++k) near[corner(t, k)] = 1;
+      for (int k = 0; k < 3; ++k) patch[corner(t, k)] = 1;
   for (std::uint32_t v = 0; v < n; ++v)
-    if (near[v] != 0)
+    if (patch[v] != 0)
       for (int k = 0; k < 3; ++k)
         normals[3 * v + static_cast<std::size_t>(k)] = reference[3 * v + static_cast<std::size_t>(k)];
 }
