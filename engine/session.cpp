@@ -206,7 +206,7 @@ int run_session(const RunOptions& o_in, std::ostream& out, std::ostream& err) {
   out << "hysim: input: " << input->describe() << "\n";
 
   if (defaulted_headless && o.report.empty() && o.screenshot.empty()) {
-    const std::string dir = "hysim-session-" + std::to_string(l.session.seed);
+    const std::string dir = "hysim-session-" + std::to_string(l.printed_seed);
     o.report = dir;
     if (std::getenv("DISPLAY")) o.screenshot = dir + "/view.png";
     out << "hysim: no display: running a short headless session into " << dir << "/\n";

@@ -31,6 +31,7 @@ int load_session(const std::string& file, const std::string& text, std::optional
     return exit_code(drawn.setup.error ? drawn.setup.error->kind : ErrorKind::bad_input);
   }
   loaded.session = std::move(drawn.session);
+  loaded.printed_seed = chosen;
   options.seed = loaded.session.seed;  // the seed a replay loads with (a redrawn case's own)
   SceneSetup& setup = drawn.setup;
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -17,7 +17,10 @@ namespace hysim::engine {
 //! Everything a loaded session needs besides its input.
 struct LoadedSession {
   scenarios::CaseSpec spec;
-  scenarios::Session session;
+  scenarios::Session session;  //!< its seed is the drawn scene's own (a redrawn case's derived one)
+  //! The seed the session printed ("case FILE, seed N"): `--seed N` reproduces the session, and a
+  //! session's folder is named after it.
+  std::uint64_t printed_seed = 0;
   std::unique_ptr<Simulation> sim;
 };
 
