@@ -68,6 +68,11 @@ void BM_FrameDefaultOrgan(benchmark::State& state) {
   }
   const render::Hud hud = state.range(2) != 0 ? busy_hud() : render::Hud{};
   const render::Instrument tool{render::InstrumentKind::grasper, 0.010f, 25.0f};
+  // One frame before timing: the HUD's ImGui context, fonts and shaders are made on first use.
+  if (!f.renderer->upload(f.scene.view()) || !f.renderer->draw(f.camera, tool, hud)) {
+    state.SkipWithError("render failed");
+    return;
+  }
   float roll = 0.0f;
   for (auto _ : state) {
     f.camera.lens_rotation_deg = roll += 1.0f;  // a moving scope, so nothing is cached between frames

@@ -7,8 +7,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
+#include "engine/session.hpp"
+#include "engine/session_input.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -82,6 +86,38 @@ TEST(TraineeUi, TheDebriefGivesTheScoreTheFiguresAndTheReportsPath) {
   EXPECT_EQ(value("Report"), "out/session/report.json");
   EXPECT_EQ(value("Cuts"), "(missing)") << "not a resection";
   EXPECT_NE(debrief_rows(in, score, "").back().value.find("not written"), std::string::npos);
+}
+
+// The start screen in a real window (Xvfb, xdotool): a run with neither --case nor --seed shows
+// the library; Down and Enter start its first case; the session runs to its tick bound, the
+// report is written, the debrief shows and Enter ends the program.
+TEST(TraineeUi, TheStartScreenStartsTheChosenCaseAndEnterClosesTheDebrief) {
+  if (!have_display()) GTEST_SKIP() << "no display";
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool not installed";
+  const auto dir = std::filesystem::temp_directory_path() / ("hysim_start_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(HYSIM_SOURCE_DIR) + "/scenarios/cases/normal-cavity.toml", dir / "a.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  ::setenv("HYSIM_CASE_DIR", dir.c_str(), 1);
+  // Down, Enter on the start screen; then Enter every second until the window is gone (the
+  // debrief shows once the ticks ran and the report is written; Enter during the session is unbound).
+  const std::string keys =
+      "( xdotool search --sync --onlyvisible --name '^hysim' windowfocus --sync && sleep 1 && xdotool key Down && "
+      "sleep 0.5 && xdotool key Return && for i in $(seq 60); do sleep 1; xdotool search --name '^hysim' > /dev/null "
+      "|| break; xdotool key Return; done ) > /dev/null 2>&1 &";
+  ASSERT_EQ(std::system(keys.c_str()), 0);
+  RunOptions o;
+  o.input = "keyboard";
+  o.ticks = 300;
+  o.no_history = true;
+  o.report = (dir / "report").string();
+  std::ostringstream out, err;
+  EXPECT_EQ(run_session(o, out, err), 0) << err.str();
+  ::unsetenv("HYSIM_CASE_DIR");
+  EXPECT_NE(out.str().find("hysim: case " + (dir / "a.toml").string()), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("window closed after 300 ticks"), std::string::npos) << out.str();
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "report.json"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
