@@ -134,10 +134,12 @@ HudLayout hud_layout(const Hud& hud, int width_px, int height_px, float content_
 
   // Below the top band, centred: the alert banner.
   if (!hud.alert.empty()) {
-    l.alert_lines = wrap_text(hud.alert, w - 2.0f * margin - 2.0f * l.pad_px, l.font_px);
-    const float box_w = widest(l.alert_lines, l.font_px) + 2.0f * l.pad_px;
-    l.alert = {std::round(0.5f * (w - box_w)), top + margin, box_w,
-               lines_height(l.alert_lines.size(), l.line_px, l.pad_px)};
+    // A perforation's banner is half as large again: it must not be missed.
+    l.alert_font_px = hud.perforated ? std::round(1.5f * l.font_px) : l.font_px;
+    const float line = std::round(1.2f * l.alert_font_px);
+    l.alert_lines = wrap_text(hud.alert, w - 2.0f * margin - 2.0f * l.pad_px, l.alert_font_px);
+    const float box_w = widest(l.alert_lines, l.alert_font_px) + 2.0f * l.pad_px;
+    l.alert = {std::round(0.5f * (w - box_w)), top + margin, box_w, lines_height(l.alert_lines.size(), line, l.pad_px)};
   }
 
   // Bottom corners: force (left) and pressure (right), each in its half of the width.
@@ -274,8 +276,9 @@ void draw_hud(const Hud& hud, const HudLayout& l) {
   // Alert banner: red for a perforation or a stop, amber for a warning.
   if (l.alert.w > 0) {
     box(dl, l.alert, hud.perforated ? rgba(0.75f, 0.02f, 0.02f, 0.92f) : rgba(0.45f, 0.25f, 0.0f, 0.88f));
+    const float line = std::round(1.2f * l.alert_font_px);
     for (std::size_t i = 0; i < l.alert_lines.size(); ++i)
-      text(dl, l.font_px, l.alert.x + l.pad_px, l.alert.y + l.pad_px + static_cast<float>(i) * l.line_px,
+      text(dl, l.alert_font_px, l.alert.x + l.pad_px, l.alert.y + l.pad_px + static_cast<float>(i) * line,
            rgba(1.0f, 1.0f, 1.0f, 1.0f), l.alert_lines[i]);
   }
   // Status lines.

@@ -62,11 +62,12 @@ std::vector<std::string> wrap_text(const std::string& text, float max_width_px, 
 
 //! Where everything goes in a width x height frame [px] at a content scale (high-DPI: 2).
 struct HudLayout {
-  float font_px = kBaseFontPx;                           //!< text size
-  float line_px = 15.0f;                                 //!< line pitch
-  float pad_px = 4.0f;                                   //!< inner padding of each box
-  Rect time, briefing, alert, status, force, pressure;   //!< a box of zero size is not drawn
-  float briefing_font_px = kBaseFontPx;                  //!< the briefing's text size (smaller when it is long)
+  float font_px = kBaseFontPx;                          //!< text size
+  float line_px = 15.0f;                                //!< line pitch
+  float pad_px = 4.0f;                                  //!< inner padding of each box
+  Rect time, briefing, alert, status, force, pressure;  //!< a box of zero size is not drawn
+  float briefing_font_px = kBaseFontPx;                 //!< the briefing's text size (smaller when it is long)
+  float alert_font_px = kBaseFontPx;  //!< the banner's text size (half as large again for a perforation)
   std::vector<std::string> briefing_lines, alert_lines;  //!< the wrapped text, each fits its box
   std::vector<HudLine> status_lines;                     //!< likewise
 };

@@ -68,7 +68,9 @@ TEST(Hud, NothingOverlapsOrClipsFrom640x480UpAndAtHighDpi) {
       for (const std::string& line : l.briefing_lines)
         EXPECT_LE(text_width_px(line, l.briefing_font_px),
                   l.briefing.w - 2.0f * std::round(0.35f * l.briefing_font_px));
-      for (const std::string& line : l.alert_lines) EXPECT_LE(text_width_px(line, l.font_px), l.alert.w - 2 * l.pad_px);
+      for (const std::string& line : l.alert_lines)
+        EXPECT_LE(text_width_px(line, l.alert_font_px), l.alert.w - 2 * l.pad_px);
+      EXPECT_GT(l.alert_font_px, l.font_px) << "a perforation's banner is larger";
       for (const HudLine& line : l.status_lines)
         EXPECT_LE(text_width_px(line.text, l.font_px), l.status.w - 2 * l.pad_px);
       EXPECT_EQ(words(joined(l.briefing_lines)), words(hud.briefing));
