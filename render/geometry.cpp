@@ -252,4 +252,12 @@ double winding_number(std::span<const float> p, std::span<const std::uint32_t> i
   return sum / (4.0 * glm::pi<double>());
 }
 
+double signed_volume_m3(std::span<const float> p, std::span<const std::uint32_t> indices) {
+  const auto at = [&](std::uint32_t v) { return glm::dvec3(p[3 * v], p[3 * v + 1], p[3 * v + 2]); };
+  double six = 0.0;
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+    six += glm::dot(at(indices[t]), glm::cross(at(indices[t + 1]), at(indices[t + 2])));
+  return six / 6.0;
+}
+
 }  // namespace hysim::render

@@ -67,4 +67,8 @@ bool closed_oriented(std::span<const std::uint32_t> indices);
 double winding_number(std::span<const float> positions_m, std::span<const std::uint32_t> indices,
                       const glm::vec3& point_m);
 
+//! Signed volume [m^3] the triangles enclose: positive when they wind counter-clockwise seen from
+//! outside the solid (its normals face out), negative when wound the other way.
+double signed_volume_m3(std::span<const float> positions_m, std::span<const std::uint32_t> indices);
+
 }  // namespace hysim::render

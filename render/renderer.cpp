@@ -344,8 +344,10 @@ struct Renderer::Impl {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     // With the lens in the fluid (outside the closed tissue surface: winding number 0) every
     // surface it can see faces it; a back face is seen from inside tissue, e.g. the organ's outer
-    // surface where the scope has pressed the cavity wall past it, and is not drawn.
-    cull_back_faces = closed && std::abs(winding_number(positions_m, indices, f.position)) < 0.5;
+    // surface where the scope has pressed the cavity wall past it, and is not drawn. Only for a
+    // mesh whose faces face out of the tissue (positive volume): one wound inwards is drawn whole.
+    cull_back_faces = closed && signed_volume_m3(positions_m, indices) > 0.0 &&
+                      std::abs(winding_number(positions_m, indices, f.position)) < 0.5;
     draw_scene_pass(proj * view, f.position, f.forward, 0, camera);
     cull_back_faces = false;
 

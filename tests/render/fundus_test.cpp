@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <glm/geometric.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/camera.hpp"
@@ -179,6 +180,19 @@ TEST(Fundus, AWallPressedPastTheOuterSurfaceShowsTheWallNotTheOuterSurface) {
   EXPECT_GT(db, 45.0);
   // The wall is lit across the view (close up), not a dark polygon.
   EXPECT_GT(test::luma(whole, kSize / 2, kSize / 2), 60.0f);
+  // An organ wound the other way round (faces into the tissue) is drawn whole, not culled to its
+  // outer surface: seen from the cavity it looks as the organ does.
+  const test::OrganPhantom plain = test::make_organ_phantom();
+  SceneMesh inverted = plain.mesh;
+  for (std::size_t t = 0; t + 2 < inverted.indices.size(); t += 3)
+    std::swap(inverted.indices[t + 1], inverted.indices[t + 2]);
+  inverted.normals.clear();
+  SceneMesh upright = plain.mesh;
+  upright.normals.clear();
+  EXPECT_LT(signed_volume_m3(inverted.positions_m, inverted.indices), 0.0);
+  EXPECT_GT(signed_volume_m3(upright.positions_m, upright.indices), 0.0);
+  const EndoscopeCamera at_fundus = fundus_camera(plain);
+  EXPECT_LT(test::changed_fraction(draw(*r, upright, at_fundus), draw(*r, inverted, at_fundus)), 0.001);
 }
 
 }  // namespace
