@@ -240,11 +240,13 @@ TEST(SessionInput, AWindowResectionSessionPlayedByKeysRecordsTheirBitsAndReplays
   const fs::path dir = fs::temp_directory_path() / ("hysim_keys_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path record = dir / "keys.hyrec";
-  // The trainee's hands, once the session's window is up: the pedal held a second, two presses of
+  // The trainee's hands, once the session's window is up (2 s: its first frame makes the HUD's
+  // ImGui context and, in the dev build on a loaded machine, took over a second; a key held and
+  // released before the window polls is never seen held): the pedal held a second, two presses of
   // X (cold loop, grasper), the grasper closed half a second, then Esc (the pause menu), Enter (End
   // session: the report, then the debrief), Enter (the debrief closes).
   const std::string keys =
-      "( xdotool search --sync --onlyvisible --name '^hysim' windowfocus --sync && sleep 0.5 && xdotool keydown c && "
+      "( xdotool search --sync --onlyvisible --name '^hysim' windowfocus --sync && sleep 2 && xdotool keydown c && "
       "sleep 1 && xdotool keyup c && sleep 0.3 && xdotool key x && sleep 0.3 && xdotool key x && sleep 0.3 && "
       "xdotool keydown space && sleep 0.5 && xdotool keyup space && sleep 0.3 && xdotool key Escape && sleep 0.5 && "
       "xdotool key Return && sleep 2 && xdotool key Return ) > /dev/null 2>&1 &";
@@ -264,7 +266,8 @@ TEST(SessionInput, AWindowResectionSessionPlayedByKeysRecordsTheirBitsAndReplays
   auto rec = scenarios::read_recording(record);
   ASSERT_TRUE(rec) << rec.error().message;
   const auto pedal = runs_of(*rec, kCutPedalBit), grasp = runs_of(*rec, kGraspBit), sw = runs_of(*rec, kSwitchBit);
-  ASSERT_EQ(pedal.size(), 1u) << "one hold of C";
+  ASSERT_EQ(pedal.size(), 1u) << "one hold of C (X presses " << sw.size() << ", Space holds " << grasp.size() << ")\n"
+                              << out.str();
   ASSERT_EQ(sw.size(), 2u) << "two presses of X, two switches";
   ASSERT_EQ(grasp.size(), 1u) << "one hold of Space";
   EXPECT_GT(pedal[0].second, 50u);
