@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 
 #include "scenarios/case.hpp"
 
@@ -63,10 +65,12 @@ struct KeyPresses {
   }
 };
 
-// One empty frame: the interface draws over black (no scene yet, or none wanted).
+// One empty frame: the interface draws over black (no scene yet, or none wanted); at most about
+// 60 a second (the window has no vsync: the screens would otherwise take a core drawing menus).
 void draw_frame(render::Renderer& window) {
   (void)window.draw(render::EndoscopeCamera{}, render::Instrument{}, render::Hud{});
   window.present();
+  std::this_thread::sleep_for(std::chrono::milliseconds(16));
 }
 
 }  // namespace
