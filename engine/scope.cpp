@@ -56,6 +56,21 @@ void apply_rates(const ScopeConfig& c, ScopeState& s, const haptics::DeviceSampl
   clamp_state(c, s);
 }
 
+void aim_tip(const ScopeConfig& c, ScopeState& s, const Vec3& tip_m) {
+  // scope_pose's shaft is cos(pitch) (cos(yaw) axis + sin(yaw) left) + sin(pitch) anterior.
+  const Vec3 to_tip = tip_m - c.fulcrum_m;
+  const double insertion = to_tip.norm();
+  if (!to_tip.allFinite() || !(insertion > 1e-9)) return;
+  const Vec3 axis = c.entry_axis.normalized();
+  const Vec3 anterior = (c.anterior - c.anterior.dot(axis) * axis).normalized();
+  const Vec3 left = axis.cross(anterior);
+  const Vec3 d = to_tip / insertion;
+  s.insertion_m = insertion;
+  s.pitch_rad = std::asin(std::clamp(d.dot(anterior), -1.0, 1.0));
+  s.yaw_rad = std::atan2(d.dot(left), d.dot(axis));
+  clamp_state(c, s);
+}
+
 void apply_absolute(const ScopeConfig& c, ScopeState& s, const haptics::DeviceSample& d) {
   for (const double v : d.position_m)
     if (!std::isfinite(v)) return;

@@ -60,6 +60,10 @@ void apply_rates(const ScopeConfig& config, ScopeState& state, const haptics::De
 //! roll to the lens. Non-finite inputs leave the state unchanged.
 void apply_absolute(const ScopeConfig& config, ScopeState& state, const haptics::DeviceSample& sample);
 
+//! Aims the shaft so that the tip is at `tip_m` (insertion, pitch and yaw; roll, instrument and gripper
+//! kept), then clamps. A non-finite or fulcrum-coincident target leaves the state unchanged.
+void aim_tip(const ScopeConfig& config, ScopeState& state, const Vec3& tip_m);
+
 //! Clamps every state variable into its range.
 void clamp_state(const ScopeConfig& config, ScopeState& state);
 

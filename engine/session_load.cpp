@@ -25,6 +25,7 @@ int load_session(const std::string& file, const std::string& text, std::optional
   options.resect = loaded.spec.task == scenarios::TaskKind::resect;
   options.energy = loaded.spec.energy;
   options.fluid = loaded.spec.fluid;
+  options.on_perforation = loaded.spec.on_perforation;
   auto drawn = draw_session_scene(loaded.spec, chosen, options);
   if (!drawn.setup.scene) {
     err << file << " (seed " << chosen << "): " << drawn.first_error << "\n";

@@ -167,6 +167,8 @@ ReportInput session_report_input(const LoadedSession& l, const std::string& case
     in.resection.emplace();
     r->fill_report(*in.resection, in.complications, l.sim->time_s());
   }
+  // The scope pushed through the wall (simulation.hpp, kPerforationDepthM): the same list as a cut's.
+  for (const double t : l.sim->scope_perforations_t_s()) in.complications.push_back({"perforation", t});
   in.fluid = fluid_report(*l.sim);
   if (l.sim->bleeding()) in.bleeding = bleeding_report(*l.sim);
   if (const auto& t = l.sim->fluid_monitor().stopped_t_s()) in.complications.push_back({"fluid_overload", *t});
@@ -227,6 +229,9 @@ int finish(LoadedSession& l, const std::string& case_name, const SightTracker& s
   if (f.stop_t_s)
     out << "hysim: stopped: the fluid deficit passed the stop level (" << f.stop_m3 * 1e6 << " mL of " << f.medium
         << ") at " << *f.stop_t_s << " s\n";
+  if (l.sim->perforation_stop())
+    out << "hysim: stopped: a perforation at " << l.sim->perforation_t_s()
+        << " s ended the procedure ([task] on_perforation = \"end\")\n";
   if (in.bleeding)
     out << "hysim: bleeding: " << in.bleeding->opened << " bleeders opened, " << in.bleeding->stopped << " coagulated, "
         << in.bleeding->left_flowing << " still bleeding, " << in.bleeding->bled_m3 * 1e6

@@ -41,6 +41,7 @@ Simulation::Simulation(SessionScene scene, const SimulationOptions& options)
   clamp_state(scene_.scope, scope_state_);
   pose_ = scope_pose(scene_.scope, scope_state_);
   previous_tip_m_ = pose_.tip_m;
+  if (!options_.scope_absolute) rest_cavity_.emplace(scene_.mesh);
 }
 
 void Simulation::tick(const TickInputs& in) {
@@ -49,8 +50,11 @@ void Simulation::tick(const TickInputs& in) {
   if (in.endoscope.connected) {
     if (options_.scope_absolute)
       apply_absolute(scene_.scope, scope_state_, in.endoscope);
-    else
+    else {
+      const ScopeState before = scope_state_;
       apply_rates(scene_.scope, scope_state_, in.endoscope, dt);
+      stop_at_wall(before);
+    }
   }
   // The instrument's controls: its own device, or the endoscope's when one device serves both.
   const haptics::DeviceSample& controls = in.instrument.connected ? in.instrument : in.endoscope;
@@ -109,7 +113,7 @@ void Simulation::tick(const TickInputs& in) {
   const Resection* cutting = resection();
   const BloodSource blood = bleeding_ ? bleeding_->source(distension_.pressure_pa()) : BloodSource{};
   distension_.tick(inflow, outflow, dt, cutting ? cutting->opened_area_m2() : 0.0,
-                   cutting && cutting->perforations() > 0, blood);
+                   (cutting && cutting->perforations() > 0) || scope_perforations_ > 0, blood);
   if (bleeding_) bleeding_->flow(distension_, dt);
   state_.cavity_pressure_pa = distension_.pressure_pa();
   const physics::StepStatus stepped = physics::step(scene_.model, state_, dt);
@@ -118,18 +122,24 @@ void Simulation::tick(const TickInputs& in) {
   // The camera rides on the god-object proxy: where the tissue stops the scope's tip, the view stops
   // too (the commanded pose may be inside the wall, which shows black backfaces). Where nothing
   // stops the tip, the proxy follows the commanded pose (docs/session.md, Design decisions).
+  // A proxy that lost the wall holds the camera where the wall last held the tip.
+  bool wall = false;
+  for (std::size_t i = 0; i < state_.tool_contact_count; ++i)
+    if (scene_.model.triangle_group[state_.tool_contacts[i].triangle] == 0) wall = true;
+  hold_lost_wall(commanded, wall);
   pose_ = commanded;
-  if (state_.proxy_valid && state_.proxy_position_m.allFinite()) pose_.tip_m = state_.proxy_position_m;
+  if (popped_)
+    pose_.tip_m = held_m_;
+  else if (state_.proxy_valid && state_.proxy_position_m.allFinite())
+    pose_.tip_m = state_.proxy_position_m;
   if (scene_.resection) {
     cut_in.pose = pose_;
     scene_.resection->after_step(cut_in, state_);
     bleed(cut_in);
   }
 
-  // Metrics: force on the wall (group 0) counts toward perforation risk.
-  bool wall = false;
-  for (std::size_t i = 0; i < state_.tool_contact_count; ++i)
-    if (scene_.model.triangle_group[state_.tool_contacts[i].triangle] == 0) wall = true;
+  // Metrics: force on the wall (group 0) counts toward perforation risk; pushed on, it perforates.
+  observe_wall(commanded, wall);
   metrics_.observe({.scope_tip_m = pose_.tip_m,
                     .view_dir = pose_.view_dir,
                     .image_up = pose_.up,
@@ -142,6 +152,114 @@ void Simulation::tick(const TickInputs& in) {
                     .deficit_m3 = distension_.totals().deficit_m3()});
   ++ticks_;
   fluid_monitor_.observe(distension_, time_s());
+}
+
+void Simulation::stop_at_wall(const ScopeState& before) {
+  if (!state_.proxy_valid || !state_.proxy_position_m.allFinite()) return;
+  // The tip: a hand that pushes on is held on the sphere of kRateWallLeadM about the proxy, so it
+  // can slide along the wall and back off but not go deeper (in free space the proxy is the last
+  // tick's tip, a tick's motion away).
+  const Vec3 tip = scope_pose(scene_.scope, scope_state_).tip_m;
+  const Vec3 lead = tip - state_.proxy_position_m;
+  if (lead.norm() > kRateWallLeadM)
+    aim_tip(scene_.scope, scope_state_, state_.proxy_position_m + lead * (kRateWallLeadM / lead.norm()));
+  const bool moved = scope_state_.insertion_m != before.insertion_m || scope_state_.pitch_rad != before.pitch_rad ||
+                     scope_state_.yaw_rad != before.yaw_rad;
+  if (!moved) return;
+  const auto undo = [&] {
+    scope_state_.insertion_m = before.insertion_m;
+    scope_state_.pitch_rad = before.pitch_rad;
+    scope_state_.yaw_rad = before.yaw_rad;
+  };
+  // A wedged tip (the god-object could not settle: it does not fit where it is pushed) goes no farther.
+  if (wedged_ && (scope_pose(scene_.scope, scope_state_).tip_m - state_.proxy_position_m).norm() >
+                     (scope_pose(scene_.scope, before).tip_m - state_.proxy_position_m).norm()) {
+    undo();
+    return;
+  }
+  // The shaft: a motion that takes it farther outside the cavity does not happen (roll, instrument
+  // and gripper still do).
+  if (!rest_cavity_) return;
+  const double excess = shaft_excess_m(scope_state_);
+  if (excess > 0.0 && excess > shaft_excess_m(before)) undo();
+}
+
+void Simulation::hold_lost_wall(const ScopePose& commanded, bool wall_contact) {
+  // The god-object keeps its last place while it cannot settle (a tip wedged where it does not fit);
+  // the tissue can close over that place, and once it settles the proxy takes the tissue's side and
+  // follows the hand through the wall (docs/session.md, "The scope and the wall"). Seen here: the tool
+  // touched tissue last tick and does not now, while the tip is still past where the wall held it.
+  const Vec3& tip = commanded.tip_m;
+  const double past = (tip - held_m_).dot(push_dir_);
+  if (popped_) {
+    if (past <= 0.0) popped_ = false;  // back on the fluid side of where the wall held it
+  } else if (was_contact_ && !state_.in_contact && push_dir_.squaredNorm() > 0.0 &&
+             past > 0.5 * options_.scope_radius_m) {
+    popped_ = true;
+  }
+  // Where the wall held the tip: the last settled proxy in contact (a wedged one keeps a stale place).
+  wedged_ = state_.proxy_unsettled != unsettled_seen_;
+  unsettled_seen_ = state_.proxy_unsettled;
+  if (state_.in_contact && !popped_ && !wedged_ && state_.proxy_valid && state_.proxy_position_m.allFinite()) {
+    held_m_ = state_.proxy_position_m;
+    held_wall_ = wall_contact;
+    const Vec3 d = tip - held_m_;
+    push_dir_ = d.norm() > 1e-6 ? Vec3(d / d.norm()) : Vec3::Zero();
+  }
+  was_contact_ = state_.in_contact;
+  if (!popped_ || options_.scope_absolute) return;
+  // A rate-driven scope goes back in front of the wall (a sheath radius short of where it held) and
+  // the god-object starts afresh from there, on the fluid side.
+  aim_tip(scene_.scope, scope_state_, held_m_ - options_.scope_radius_m * push_dir_);
+  previous_tip_m_ = scope_pose(scene_.scope, scope_state_).tip_m;
+  state_.proxy_valid = false;
+}
+
+double Simulation::shaft_excess_m(const ScopeState& s) const {
+  // Four points of the shaft between the internal os and a sheath radius behind the tip (the tip
+  // itself is the proxy's), against the cavity at rest: no allocation, four closest-point queries.
+  const ScopeConfig& c = scene_.scope;
+  const double from = std::max(0.0, c.start_insertion_m - kStartPastInternalOsM);
+  const double to = s.insertion_m - options_.scope_radius_m;
+  if (!(to > from)) return 0.0;
+  const Vec3 dir = scope_pose(c, s).shaft_dir;
+  double worst = 0.0;
+  for (int k = 1; k <= 4; ++k) {
+    const Vec3 x = c.fulcrum_m + (from + (to - from) * k / 4.0) * dir;
+    worst = std::max(worst, rest_cavity_->closest(x).signed_distance_m - kShaftWallAllowanceM);
+  }
+  return worst;
+}
+
+void Simulation::observe_wall(const ScopePose& commanded, bool wall_contact) {
+  // The commanded tip past the held proxy, against the wall only (a pathology pushed aside is not
+  // the wall giving way). Deeper than kPerforationDepthM for kPerforationHoldS: a perforation, once
+  // per push (re-armed when the depth falls below half of it).
+  // A proxy that lost the wall: the depth past where the wall held it.
+  const double depth = popped_ ? std::max(0.0, (commanded.tip_m - held_m_).dot(push_dir_))
+                               : (commanded.tip_m - state_.proxy_position_m).norm();
+  const bool against = popped_ ? held_wall_ : wall_contact && state_.proxy_valid;
+  wall_penetration_m_ = against && std::isfinite(depth) ? depth : 0.0;
+  if (wall_penetration_m_ <= kPerforationDepthM) {
+    deep_ticks_ = 0;
+    if (wall_penetration_m_ < 0.5 * kPerforationDepthM) deep_armed_ = true;
+    return;
+  }
+  const auto hold_ticks = static_cast<std::uint64_t>(std::ceil(kPerforationHoldS / options_.tick_s - 1e-9));
+  if (!deep_armed_ || ++deep_ticks_ < hold_ticks) return;
+  deep_armed_ = false;
+  if (scope_perforations_ < kMaxScopePerforations) scope_perforation_t_s_[scope_perforations_++] = time_s();
+}
+
+double Simulation::perforation_t_s() const {
+  double first = scope_perforations_ > 0 ? scope_perforation_t_s_[0] : -1.0;
+  if (const Resection* r = resection())
+    for (const Complication& c : r->complications())
+      if (c.kind == ComplicationKind::perforation) {
+        if (first < 0.0 || c.t_s < first) first = c.t_s;
+        break;
+      }
+  return first;
 }
 
 void Simulation::bleed(const ResectionTickInput& in) {
@@ -203,13 +321,18 @@ void Simulation::fill_snapshot(Snapshot& s) const {
   s.warning_ml = fluid_monitor_.spec().warning_ml;
   s.stop_ml = fluid_monitor_.spec().stop_ml;
   s.fluid_stopped = fluid_monitor_.stop();
+  s.extension_m = scope_state_.extension_m;
+  s.gripper = scope_state_.gripper;
+  s.perforation_t_s = perforation_t_s();
+  s.perforation_stop = perforation_stop();
+  s.wall_penetration_m = wall_penetration_m_;
   if (const Resection* r = resection()) {
     s.resect = true;
     s.instrument = r->instrument();
     s.pedal = r->pedal();
     s.coag = r->coagulating();
     s.grasp = r->grasp_closed();
-    s.extension_m = scope_state_.extension_m;
+    s.gripper = s.grasp ? 1.0 : 0.0;
     double all = 0.0, removed = 0.0;
     for (const auto& b : r->bodies()) {
       all += b.grid.pathology_cells * b.grid.cell_volume_m3();
@@ -229,12 +352,6 @@ void Simulation::fill_snapshot(Snapshot& s) const {
       out.myoma = body < r->bodies().size() && r->bodies()[body].type == pathology::PathologyType::myoma;
     }
     fill_blood(s);
-    s.perforation_t_s = -1.0;
-    for (const Complication& c : r->complications())
-      if (c.kind == ComplicationKind::perforation) {
-        s.perforation_t_s = c.t_s;
-        break;
-      }
   }
 }
 

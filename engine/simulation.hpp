@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,30 @@
 #include "engine/scope.hpp"
 #include "haptics/sample.hpp"
 #include "pathology/mesh.hpp"
+#include "pathology/mesh_query.hpp"
 #include "physics/model.hpp"
 #include "physics/state.hpp"
+#include "scenarios/case.hpp"
 
 namespace hysim::engine {
+
+// The scope and the wall (docs/session.md, "The scope and the wall"). The commanded tip past the
+// god-object proxy is how far the hand has pushed into tissue that held the tip; the coupling turns
+// it into K = 600 N/m times that depth (physics::HapticParams), 2.5 N (the metric's perforation
+// risk) at 4.2 mm, 3.3 N (the device limit) at 5.5 mm.
+//! A rate-driven scope (keyboard, SpaceMouse, tour) is stopped this far past the proxy: 3.0 N [m].
+inline constexpr double kRateWallLeadM = 5.0e-3;
+//! A rate-driven scope's shaft may lie this far outside the cavity at rest (the distended cavity
+//! is wider than the rest mesh, and the sheath indents the wall); a motion taking it farther stops [m].
+inline constexpr double kShaftWallAllowanceM = 6.0e-3;
+//! Perforation: the commanded tip held deeper than this past the proxy against the wall [m]: as
+//! far as the thinnest uterine wall is thick (6-20 mm, mean 11-14 mm at the fundus), and 3.6 N of
+//! coupling, past what the device can render (3.3 N).
+inline constexpr double kPerforationDepthM = 6.0e-3;
+//! ... for at least this long [s] (a knock or a god-object jump is no perforation).
+inline constexpr double kPerforationHoldS = 0.1;
+//! Scope perforations kept per session (one per push; a push ends when the depth falls below half).
+inline constexpr std::size_t kMaxScopePerforations = 16;
 
 //! A point the trainee should find (tubal ostium, pathology).
 struct SceneTarget {
@@ -61,6 +82,8 @@ struct SimulationOptions {
   scenarios::FluidSpec fluid{};      //!< medium, mean arterial pressure, deficit limits
   std::uint64_t seed = 0;            //!< the session's seed: the bleeders a cut opens are drawn from it
   BleedingConfig bleeding{};         //!< how cut tissue bleeds and clouds the view (a resect case)
+  //! What a perforation (the scope's or a cut's) does: ends the procedure, or the session goes on.
+  scenarios::OnPerforation on_perforation = scenarios::OnPerforation::end;
 };
 
 //! A chip or free piece of a resection as the view draws it.
@@ -92,12 +115,15 @@ struct Snapshot {
   bool pedal = false;
   bool coag = false;  //!< the coagulation current is on
   bool grasp = false;
-  double extension_m = 0.0;
+  double extension_m = 0.0;       //!< the instrument ahead of the lens [m] (every session)
+  double gripper = 0.0;           //!< the instrument's jaws: 0 open .. 1 closed (every session; a resection's grasper)
   double removed_fraction = 0.0;  //!< of all the pathology, by volume [-]
   std::uint32_t chips_left = 0;
   std::vector<SnapshotChip> chips;  //!< kMaxChips for a resect case (sized at load); the first chip_count hold
   std::uint32_t chip_count = 0;
-  double perforation_t_s = -1.0;  //!< when the first perforation happened [s]; negative: none
+  double perforation_t_s = -1.0;    //!< when the first perforation (scope or cut) happened [s]; negative: none
+  bool perforation_stop = false;    //!< a perforation ended the procedure ([task] on_perforation = "end")
+  double wall_penetration_m = 0.0;  //!< commanded tip past the proxy against the wall [m] (a warning)
   // The fluid monitor: what the HUD shows of the deficit against the case's levels.
   scenarios::Medium medium = scenarios::Medium::saline;
   double deficit_ml = 0.0, warning_ml = 0.0, stop_ml = 0.0;  //!< [mL]
@@ -134,8 +160,21 @@ class Simulation {
   const ScopePose& scope_pose_now() const { return pose_; }
   const Distension& distension() const { return distension_; }
   const FluidMonitor& fluid_monitor() const { return fluid_monitor_; }
-  //! The procedure has ended by a rule of the case (the fluid deficit passed its stop level).
-  bool stopped() const { return fluid_monitor_.stop(); }
+  //! The procedure has ended by a rule of the case (the fluid deficit passed its stop level, or a
+  //! perforation with [task] on_perforation = "end").
+  bool stopped() const { return fluid_monitor_.stop() || perforation_stop(); }
+  //! A perforation ended the procedure.
+  bool perforation_stop() const {
+    return options_.on_perforation == scenarios::OnPerforation::end && perforation_t_s() >= 0.0;
+  }
+  //! When the scope was pushed through the wall [s], in order (kPerforationDepthM, kPerforationHoldS).
+  std::span<const double> scope_perforations_t_s() const {
+    return {scope_perforation_t_s_.data(), scope_perforations_};
+  }
+  //! When the first perforation, the scope's or a cut's, happened [s]; negative: none.
+  double perforation_t_s() const;
+  //! How far the commanded tip is past the proxy against the wall this tick [m]; 0 off the wall.
+  double wall_penetration_m() const { return wall_penetration_m_; }
   //! The bleeding of a resect case; null otherwise.
   const Bleeding* bleeding() const { return bleeding_ ? &*bleeding_ : nullptr; }
   const MetricsRecorder& metrics() const { return metrics_; }
@@ -147,6 +186,18 @@ class Simulation {
  private:
   //! Adds the pull of what the grasper holds on its base to the device force (see Resection::held_force_n).
   void add_held_force();
+  //! A rate-driven scope stopped by the wall: the tip kept within kRateWallLeadM of the proxy, and a
+  //! motion that takes the shaft farther outside the cavity undone (`before`: the state a tick ago).
+  void stop_at_wall(const ScopeState& before);
+  //! How far the shaft between the internal os and the tip lies outside the rest cavity past
+  //! kShaftWallAllowanceM [m]; 0 inside.
+  double shaft_excess_m(const ScopeState& s) const;
+  //! The proxy that lost the wall: a god-object that let go of a wall it was pressed against while the
+  //! tip is still past where the wall held it. Latched until the tip comes back; a rate-driven scope
+  //! is put back in front of the wall at once.
+  void hold_lost_wall(const ScopePose& commanded, bool wall_contact);
+  //! The commanded tip's depth past the proxy against the wall, and a perforation when it is held.
+  void observe_wall(const ScopePose& commanded, bool wall_contact);
   void bleed(const ResectionTickInput& in);
   void fill_blood(Snapshot& s) const;
   SessionScene scene_;
@@ -159,6 +210,19 @@ class Simulation {
   std::optional<Bleeding> bleeding_;
   MetricsRecorder metrics_;
   Vec3 previous_tip_m_{0, 0, 0};
+  bool was_contact_ = false;                         //!< the tool touched tissue last tick
+  bool wedged_ = false;                              //!< the god-object did not settle last tick (it kept its place)
+  std::uint64_t unsettled_seen_ = 0;                 //!< physics::State::proxy_unsettled as of the last tick
+  bool popped_ = false;                              //!< the proxy lost the wall and the tip is still past it
+  bool held_wall_ = false;                           //!< held_m_ was against the wall (not a pathology)
+  Vec3 held_m_{0, 0, 0};                             //!< the proxy at the last tick the tissue held the tip [m]
+  Vec3 push_dir_{0, 0, 0};                           //!< unit, from held_m_ to the commanded tip then (into the tissue)
+  std::optional<pathology::MeshQuery> rest_cavity_;  //!< a rate-driven session's scene at rest (the shaft's test)
+  double wall_penetration_m_ = 0.0;
+  std::uint64_t deep_ticks_ = 0;  //!< consecutive ticks deeper than kPerforationDepthM
+  bool deep_armed_ = true;        //!< a new push may perforate (the depth fell below half since the last)
+  std::array<double, kMaxScopePerforations> scope_perforation_t_s_{};
+  std::size_t scope_perforations_ = 0;
   std::uint64_t ticks_ = 0;
 };
 

@@ -275,7 +275,9 @@ class Checker {
 
 constexpr std::array<std::string_view, 8> kRootKeys{"format", "title", "briefing",  "seed",
                                                     "task",   "organ", "pathology", "fluid"};
-constexpr std::array<std::string_view, 3> kTaskKeys{"kind", "time_limit_s", "energy"};
+constexpr std::array<std::string_view, 4> kTaskKeys{"kind", "time_limit_s", "energy", "on_perforation"};
+// [task] on_perforation: what a perforation does to the procedure (docs/session.md, The scope and the wall).
+constexpr std::array<std::string_view, 2> kOnPerforation{"end", "continue"};
 constexpr std::array<std::string_view, 4> kFluidKeys{"medium", "mean_arterial_pressure_mmhg", "deficit_warning_ml",
                                                      "deficit_stop_ml"};
 constexpr std::array<std::string_view, 3> kTaskKinds{"inspect", "find-and-identify", "resect"};
@@ -810,6 +812,9 @@ CaseLoad parse_case(std::string_view text, std::string_view file) {
         if (e) spec.energy = *energy_from_name(*e);
         energy_known = e.has_value();
       }
+      if (const auto* on = task->get("on_perforation"))
+        if (const auto v = check.choice(*on, "task.on_perforation", kOnPerforation))
+          spec.on_perforation = *v == "continue" ? OnPerforation::continue_procedure : OnPerforation::end;
     } else {
       check.error(*node, "task", "expected a table [task], got " + std::string(type_name(*node)), "[task] kind = ...");
     }

@@ -32,6 +32,9 @@ struct Range {
 };
 
 enum class TaskKind { inspect, find_and_identify, resect };
+//! What a perforation of the wall does to the procedure ([task] on_perforation): it ends there
+//! ("end", the default: a perforation ends a real procedure), or the session goes on ("continue").
+enum class OnPerforation { end, continue_procedure };
 //! How the split tip is chosen: never, always, or drawn (probability kSplitTipProbability).
 enum class SplitTip { no, yes, random };
 inline constexpr double kSplitTipProbability = 0.25;
@@ -82,11 +85,12 @@ struct CaseSpec {
   std::string title;
   std::string briefing;
   TaskKind task = TaskKind::inspect;
-  double time_limit_s = 0.0;                         //!< [s]
-  Energy energy = Energy::cold;                      //!< [task] energy: the current the instruments cut with
-  FluidSpec fluid;                                   //!< [fluid]: medium, mean arterial pressure, deficit limits
-  std::optional<std::uint64_t> seed;                 //!< fixed seed: every session of this case is the same
-  std::vector<std::pair<std::string, Range>> organ;  //!< parameters the case sets (by table name)
+  double time_limit_s = 0.0;                          //!< [s]
+  Energy energy = Energy::cold;                       //!< [task] energy: the current the instruments cut with
+  OnPerforation on_perforation = OnPerforation::end;  //!< [task] on_perforation
+  FluidSpec fluid;                                    //!< [fluid]: medium, mean arterial pressure, deficit limits
+  std::optional<std::uint64_t> seed;                  //!< fixed seed: every session of this case is the same
+  std::vector<std::pair<std::string, Range>> organ;   //!< parameters the case sets (by table name)
   std::vector<PathologySpec> pathologies;
 };
 
