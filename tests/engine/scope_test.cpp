@@ -65,6 +65,34 @@ TEST(Scope, RatesIntegrateAndClamp) {
   EXPECT_LE(std::hypot(s.pitch_rad, s.yaw_rad), c.max_tilt_rad + 1e-12);
 }
 
+// The wall's stop puts the tip where it was held: aim_tip inverts scope_pose's tip, keeping roll,
+// instrument and gripper, and leaves the state alone for a target it cannot aim at.
+TEST(Scope, AimTipPutsTheTipWhereAsked) {
+  ScopeConfig c;
+  c.fulcrum_m = {0.001, -0.002, 0.0};
+  c.entry_axis = Vec3(0, 0.34, 0.94).normalized();
+  for (const double pitch : {-0.5, 0.0, 0.3})
+    for (const double yaw : {-0.4, 0.1, 0.45}) {  // inside the 0.7 rad tilt cone
+      const ScopeState s{.insertion_m = 0.045,
+                         .pitch_rad = pitch,
+                         .yaw_rad = yaw,
+                         .roll_rad = 1.0,
+                         .extension_m = 0.01,
+                         .gripper = 0.5};
+      const Vec3 tip = scope_pose(c, s).tip_m;
+      ScopeState t{.roll_rad = 1.0, .extension_m = 0.01, .gripper = 0.5};
+      aim_tip(c, t, tip);
+      EXPECT_NEAR((scope_pose(c, t).tip_m - tip).norm(), 0.0, 1e-12) << pitch << " " << yaw;
+      EXPECT_EQ(t.roll_rad, 1.0);
+      EXPECT_EQ(t.extension_m, 0.01);
+      EXPECT_EQ(t.gripper, 0.5);
+    }
+  ScopeState u{.insertion_m = 0.03};
+  aim_tip(c, u, c.fulcrum_m);
+  aim_tip(c, u, Vec3(NAN, 0, 0));
+  EXPECT_EQ(u.insertion_m, 0.03);
+}
+
 TEST(Scope, AbsoluteIgnoresNonFinite) {
   ScopeConfig c;
   ScopeState s;
