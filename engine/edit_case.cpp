@@ -23,6 +23,11 @@ using scenarios::PolypBase;
 constexpr std::string_view kTaskKinds[] = {"inspect", "find-and-identify", "resect"};
 
 // The shortest text that reads back as the same double (TOML: an integer or a float).
+// The case file's word for what a perforation does ([task] on_perforation).
+std::string_view on_perforation_name(scenarios::OnPerforation on) {
+  return on == scenarios::OnPerforation::continue_procedure ? "continue" : "end";
+}
+
 std::string number_text(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -298,6 +303,7 @@ EditCase edit_case_from(const scenarios::CaseSpec& spec, const scenarios::Sessio
   c.task = spec.task;
   c.time_limit_s = spec.time_limit_s;
   c.energy = spec.energy;
+  c.on_perforation = spec.on_perforation;
   c.fluid = spec.fluid;
   c.seed = session.seed;
   c.organ = session.organ;
@@ -323,6 +329,7 @@ std::string case_text(const EditCase& c) {
   w.key("task", "kind", toml_string(kTaskKinds[static_cast<std::size_t>(c.task)]));
   w.key("task", "time_limit_s", number_text(c.time_limit_s));
   w.key("task", "energy", toml_string(scenarios::to_string(c.energy)));
+  w.key("task", "on_perforation", toml_string(on_perforation_name(c.on_perforation)));
   w.table("fluid", false);
   w.key("fluid", "medium", toml_string(scenarios::to_string(c.fluid.medium)));
   w.key("fluid", "mean_arterial_pressure_mmhg", number_text(c.fluid.mean_arterial_pressure_mmhg));
@@ -381,6 +388,7 @@ std::vector<EditField> edit_fields(const EditCase& c) {
   out.push_back(make_field("task.time_limit_s", FieldKind::real, {}, 30.0, 7200.0, false, "s"));
   std::vector<std::string> energies(scenarios::kEnergyNames.begin(), scenarios::kEnergyNames.end());
   out.push_back(make_field("task.energy", FieldKind::choice, energies));
+  out.push_back(make_field("task.on_perforation", FieldKind::choice, {"end", "continue"}));
   std::vector<std::string> media(scenarios::kMediumNames.begin(), scenarios::kMediumNames.end());
   out.push_back(make_field("fluid.medium", FieldKind::choice, media));
   out.push_back(make_field("fluid.mean_arterial_pressure_mmhg", FieldKind::real, {},
@@ -436,6 +444,7 @@ std::optional<std::string> field_value(const EditCase& c, std::string_view key) 
   if (s == "task" && n == "kind") return std::string(kTaskKinds[static_cast<std::size_t>(c.task)]);
   if (s == "task" && n == "time_limit_s") return number_text(c.time_limit_s);
   if (s == "task" && n == "energy") return std::string(scenarios::to_string(c.energy));
+  if (s == "task" && n == "on_perforation") return std::string(on_perforation_name(c.on_perforation));
   if (s == "fluid" && n == "medium") return std::string(scenarios::to_string(c.fluid.medium));
   if (s == "fluid" && n == "mean_arterial_pressure_mmhg") return number_text(c.fluid.mean_arterial_pressure_mmhg);
   if (s == "fluid" && n == "deficit_warning_ml") return number_text(c.fluid.warning_ml);
@@ -633,6 +642,9 @@ Status set_field(EditCase& c, std::string_view key, std::string_view value) {
       c.fluid.warning_ml = scenarios::guideline_warning_ml(c.fluid.medium);
       c.fluid.stop_ml = scenarios::guideline_stop_ml(c.fluid.medium);
     }
+  } else if (s == "task" && n == "on_perforation") {
+    c.on_perforation =
+        text == "continue" ? scenarios::OnPerforation::continue_procedure : scenarios::OnPerforation::end;
   } else if (s == "fluid" && n == "medium") {
     c.fluid.medium = *scenarios::medium_from_name(text);
     c.fluid.warning_ml = scenarios::guideline_warning_ml(c.fluid.medium);

@@ -28,6 +28,7 @@ struct EditCase {
   scenarios::TaskKind task = scenarios::TaskKind::find_and_identify;
   double time_limit_s = 600.0;  //!< [s]
   scenarios::Energy energy = scenarios::Energy::cold;
+  scenarios::OnPerforation on_perforation = scenarios::OnPerforation::end;  //!< [task] on_perforation
   scenarios::FluidSpec fluid;
   std::uint64_t seed = 1;        //!< the case's fixed seed: the shapes' perturbation and the placement on the wall
   scenarios::OrganValues organ;  //!< every organ parameter by table name [mm, deg]

@@ -130,6 +130,8 @@ TEST(EditCase, TheSavedTextIsAValidCaseAndASessionBuildsTheSameMesh) {
   EditCase c = default_edit_case();
   ASSERT_TRUE(set_field(c, "pathology.1.diameter_mm", "11"));
   ASSERT_TRUE(set_field(c, "seed", "5"));
+  ASSERT_TRUE(set_field(c, "task.on_perforation", "continue"));
+  EXPECT_FALSE(set_field(c, "task.on_perforation", "pause"));
   // The surface perturbation, octave by octave (the type's default octaves until one is set).
   EXPECT_EQ(field_value(c, "pathology.1.perturbation"), "default");
   ASSERT_TRUE(set_field(c, "pathology.1.perturbation.1.amplitude", "0.08"));
@@ -145,6 +147,7 @@ TEST(EditCase, TheSavedTextIsAValidCaseAndASessionBuildsTheSameMesh) {
   ASSERT_TRUE(load.ok()) << scenarios::format_all(load.diagnostics);
   ASSERT_TRUE(load.spec->seed);
   EXPECT_EQ(*load.spec->seed, 5u);
+  EXPECT_EQ(load.spec->on_perforation, scenarios::OnPerforation::continue_procedure) << "saved and read back";
   const DrawnScene drawn = draw_session_scene(*load.spec, *load.spec->seed, SimulationOptions{});
   ASSERT_TRUE(drawn.setup.scene) << drawn.setup.error->message;
   EXPECT_EQ(drawn.redraws, 0);
