@@ -55,7 +55,7 @@ int drive(LoadedSession& l, InputSource& input, KeyboardInput* keyboard, render:
 // The debrief's heading: how the session ended.
 std::string debrief_heading(const Simulation& sim, WindowEnd end) {
   if (sim.fluid_monitor().stop()) return "The procedure was stopped: the fluid deficit passed the stop level.";
-  if (sim.stopped()) return "The procedure was stopped: a perforation.";  // the case's on_perforation = "end"
+  if (sim.perforation_stop()) return "The procedure was stopped: a perforation.";
   if (end == WindowEnd::ended) return "Session ended.";
   return "The session is over.";
 }

@@ -55,7 +55,9 @@ render::Instrument instrument_of(const Snapshot& s) {
   i.kind =
       s.resect && s.instrument != Instrument::grasper ? render::InstrumentKind::loop : render::InstrumentKind::grasper;
   i.extension_m = static_cast<float>(std::clamp(s.extension_m, 0.0, 0.040));
-  i.jaw_opening_deg = s.grasp ? 0.0f : 25.0f;
+  // The jaws: a resection's grasper shut or open; otherwise as far as the gripper closes them.
+  const double closed = s.resect ? (s.grasp ? 1.0 : 0.0) : std::clamp(s.gripper, 0.0, 1.0);
+  i.jaw_opening_deg = static_cast<float>(25.0 * (1.0 - closed));
   return i;
 }
 
@@ -99,7 +101,7 @@ std::vector<render::HudLine> status_lines(const Snapshot& s) {
                   100.0 * s.removed_fraction, static_cast<unsigned>(s.chips_left));
     lines.push_back({text, Tone::normal});
   } else {
-    std::snprintf(text, sizeof text, "GRASPER  %s  EXT %.1f mm", s.grasp ? "jaws CLOSED" : "jaws open",
+    std::snprintf(text, sizeof text, "GRASPER  %s  EXT %.1f mm", s.gripper >= 0.5 ? "jaws CLOSED" : "jaws open",
                   1000.0 * s.extension_m);
     lines.push_back({text, Tone::normal});
   }
@@ -141,6 +143,12 @@ std::string alert_line(const Snapshot& s) {
   if (s.perforation_t_s >= 0.0)
     return "PERFORATION at " + mm_ss(s.perforation_t_s) +
            (s.resect ? ": the cut reached the serosa" : ": the scope went through the uterine wall");
+  // The scope held into the wall: half the way to a perforation's depth is a warning.
+  if (s.wall_penetration_m >= 0.5 * kPerforationDepthM) {
+    std::snprintf(line, sizeof line, "WALL: the tip presses %.1f mm into the wall (perforation at %.0f mm): ease off",
+                  1000.0 * s.wall_penetration_m, 1000.0 * kPerforationDepthM);
+    return line;
+  }
   if (s.deficit_ml >= s.warning_ml && s.warning_ml > 0.0) {
     std::snprintf(line, sizeof line, "FLUID DEFICIT %.0f mL: past warning %.0f mL", s.deficit_ml, s.warning_ml);
     return line;

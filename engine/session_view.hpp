@@ -27,8 +27,8 @@ struct SessionMeshView {
 render::EndoscopeCamera camera_of(const ScopePose& pose, double oblique_deg);
 
 //! The instrument drawn for a snapshot: a resection's loop or grasper at its extension; in any
-//! other session the grasper at the extension the E/D keys (or the device) give, its jaws shut
-//! while Space (the gripper) is held.
+//! other session the grasper at the extension the E/D keys (or the device) give, its jaws closed
+//! as far as the gripper is (Space held: shut).
 render::Instrument instrument_of(const Snapshot& s);
 
 //! The HUD's status lines: the instrument and its control (a resection: CUT only when the loop
@@ -37,8 +37,8 @@ render::Instrument instrument_of(const Snapshot& s);
 //! the stop) and (a resection) the bleeding.
 std::vector<render::HudLine> status_lines(const Snapshot& s);
 //! The HUD's alert for any session, the gravest first: the procedure stopped for the fluid, a
-//! perforation ("PERFORATION at mm:ss"), the deficit past its warning, bleeding that clouds the
-//! view; empty when none.
+//! perforation ("PERFORATION at mm:ss"), the tip held into the wall half the way to a perforation's
+//! depth, the deficit past its warning, bleeding that clouds the view; empty when none.
 std::string alert_line(const Snapshot& s);
 
 //! What the HUD needs beyond a snapshot: the briefing and the session's force and pressure levels.

@@ -148,13 +148,23 @@ TEST(SessionView, OtherTasksShowTheGrasperAndAPerforation) {
   s.extension_m = 0.008;
   EXPECT_EQ(instrument_of(s).kind, render::InstrumentKind::grasper);
   EXPECT_FLOAT_EQ(instrument_of(s).extension_m, 0.008f);
-  EXPECT_GT(instrument_of(s).jaw_opening_deg, 0.0f);
-  s.grasp = true;
+  EXPECT_EQ(instrument_of(s).jaw_opening_deg, 25.0f);
+  s.gripper = 0.4;
+  EXPECT_FLOAT_EQ(instrument_of(s).jaw_opening_deg, 15.0f) << "as far as the gripper closes them";
+  s.gripper = 1.0;
   EXPECT_EQ(instrument_of(s).jaw_opening_deg, 0.0f);
   const auto lines = status_lines(s);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[0].text, "GRASPER  jaws CLOSED  EXT 8.0 mm");
   EXPECT_EQ(lines[1].text, "saline  DEFICIT 0 mL  (warn 2500, stop 3000)");
+  // Held into the wall: a warning from half a perforation's depth, outranked by a perforation.
+  s.perforation_t_s = -1.0;
+  s.wall_penetration_m = 0.0029;
+  EXPECT_TRUE(alert_line(s).empty());
+  s.wall_penetration_m = 0.0042;
+  EXPECT_EQ(alert_line(s), "WALL: the tip presses 4.2 mm into the wall (perforation at 6 mm): ease off");
+  s.perforation_t_s = 3.0;
+  EXPECT_EQ(alert_line(s).rfind("PERFORATION", 0), 0u);
   s.deficit_ml = 3100.0;
   s.fluid_stopped = true;
   EXPECT_EQ(status_lines(s)[1].tone, render::Tone::danger);
