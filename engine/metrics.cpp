@@ -49,12 +49,16 @@ void MetricsRecorder::observe(const TickObservation& obs) {
   }
   if (f > config_.safety_force_n) metrics_.time_above_safety_s += dt;
   // A perforation-risk contact is counted once per press: the wall force rising above the
-  // threshold, and over only once the force has fallen below its release level (hysteresis).
+  // threshold, and over only once the force has stayed below its release level for the hold time
+  // (hysteresis in force and in time).
   if (above_perforation_) {
-    if (f < config_.perforation_release_fraction * config_.perforation_force_n) above_perforation_ = false;
+    below_release_s_ =
+        f < config_.perforation_release_fraction * config_.perforation_force_n ? below_release_s_ + dt : 0.0;
+    if (below_release_s_ >= config_.perforation_release_hold_s) above_perforation_ = false;
   } else if (obs.wall_contact && f > config_.perforation_force_n) {
     ++metrics_.perforation_risk_contacts;
     above_perforation_ = true;
+    below_release_s_ = 0.0;
   }
   metrics_.fluid_used_m3 += std::max(0.0, obs.inflow_m3_per_s) * dt;
 

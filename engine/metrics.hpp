@@ -18,6 +18,9 @@ struct MetricsConfig {
   //! A risk contact ends (and the next can be counted) once the force falls below this share of
   //! perforation_force_n: a press that flickers about the threshold counts once [-].
   double perforation_release_fraction = 0.8;
+  //! ... and has stayed below it this long: a hand eases off for longer than the force on a wall
+  //! chatters (the god-object pressed at the wall swings 1.8-3 N within 5 ms) [s].
+  double perforation_release_hold_s = 0.1;
   //! The scope path is the path of the tip low-passed with this time constant (a hand moves below a
   //! few hertz; the proxy's chatter on a wall flips at the tick rate) [s] ...
   double path_filter_s = 0.05;
@@ -101,6 +104,7 @@ class MetricsRecorder {
   double misalignment_sum_rad_ = 0.0;
   bool have_previous_ = false;
   bool above_perforation_ = false;
+  double below_release_s_ = 0.0;  //!< how long a risk contact's force has been below its release level [s]
   Eigen::Vector3d previous_tip_{0, 0, 0};
   Eigen::Vector3d path_filtered_{0, 0, 0};  //!< the low-passed tip
   Eigen::Vector3d path_anchor_{0, 0, 0};    //!< the last point the path was counted to

@@ -46,7 +46,8 @@ int drive(LoadedSession& l, InputSource& input, KeyboardInput* keyboard, render:
           WindowDrive* window_drive, bool realtime, int tick_cpu, std::uint64_t ticks, TickHooks& hooks,
           SightTracker& sight, std::ostream& out, std::ostream& err) {
   const bool paced = window || realtime;
-  SightWorker worker(sight, *l.sim, paced ? SightWorker::WhenFull::skip : SightWorker::WhenFull::wait, tick_cpu);
+  SightWorker worker(sight, *l.sim, paced ? SightWorker::WhenFull::skip : SightWorker::WhenFull::wait, tick_cpu,
+                     sight_slots(*l.sim));
   if (!window) return drive_headless(*l.sim, input, realtime, tick_cpu, ticks, hooks, worker, out, err);
   window_drive->hud = hud_context(*l.sim, l.session.briefing);
   return drive_window(*l.sim, input, keyboard, *window, *window_drive, tick_cpu, ticks, hooks, worker, out, err);

@@ -1,5 +1,6 @@
 #include "engine/sight.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -38,6 +39,13 @@ void SightTracker::apply(SessionMetrics& m) const {
   m.surface_seen_fraction = map_.seen_fraction();
   for (std::size_t t = 0; t < targets_seen_at_.size() && t < m.targets.size(); ++t)
     if (targets_seen_at_[t] >= 0) m.targets[t].seen = true, m.targets[t].first_seen_s = targets_seen_at_[t];
+}
+
+std::size_t sight_slots(const Simulation& sim) {
+  const Snapshot s = sim.make_snapshot();
+  const std::size_t bytes =
+      sizeof(Snapshot) + s.positions_m.size() * sizeof(float) + s.chips.size() * sizeof(SnapshotChip);
+  return std::clamp<std::size_t>(kSightQueueBytes / std::max<std::size_t>(bytes, 1), 32, 2048);
 }
 
 SightWorker::SightWorker(SightTracker& tracker, const Simulation& sim, WhenFull when_full, int avoid_cpu,

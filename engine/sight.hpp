@@ -17,6 +17,13 @@
 namespace hysim::engine {
 
 inline constexpr std::uint64_t kSightEveryTicks = 50;  //!< ticks between visibility passes (20 Hz at 1 kHz)
+//! The sight queue's memory: its slots are as many snapshots as fit (at least 32, at most 2048), so
+//! a worker slowed down for a while (a loaded machine, a sanitizer build) catches up instead of a
+//! paced tick skipping passes; 64 MiB holds about 20 s of a 14 000-vertex scene.
+inline constexpr std::size_t kSightQueueBytes = std::size_t{64} << 20;
+
+//! How many snapshots of `sim` kSightQueueBytes holds, in [32, 2048].
+std::size_t sight_slots(const Simulation& sim);
 
 //! The visibility map of the cavity and when each target was first seen.
 class SightTracker {

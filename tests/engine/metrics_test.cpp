@@ -51,19 +51,29 @@ TEST(Metrics, ForcesThresholdsAndPerforationRisk) {
   MetricsRecorder rec({.tick_s = 0.001, .safety_force_n = 1.0, .perforation_force_n = 2.5}, {});
   for (int i = 0; i < 100; ++i) rec.observe({.contact_force_n = 0.0});
   for (int i = 0; i < 200; ++i) rec.observe({.contact_force_n = 1.5, .wall_contact = true});
-  for (int i = 0; i < 50; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});  // one risk event
-  for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 0.5, .wall_contact = true});
+  for (int i = 0; i < 50; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});   // one risk event
+  for (int i = 0; i < 100; ++i) rec.observe({.contact_force_n = 0.5, .wall_contact = true});  // eased off 0.1 s
   for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = true});   // a second
   for (int i = 0; i < 10; ++i) rec.observe({.contact_force_n = 3.0, .wall_contact = false});  // on a polyp
   const auto& m = rec.metrics();
   EXPECT_DOUBLE_EQ(m.max_force_n, 3.0);
   EXPECT_NEAR(m.time_above_safety_s, 0.27, 1e-9);
+  EXPECT_NEAR(m.mean_contact_force_n, (200 * 1.5 + 70 * 3.0 + 100 * 0.5) / 370.0, 1e-12);
   EXPECT_EQ(m.perforation_risk_contacts, 2);
   // A press flickering about the threshold (2.4 .. 2.6 N, never below the 2.0 N release) counts once.
   MetricsRecorder flicker({.tick_s = 0.001, .safety_force_n = 1.0, .perforation_force_n = 2.5}, {});
   for (int i = 0; i < 1000; ++i) flicker.observe({.contact_force_n = i % 2 ? 2.6 : 2.4, .wall_contact = i % 3 != 0});
   EXPECT_EQ(flicker.metrics().perforation_risk_contacts, 1);
-  EXPECT_NEAR(m.mean_contact_force_n, (200 * 1.5 + 70 * 3.0 + 10 * 0.5) / 280.0, 1e-12);
+  // The god-object's chatter on a wall pushed on (1.8 .. 3.0 N, below the release for 5 ms at a
+  // time, seen in ScopeWall's key sequence) counts once; an easing off of 90 ms does not end it.
+  MetricsRecorder chatter({.tick_s = 0.001, .safety_force_n = 1.0, .perforation_force_n = 2.5}, {});
+  for (int i = 0; i < 2000; ++i) chatter.observe({.contact_force_n = (i / 5) % 2 ? 1.8 : 3.0, .wall_contact = true});
+  for (int i = 0; i < 90; ++i) chatter.observe({.contact_force_n = 1.0, .wall_contact = true});
+  for (int i = 0; i < 10; ++i) chatter.observe({.contact_force_n = 3.0, .wall_contact = true});
+  EXPECT_EQ(chatter.metrics().perforation_risk_contacts, 1);
+  for (int i = 0; i < 100; ++i) chatter.observe({.contact_force_n = 1.0, .wall_contact = true});
+  for (int i = 0; i < 10; ++i) chatter.observe({.contact_force_n = 3.0, .wall_contact = true});
+  EXPECT_EQ(chatter.metrics().perforation_risk_contacts, 2) << "a release of 0.1 s ends the press";
 }
 
 TEST(Metrics, FluidAndTargets) {

@@ -90,6 +90,10 @@ TEST(ScopeWall, TheKeySequenceOfIssue19KeepsTheLensInTheCavity) {
   EXPECT_GT(max_force_n, 1.0) << "the sequence presses the wall (else this shows nothing)";
   EXPECT_LE(max_force_n, options.haptic.max_force_n + 1e-9);
   EXPECT_LT(sim->perforation_t_s(), 0.0) << "a keyboard is stopped by the wall: it cannot perforate";
+  // Two pushes (Left, Up), however the force chatters on the wall: at most two risk contacts.
+  const int risk = sim->metrics().metrics().perforation_risk_contacts;
+  EXPECT_GE(risk, 1);
+  EXPECT_LE(risk, 2);
   EXPECT_FALSE(sim->stopped());
 }
 
