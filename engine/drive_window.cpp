@@ -13,12 +13,23 @@
 
 namespace hysim::engine {
 
+namespace {
+// The keys in the title; without menus Esc closes the window instead of pausing.
+std::string window_title(bool menus) {
+  std::string keys = kKeyHelp;
+  const std::string pause = "Esc pause menu";
+  if (!menus && keys.size() >= pause.size() && keys.compare(keys.size() - pause.size(), pause.size(), pause) == 0)
+    keys.replace(keys.size() - pause.size(), pause.size(), "Esc close");
+  return "hysim — " + keys;
+}
+}  // namespace
+
 std::unique_ptr<render::Renderer> open_session_window(int tick_cpu, bool menus, int& rc, std::ostream& err) {
   if (tick_cpu >= 0) limit_llvmpipe_threads(tick_cpu);  // before GL: llvmpipe leaves the tick its core
   auto renderer = render::Renderer::create({.width = 1024,
                                             .height = 768,
                                             .window = true,
-                                            .title = std::string("hysim — ") + kKeyHelp,
+                                            .title = window_title(menus),
                                             .ui_over_frame = true,
                                             .escape_closes = !menus});
   if (!renderer) {

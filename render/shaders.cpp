@@ -194,24 +194,6 @@ void main() {
 }
 )";
 
-// Pixel coordinates (x right, y down) to clip space; per-vertex colour with alpha.
-const char* const kOverlayVertex = R"(#version 330 core
-layout(location = 0) in vec2 a_position;
-layout(location = 1) in vec4 a_color;
-uniform vec2 u_size;  // [px]
-out vec4 v_color;
-void main() {
-  v_color = a_color;
-  gl_Position = vec4(a_position.x / u_size.x * 2.0 - 1.0, 1.0 - a_position.y / u_size.y * 2.0, 0.0, 1.0);
-}
-)";
-
-const char* const kOverlayFragment = R"(#version 330 core
-in vec4 v_color;
-out vec4 o_color;
-void main() { o_color = v_color; }
-)";
-
 std::string scene_fragment() {
   std::string albedo = "const vec3 kAlbedo[5] = vec3[5](", specular = "const float kSpecular[5] = float[5](",
               shininess = "const float kShininess[5] = float[5](", vessels = "const float kVessels[5] = float[5](";

@@ -1,5 +1,5 @@
-// GLSL 3.30 core sources of the three passes: scene (tissue shading), lens (distortion + round
-// mask) and overlay (2D gauges and text).
+// GLSL 3.30 core sources of the two passes: scene (tissue shading) and lens (distortion + round
+// mask). The HUD is Dear ImGui's (render/hud.hpp).
 #pragma once
 
 #include <string>
@@ -12,7 +12,5 @@ extern const char* const kSceneFragmentTemplate;
 std::string scene_fragment();
 extern const char* const kLensVertex;
 extern const char* const kLensFragment;
-extern const char* const kOverlayVertex;
-extern const char* const kOverlayFragment;
 
 }  // namespace hysim::render::shaders
