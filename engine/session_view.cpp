@@ -142,7 +142,7 @@ std::string alert_line(const Snapshot& s) {
   }
   if (s.perforation_t_s >= 0.0)
     return "PERFORATION at " + mm_ss(s.perforation_t_s) +
-           (s.resect ? ": the cut reached the serosa" : ": the scope went through the uterine wall");
+           (s.perforation_by_scope ? ": the scope went through the uterine wall" : ": the cut reached the serosa");
   // The scope held into the wall: half the way to a perforation's depth is a warning.
   if (s.wall_penetration_m >= 0.5 * kPerforationDepthM) {
     std::snprintf(line, sizeof line, "WALL: the tip presses %.1f mm into the wall (perforation at %.0f mm): ease off",

@@ -324,6 +324,7 @@ void Simulation::fill_snapshot(Snapshot& s) const {
   s.extension_m = scope_state_.extension_m;
   s.gripper = scope_state_.gripper;
   s.perforation_t_s = perforation_t_s();
+  s.perforation_by_scope = scope_perforations_ > 0 && scope_perforation_t_s_[0] == s.perforation_t_s;
   s.perforation_stop = perforation_stop();
   s.wall_penetration_m = wall_penetration_m_;
   if (const Resection* r = resection()) {

@@ -121,9 +121,10 @@ struct Snapshot {
   std::uint32_t chips_left = 0;
   std::vector<SnapshotChip> chips;  //!< kMaxChips for a resect case (sized at load); the first chip_count hold
   std::uint32_t chip_count = 0;
-  double perforation_t_s = -1.0;    //!< when the first perforation (scope or cut) happened [s]; negative: none
-  bool perforation_stop = false;    //!< a perforation ended the procedure ([task] on_perforation = "end")
-  double wall_penetration_m = 0.0;  //!< commanded tip past the proxy against the wall [m] (a warning)
+  double perforation_t_s = -1.0;      //!< when the first perforation (scope or cut) happened [s]; negative: none
+  bool perforation_by_scope = false;  //!< that first perforation was the scope's (else a cut's)
+  bool perforation_stop = false;      //!< a perforation ended the procedure ([task] on_perforation = "end")
+  double wall_penetration_m = 0.0;    //!< commanded tip past the proxy against the wall [m] (a warning)
   // The fluid monitor: what the HUD shows of the deficit against the case's levels.
   scenarios::Medium medium = scenarios::Medium::saline;
   double deficit_ml = 0.0, warning_ml = 0.0, stop_ml = 0.0;  //!< [mL]

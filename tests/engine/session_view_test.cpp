@@ -111,6 +111,9 @@ TEST(SessionView, APerforationIsARedAlertFromThenOn) {
   EXPECT_FALSE(hud_of(s, {.briefing = "b"}).perforated);
   s.perforation_t_s = 65.4;
   EXPECT_EQ(alert_line(s), "PERFORATION at 01:05: the cut reached the serosa");
+  s.perforation_by_scope = true;  // a resection's scope pushed through the wall
+  EXPECT_EQ(alert_line(s), "PERFORATION at 01:05: the scope went through the uterine wall");
+  s.perforation_by_scope = false;
   const render::Hud o = hud_of(s, {.briefing = "brief", .force_risk_n = 2.5, .force_limit_n = 3.3});
   EXPECT_EQ(o.alert, alert_line(s));
   EXPECT_TRUE(o.perforated) << "the red banner and tint";
@@ -143,6 +146,7 @@ TEST(SessionView, OtherTasksShowTheGrasperAndAPerforation) {
   s.stop_ml = 3000.0;
   EXPECT_TRUE(alert_line(s).empty());
   s.perforation_t_s = 3.0;
+  s.perforation_by_scope = true;
   EXPECT_EQ(alert_line(s), "PERFORATION at 00:03: the scope went through the uterine wall");
   EXPECT_TRUE(hud_of(s, {}).perforated);
   s.extension_m = 0.008;
