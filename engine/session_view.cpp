@@ -68,14 +68,14 @@ std::string upper(std::string text) {
   return text;
 }
 
+}  // namespace
+
 std::string mm_ss(double t_s) {
   const int t = static_cast<int>(std::max(0.0, t_s));
   char text[16];
   std::snprintf(text, sizeof text, "%02d:%02d", t / 60, t % 60);
   return text;
 }
-
-}  // namespace
 
 std::vector<render::HudLine> status_lines(const Snapshot& s) {
   using render::Tone;

@@ -40,6 +40,8 @@ std::vector<render::HudLine> status_lines(const Snapshot& s);
 //! perforation ("PERFORATION at mm:ss"), the tip held into the wall half the way to a perforation's
 //! depth, the deficit past its warning, bleeding that clouds the view; empty when none.
 std::string alert_line(const Snapshot& s);
+//! A session time as the HUD and the debrief show it: "mm:ss" (negative: 00:00).
+std::string mm_ss(double t_s);
 
 //! What the HUD needs beyond a snapshot: the briefing and the session's force and pressure levels.
 struct HudContext {

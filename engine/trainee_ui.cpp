@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <thread>
 
+#include "engine/session_view.hpp"
 #include "scenarios/case.hpp"
 
 namespace hysim::engine {
@@ -144,13 +145,6 @@ namespace {
 std::string format(const char* f, double a) {
   char text[96];
   std::snprintf(text, sizeof text, f, a);
-  return text;
-}
-
-std::string mm_ss(double t_s) {
-  const int t = static_cast<int>(std::max(0.0, t_s));
-  char text[24];
-  std::snprintf(text, sizeof text, "%02d:%02d", t / 60, t % 60);
   return text;
 }
 
