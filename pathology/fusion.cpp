@@ -18,6 +18,7 @@
 #include "pathology/mesh_check.hpp"
 #include "pathology/mesh_query.hpp"
 #include "pathology/rim_triangulation.hpp"
+#include "pathology/room.hpp"
 #include "physics/material.hpp"
 #include "physics/relax.hpp"
 
@@ -344,13 +345,15 @@ std::uint32_t WorkMesh::add_vertex(const Vec3& x, Tissue tissue, Region reg, boo
 constexpr const char* kRoomHint =
     " (a smaller pathology, another location, or a deeper distended cavity, organ ap_depth, would fit)";
 
-double free_depth(const WorkMesh& work, const Placement& place) {
+double free_depth(const WorkMesh& work, const Placement& place, const std::vector<std::uint8_t>* skip) {
   // One ray: a plain loop over the triangles (Moeller-Trumbore) beats building a tree for it.
   const Vec3 origin = place.origin_m + 1e-6 * place.normal;
   const Vec3& dir = place.normal;
   const auto& x = work.mesh.vertices_m;
   double nearest = std::numeric_limits<double>::infinity();
-  for (const Triangle& t : work.mesh.triangles) {
+  for (std::size_t k = 0; k < work.mesh.triangle_count(); ++k) {
+    if (skip && k < skip->size() && (*skip)[k]) continue;
+    const Triangle& t = work.mesh.triangles[k];
     const double s = ray_triangle(origin, dir, x[t[0]], x[t[1]], x[t[2]]);
     if (s > 0.0 && s < nearest) nearest = s;
   }
@@ -789,8 +792,9 @@ void add_fusion_springs(const RimStrip& strip, const Pathology& path, FusedPatho
   }
 }
 
-// Stage: the local check: the new surface and what surrounds it must not intersect.
-Status check_fused_surface(const WorkMesh& w, const FusedPathology& fused, const HolePlan& plan,
+// Stage: the local check: the new surface and what surrounds it must not intersect; all of it when
+// the organ was deformed to make room (`whole`).
+Status check_fused_surface(const WorkMesh& w, const FusedPathology& fused, const HolePlan& plan, bool whole,
                            const std::string& what) {
   const Sphere sphere = enclosing(w.mesh.vertices_m, fused.first_vertex, fused.vertex_count);
   const Vec3 centre = sphere.centre;
@@ -801,7 +805,7 @@ Status check_fused_surface(const WorkMesh& w, const FusedPathology& fused, const
   for (const Triangle& t : w.mesh.triangles) {
     bool close = false;
     for (auto v : t) close = close || (w.mesh.vertices_m[v] - centre).norm() < bound + 2.0 * plan.rim_spacing_m;
-    if (close) near.triangles.push_back(t);
+    if (close || whole) near.triangles.push_back(t);
   }
   if (auto hits = self_intersections(near, 1); hits.any()) {
     return fail(ErrorKind::does_not_fit, what + " collides with the cavity wall here (" +
@@ -849,20 +853,38 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     return fail(ErrorKind::internal, what + ": the origin point is not a free point of the cavity surface");
   }
   const HolePlan plan = plan_hole(path, place);
-  const double depth = free_depth(w, place);
-  if (auto room = check_room(path, depth, std::nullopt, what); !room) return room.error();
+  const bool myoma = path.type == PathologyType::myoma;
+  // A myoma makes its room (the cavity gives way to it); a polyp must fit the free depth.
+  const double depth = myoma ? 0.0 : free_depth(w, place);
+  if (!myoma) {
+    if (auto room = check_room(path, depth, std::nullopt, what); !room) return room.error();
+  }
   // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
   const std::vector<Triangle> before_triangles =
       path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
   Laps laps;
-  const Placement at = refine_at(w, place, plan);
+  Placement at = refine_at(w, place, plan);
+  bool room_made = false;
+  if (myoma) {  // the cavity gives way; the base plane may have moved back along the axis
+    auto room = make_room(w, path, place, {plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, plan.rim_spacing_m}, what);
+    if (!room) return room.error();
+    at.origin_m = place.origin_m + room->base_level_m * plan.R.col(2);
+    room_made = room->largest_move_m > 1e-6;
+  }
   const double refine_ms = laps.lap();
   auto hole = cut_hole(w, at, plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, what);
   if (!hole) return hole.error();
   const double cut_ms = laps.lap();
   // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
-  const SurfaceLevel level = surface_level(w, place, plan, hole->rim);
-  if (auto room = check_room(path, depth, level.sigma_m, what); !room) return room.error();
+  const SurfaceLevel level = surface_level(w, at, plan, hole->rim);
+  if (myoma) {  // from its base, after the room was made
+    Placement base = place;
+    base.origin_m = level.origin_m;
+    if (auto fits = check_room(path, free_depth(w, base, &hole->removed), std::nullopt, what); !fits)
+      return fits.error();
+  } else if (auto fits = check_room(path, depth, level.sigma_m, what); !fits) {
+    return fits.error();
+  }
   const ProjectedRims rims = project_rims(w, path, plan, level, hole->rim);
   const RimStrip strip = triangulate_rims(rims.organ, rims.pathology, rims.pathology_normals);
   const double strip_ms = laps.lap();
@@ -885,7 +907,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   write_back(w, path, network, fused);
   add_fusion_springs(strip, path, fused);
-  if (auto checked = check_fused_surface(w, fused, plan, what); !checked) return checked.error();
+  if (auto checked = check_fused_surface(w, fused, plan, room_made, what); !checked) return checked.error();
   fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, laps.lap()};
   if (stages) stages->after_relaxation = w.mesh;
   return fused;

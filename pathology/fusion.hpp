@@ -94,8 +94,9 @@ struct FusionStages {
 Expected<FusedPathology> fuse_pathology(WorkMesh& work, const Pathology& pathology, const Placement& placement,
                                         FusionStages* stages);
 
-//! Free distance [m] from p along the normal to the next surface of the work mesh (infinity if none).
-double free_depth(const WorkMesh& work, const Placement& placement);
+//! Free distance [m] from p along the normal to the next surface of the work mesh (infinity if
+//! none), ignoring the triangles `skip` marks (a hole being cut).
+double free_depth(const WorkMesh& work, const Placement& placement, const std::vector<std::uint8_t>* skip = nullptr);
 
 //! Drops unreferenced vertices; returns old -> new index (-1 for dropped) and renumbers `fused`.
 std::vector<std::int64_t> compact(WorkMesh& work, std::vector<FusedPathology>& fused);

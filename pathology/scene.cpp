@@ -138,7 +138,7 @@ PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, Pa
             fail(ErrorKind::does_not_fit, std::string("no free cavity surface left in region ") + to_string(region)));
       continue;
     }
-    if (attempt > 0) {
+    if (attempt > 0 && params.type == PathologyType::polyp) {  // a myoma makes its own room
       if (room.empty()) room = free_depths(work, normals);
       // Room for the height with the margin fusion's own check asks (90 %) and some for sigma.
       const double needed = designed->height_m / 0.8;
