@@ -134,6 +134,12 @@ base::Json summary_json(std::uint64_t seed, int redraws, const std::string& firs
     q["relaxation_residual_n"] = p.relax_residual_n;
     q["collision_corrected"] = p.collision_corrected;
     q["collision_max_move_mm"] = p.collision_max_move_m * 1e3;
+    if (p.type == PathologyType::myoma) {
+      q["lining_pull"] = p.lining_pull;
+      q["room"] = {{"pushed_mm", p.room_pushed_m * 1e3},
+                   {"widened_mm", p.room_widened_m * 1e3},
+                   {"flattened_mm", p.room_flattened_m * 1e3}};
+    }
     pathologies.push_back(std::move(q));
   }
   j["pathologies"] = std::move(pathologies);

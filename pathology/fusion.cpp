@@ -567,6 +567,10 @@ RimNetwork relax_rim_springs(const WorkMesh& w, const Pathology& path, const Hol
     normal_before.push_back(watched_normal(t));
   }
   const double tolerance = 1e-3 * plan.rim_spacing_m;
+  if (path.type == PathologyType::myoma) {  // a stiff myoma keeps its shape: the lining comes to it
+    fused.fusion_stiffness_n_per_m = 0.25 * k_surface;
+    return out;
+  }
   double factor = 0.25;
   RelaxResult relaxed;
   bool relaxed_ok = false;
@@ -600,6 +604,115 @@ RimNetwork relax_rim_springs(const WorkMesh& w, const Pathology& path, const Hol
   fused.relax_iterations = relaxed.iterations;
   fused.relax_residual_n = relaxed.residual_n;
   return out;
+}
+
+// Stage: the myoma's pull (Figure 2c): the zero-length springs draw the organ rim onto the
+// myoma's rim, base attached. The myoma is rigid (Table 1; sessions fix its nodes), so the lining
+// gives way: the organ rim and the cavity around it, within a few rim spacings of the hole, move,
+// held by the organ's edge springs at their built lengths; the myoma and everything farther stay.
+// The springs have the edges' stiffness, so the gap closes as far as the lining lets it; the pull
+// is softened (halved up to three times) if a strip or lining triangle would flip or lose more than
+// half its quality, and left out only if even the softest would.
+void pull_lining(WorkMesh& w, const HolePlan& plan, const RimStrip& strip, FusedPathology& fused) {
+  const std::vector<std::uint32_t>& rim = fused.organ_rim;
+  Vec3 centre = Vec3::Zero();  // of the myoma's rim
+  for (auto v : fused.pathology_rim) centre += w.mesh.vertices_m[v];
+  centre /= static_cast<double>(fused.pathology_rim.size());
+  const double reach = std::max(plan.semi_axis_a_m, plan.semi_axis_b_m) + 4.0 * plan.rim_spacing_m;
+  auto across = [&](const Vec3& x) { return (x - centre).norm(); };
+  // Network nodes: the organ rim, then free lining vertices, then fixed ones around them, then the
+  // myoma rim (fixed).
+  std::unordered_map<std::uint32_t, std::uint32_t> node_of;
+  SpringNetwork net;
+  auto add = [&](std::uint32_t v, bool fixed) {
+    auto [it, fresh] = node_of.try_emplace(v, static_cast<std::uint32_t>(net.position_m.size()));
+    if (fresh) {
+      net.position_m.push_back(w.mesh.vertices_m[v]);
+      net.fixed.push_back(fixed ? 1 : 0);
+    }
+    return it->second;
+  };
+  for (auto v : rim) add(v, false);
+  const std::uint32_t first_pathology = fused.first_vertex;
+  auto is_lining = [&](std::uint32_t v) { return w.cavity[v] && (!w.locked[v] || node_of.count(v)); };
+  std::vector<Triangle> lining;  // organ triangles with a free vertex, as work-mesh ids
+  for (const Triangle& t : w.mesh.triangles) {
+    bool organ = true, near = false;
+    for (auto v : t) {
+      organ = organ && v < first_pathology;
+      near = near || (is_lining(v) && across(w.mesh.vertices_m[v]) < reach);
+    }
+    if (organ && near) lining.push_back(t);
+  }
+  for (const Triangle& t : lining)
+    for (auto v : t) add(v, !(is_lining(v) && across(w.mesh.vertices_m[v]) < reach));
+  std::unordered_set<std::uint64_t> seen;
+  for (const Triangle& t : lining) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (!seen.insert(undirected(a, b)).second) continue;
+      const std::uint32_t na = node_of[a], nb = node_of[b];
+      net.springs.push_back({na, nb, (net.position_m[na] - net.position_m[nb]).norm(), 1.0});
+    }
+  }
+  // Rails: each free node hangs on a long, stiff spring along the axis, which holds its height and
+  // leaves it free across the axis (to first order), so the lining slides in its surface rather
+  // than buckling out of it under the rim's compression (springs have no bending stiffness).
+  const Vec3 axis = plan.R.col(2);
+  const double rail_m = 1.0;
+  const std::size_t free_nodes = net.position_m.size();
+  for (std::uint32_t node = 0; node < free_nodes; ++node) {
+    if (net.fixed[node]) continue;
+    const auto ground = static_cast<std::uint32_t>(net.position_m.size());
+    net.position_m.push_back(net.position_m[node] + rail_m * axis);
+    net.fixed.push_back(1);
+    net.springs.push_back({node, ground, rail_m, 100.0});
+  }
+  const std::size_t organ_springs = net.springs.size();
+  std::vector<std::uint32_t> pathology_node(fused.pathology_rim.size());
+  for (std::size_t j = 0; j < fused.pathology_rim.size(); ++j) pathology_node[j] = add(fused.pathology_rim[j], true);
+  // Watched: the strip and the lining triangles, as network nodes.
+  std::vector<Triangle> watched;
+  for (const auto& t : fused.strip) watched.push_back({node_of.at(t[0]), node_of.at(t[1]), node_of.at(t[2])});
+  for (const Triangle& t : lining) watched.push_back({node_of.at(t[0]), node_of.at(t[1]), node_of.at(t[2])});
+  auto normal = [&](const Triangle& t) {
+    const auto& x = net.position_m;
+    return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
+  };
+  std::vector<Vec3> normal_before;
+  std::vector<double> quality_before;
+  for (const Triangle& t : watched) {
+    normal_before.push_back(normal(t));
+    quality_before.push_back(quality(net.position_m[t[0]], net.position_m[t[1]], net.position_m[t[2]]));
+  }
+  // A flip of a sliver (quality under 0.02 before: the strip's DP may lay one inverted) is no fold.
+  auto folded = [&]() {
+    for (std::size_t k = 0; k < watched.size(); ++k) {
+      const Triangle& t = watched[k];
+      const double q = quality(net.position_m[t[0]], net.position_m[t[1]], net.position_m[t[2]]);
+      if ((normal(t).dot(normal_before[k]) <= 0 && quality_before[k] >= 0.02) ||
+          q < std::min(0.02, 0.5 * quality_before[k]))
+        return true;
+    }
+    return false;
+  };
+  const std::vector<Vec3> start = net.position_m;
+  const double tolerance = 1e-3 * plan.rim_spacing_m;
+  double factor = 1.0;
+  for (int attempt = 0; attempt < 4; ++attempt, factor *= 0.5) {
+    net.position_m = start;
+    net.springs.resize(organ_springs);
+    for (const auto& c : strip.connections) net.springs.push_back({c[0], pathology_node[c[1]], 0.0, factor});
+    const RelaxResult relaxed = relax(net, 300, tolerance);
+    if (relaxed.abandoned || folded()) continue;
+    for (const auto& [v, node] : node_of)
+      if (!net.fixed[node]) w.mesh.vertices_m[v] = net.position_m[node];
+    fused.relax_iterations = relaxed.iterations;
+    fused.relax_residual_n = relaxed.residual_n;
+    fused.lining_pull = factor;
+    return;
+  }
+  fused.lining_pull = 0.0;
 }
 
 }  // namespace
@@ -864,13 +977,14 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
       path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
   Laps laps;
   Placement at = refine_at(w, place, plan);
-  bool room_made = false;
+  RoomOutcome room;
   if (myoma) {  // the cavity gives way; the base plane may have moved back along the axis
-    auto room = make_room(w, path, place, {plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, plan.rim_spacing_m}, what);
-    if (!room) return room.error();
-    at.origin_m = place.origin_m + room->base_level_m * plan.R.col(2);
-    room_made = room->largest_move_m > 1e-6;
+    auto made = make_room(w, path, place, {plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, plan.rim_spacing_m}, what);
+    if (!made) return made.error();
+    room = *made;
+    at.origin_m = place.origin_m + room.base_level_m * plan.R.col(2);
   }
+  const bool room_made = room.largest_move_m > 1e-6;
   const double refine_ms = laps.lap();
   auto hole = cut_hole(w, at, plan.R, plan.semi_axis_a_m, plan.semi_axis_b_m, what);
   if (!hole) return hole.error();
@@ -890,6 +1004,10 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const double strip_ms = laps.lap();
   FusedPathology fused = merge(w, path, place, plan, level, *hole, strip, stages);
   RimNetwork network = relax_rim_springs(w, path, plan, level, strip, fused);
+  if (myoma) pull_lining(w, plan, strip, fused);
+  fused.room_pushed_m = room.pushed_m;
+  fused.room_widened_m = room.widened_m;
+  fused.room_flattened_m = room.flattened_m;
   const double relax_ms = laps.lap();
   if (path.type == PathologyType::myoma) {
     auto moved = resolve_myoma_collisions(w, path, network, *hole, plan, fused.first_vertex, what);

@@ -71,9 +71,17 @@ struct FusedPathology {
   double relax_residual_n = 0.0;          //!< [N] largest net force on a free node afterwards
   double relax_diagnostic_force_n = 0.0;  //!< [N] same, right after the fusion relaxation
   double fusion_stiffness_n_per_m = 0.0;  //!< [N/m] k of the zero-length springs
-  std::size_t collision_corrected = 0;    //!< points moved by collision handling
-  double collision_max_move_m = 0.0;      //!< [m] largest such move
-  double hole_semi_axes_m[2] = {0, 0};    //!< [m] removed region, an ellipse on the tangent plane
+  //! Myoma: the pull on the lining relative to its edge springs (1, halved if it would fold the
+  //! strip or the lining; 0: no pull); polyps: unused (their own springs relax).
+  double lining_pull = 0.0;
+  //! Myoma: how the organ gave way (pathology/room.hpp) [m]: the wall in front pushed (or the base
+  //! moved back), the side walls widened, the base area's height over its plane before flattening.
+  double room_pushed_m = 0.0;
+  double room_widened_m = 0.0;
+  double room_flattened_m = 0.0;
+  std::size_t collision_corrected = 0;  //!< points moved by collision handling
+  double collision_max_move_m = 0.0;    //!< [m] largest such move
+  double hole_semi_axes_m[2] = {0, 0};  //!< [m] removed region, an ellipse on the tangent plane
   //! [ms] refine, cut, strip (projection + DP + merge), relax, collisions.
   std::array<double, 5> timings_ms = {0, 0, 0, 0, 0};
 };

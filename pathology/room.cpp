@@ -3,13 +3,11 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
-#include <unordered_map>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 #include <vector>
 
 #include "pathology/uterus.hpp"
@@ -130,7 +128,8 @@ double base_spread(const WorkMesh& w, const RoomGeometry& g, double level) {
   for (std::uint32_t v = 0; v < w.mesh.vertex_count(); ++v) {
     if (!movable(w, v)) continue;
     const Vec3 l = g.frame.local(w.mesh.vertices_m[v]);
-    if (hole_radius(g, l) < 1.15 && std::abs(l.z()) < g.hole_reach_m) spread = std::max(spread, std::abs(l.z() - level));
+    if (hole_radius(g, l) < 1.15 && std::abs(l.z()) < g.hole_reach_m)
+      spread = std::max(spread, std::abs(l.z() - level));
   }
   return spread;
 }
@@ -239,8 +238,7 @@ double widen_needed(const WorkMesh& w, const RoomGeometry& g, double level, cons
 // Stage: widen: in every plane across the axis, r -> r + D sigma(t) gamma(r) kappa(r); gamma rises
 // from 0 on the axis, kappa is a plateau to `outer` falling over `fade` > 1.5 D, so the radial
 // slope stays above 1 - 1.5 D / fade > 0: monotone along every ray from the axis.
-PointMap widening(const RoomGeometry& g, double level, double d, const Widening& shape, double outer_m,
-                  double fade_m) {
+PointMap widening(const RoomGeometry& g, double level, double d, const Widening& shape, double outer_m, double fade_m) {
   const double top = g.env.height_m + g.top_clearance_m;
   return [g, level, d, shape, outer_m, fade_m, top](const Vec3& x) {
     Vec3 l = g.frame.local(x);
@@ -286,8 +284,8 @@ void apply(WorkMesh& w, const PointMap& map, double tolerance) {
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
       const Triangle& tri = m.triangles[t];
       for (std::size_t k = 0; k < 3; ++k) {
-        auto& slot = edges.try_emplace(undirected(tri[k], tri[(k + 1) % 3]), std::array<std::int64_t, 2>{-1, -1})
-                         .first->second;
+        auto& slot =
+            edges.try_emplace(undirected(tri[k], tri[(k + 1) % 3]), std::array<std::int64_t, 2>{-1, -1}).first->second;
         (slot[0] < 0 ? slot[0] : slot[1]) = t;
       }
     }
@@ -341,8 +339,6 @@ void apply(WorkMesh& w, const PointMap& map, double tolerance) {
       }
       ++done;
     }
-    if (std::getenv("HYSIM_ROOM_DEBUG"))
-      std::fprintf(stderr, "  apply pass %d: %zu bent, %zu splits, %zu done\n", pass, bent.size(), splits.size(), done);
     if (done == 0) break;
   }
   for (auto& x : m.vertices_m) x = map(x);
@@ -392,7 +388,8 @@ Expected<RoomOutcome> make_room(WorkMesh& w, const Pathology& path, const Placem
       double outer = std::max(g.env.max_radius_m, g.hole_reach_m) + g.side_clearance_m + 1.2 * g.wall_m;
       const double fade = 1.6 * d + 0.002;
       const double os_z = os.z() - level;
-      if (os_z > -shape.below_m - shape.ramp_m && os_z < top + shape.ramp_m) outer = std::min(outer, os_r - 0.005 - fade);
+      if (os_z > -shape.below_m - shape.ramp_m && os_z < top + shape.ramp_m)
+        outer = std::min(outer, os_r - 0.005 - fade);
       if (outer < std::max(g.env.max_radius_m, g.hole_reach_m) + g.side_clearance_m)
         return fail(ErrorKind::does_not_fit, what + " needs the walls beside it widened by " + mm(d) +
                                                  ", which would move the cervix: choose another location or size");
@@ -436,9 +433,6 @@ Expected<RoomOutcome> make_room(WorkMesh& w, const Pathology& path, const Placem
       moved = true;
     }
     out.rounds = round + 1;
-    if (std::getenv("HYSIM_ROOM_DEBUG"))
-      std::fprintf(stderr, "room round %d level %.2f mm push %.2f mm (nearest %.2f) widen %.2f mm, %zu vertices\n",
-                   round, level * 1e3, need.push_m * 1e3, need.nearest_m * 1e3, d * 1e3, w.mesh.vertex_count());
     if (!moved) break;
   }
   out.base_level_m = level;

@@ -21,20 +21,20 @@ namespace hysim::pathology {
 
 //! The hole a pathology's base needs, as make_room sees it (the fusion's plan).
 struct RoomRequest {
-  Eigen::Matrix3d frame;       //!< columns ex, ey, ez: the pathology's frame at the placement
-  double hole_semi_axis_a_m;   //!< [m] removed ellipse along ex
-  double hole_semi_axis_b_m;   //!< [m] removed ellipse along ey
-  double rim_spacing_m;        //!< [m] the pathology's rim spacing
+  Eigen::Matrix3d frame;      //!< columns ex, ey, ez: the pathology's frame at the placement
+  double hole_semi_axis_a_m;  //!< [m] removed ellipse along ex
+  double hole_semi_axis_b_m;  //!< [m] removed ellipse along ey
+  double rim_spacing_m;       //!< [m] the pathology's rim spacing
 };
 
 //! What make_room did.
 struct RoomOutcome {
-  double base_level_m = 0.0;     //!< [m] the base plane's height along the axis from the origin point
-  double flattened_m = 0.0;      //!< [m] largest height of the base area over that plane before
-  double pushed_m = 0.0;         //!< [m] total axial push of the wall in front of the myoma
-  double widened_m = 0.0;        //!< [m] total outward push of the walls beside it
-  int rounds = 0;                //!< push/widen rounds
-  double largest_move_m = 0.0;   //!< [m] largest displacement of any organ vertex
+  double base_level_m = 0.0;    //!< [m] the base plane's height along the axis from the origin point
+  double flattened_m = 0.0;     //!< [m] largest height of the base area over that plane before
+  double pushed_m = 0.0;        //!< [m] total axial push of the wall in front of the myoma
+  double widened_m = 0.0;       //!< [m] total outward push of the walls beside it
+  int rounds = 0;               //!< push/widen rounds
+  double largest_move_m = 0.0;  //!< [m] largest displacement of any organ vertex
 };
 
 //! Free room the myoma keeps to the cavity wall: in front of its top (the fusion's 90 % rule) and
