@@ -17,6 +17,7 @@
 
 #include "pathology/mesh_check.hpp"
 #include "pathology/mesh_query.hpp"
+#include "pathology/polyp_bend.hpp"
 #include "pathology/rim_triangulation.hpp"
 #include "physics/material.hpp"
 #include "physics/relax.hpp"
@@ -327,6 +328,7 @@ WorkMesh WorkMesh::from_organ(const Organ& organ) {
   w.locked.assign(organ.mesh.vertex_count(), 0);
   w.wall_partner = organ.wall_partner;
   w.wall_thickness_m = organ.wall_thickness_m > 0.0 ? organ.wall_thickness_m : organ.params.wall_thickness_m;
+  w.axis = organ.axis;
   return w;
 }
 
@@ -826,6 +828,38 @@ Status check_room(const Pathology& path, double depth_m, std::optional<double> l
                                            " from the wall exceeds 90 % of the free depth " + mm(depth_m) + kRoomHint);
 }
 
+// Stage (polyps only): a polyp that does not stand straight in front of its wall is bent along the
+// cavity (issue #17), its centreline planned with rays on the scene as it is before this fusion
+// (earlier pathologies included). Refused when even bent its length exceeds the free path.
+Expected<Pathology> bend_to_fit(const WorkMesh& w, const Pathology& path, const Placement& place,
+                                const HolePlan& plan, const std::string& what) {
+  const MeshQuery scene(w.mesh);
+  const LocalRay ray = [&](const Vec3& origin, const Vec3& direction) {
+    const auto hit = scene.ray(place.origin_m + plan.R * origin, plan.R * direction, 1e-7, 1.0);
+    return hit ? hit->t : std::numeric_limits<double>::infinity();
+  };
+  const BendPath bend = plan_bend(ray, path, plan.R.transpose() * Vec3(-w.axis));
+  if (bend.free_length_m < path.height_m) {
+    return fail(ErrorKind::does_not_fit, what + " does not fit the cavity even bent along it: its length " +
+                                             mm(path.height_m) + " exceeds the free path " + mm(bend.free_length_m) +
+                                             " from its base along the cavity (a polyp up to " +
+                                             mm(bend.free_length_m) + ", another location, or a deeper distended " +
+                                             "cavity, organ ap_depth, would fit)");
+  }
+  return bend_along(path, bend);
+}
+
+// Whether a straight polyp whose axis looks out of the external os (no wall ahead) ends inside the
+// organ: every ray across the axis from its tip meets a wall. Past the os they leave the scene.
+bool straight_tip_in_organ(const WorkMesh& w, const Pathology& path, const Placement& place) {
+  const Vec3 tip = place.origin_m + path.height_m * place.normal;
+  const Vec3 u = place.normal.unitOrthogonal(), v = place.normal.cross(u);
+  for (const Vec3& across : {u, v, Vec3(-u), Vec3(-v)})
+    if (!std::isfinite(free_depth(w, Placement{place.vertex, tip, across, place.reference, place.region})))
+      return false;
+  return true;
+}
+
 // Milliseconds since the last lap.
 class Laps {
  public:
@@ -850,7 +884,20 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   const HolePlan plan = plan_hole(path, place);
   const double depth = free_depth(w, place);
-  if (auto room = check_room(path, depth, std::nullopt, what); !room) return room.error();
+  // A polyp too tall for the depth in front of its wall (from p, or from Sigma once the hole is cut)
+  // is bent along the cavity instead of refused; one that fits stands straight, as designed.
+  std::optional<Pathology> bent;
+  const auto room_or_bend = [&](std::optional<double> level_m) -> Status {
+    if (bent) return Status::ok();  // checked against the free path along the cavity
+    Status room = check_room(path, depth, level_m, what);
+    if (path.type != PathologyType::polyp) return room;
+    if (room && (std::isfinite(depth) || straight_tip_in_organ(w, path, place))) return room;
+    auto shaped = bend_to_fit(w, path, place, plan, what);
+    if (!shaped) return shaped.error();
+    bent = std::move(*shaped);
+    return Status::ok();
+  };
+  if (auto room = room_or_bend(std::nullopt); !room) return room.error();
   // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
   const std::vector<Triangle> before_triangles =
       path.type == PathologyType::polyp ? w.mesh.triangles : std::vector<Triangle>{};
@@ -862,12 +909,13 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const double cut_ms = laps.lap();
   // The base sits on Sigma, so the height counts from there (a large hole on a curved wall lifts it).
   const SurfaceLevel level = surface_level(w, place, plan, hole->rim);
-  if (auto room = check_room(path, depth, level.sigma_m, what); !room) return room.error();
-  const ProjectedRims rims = project_rims(w, path, plan, level, hole->rim);
+  if (auto room = room_or_bend(level.sigma_m); !room) return room.error();
+  const Pathology& shape = bent ? *bent : path;
+  const ProjectedRims rims = project_rims(w, shape, plan, level, hole->rim);
   const RimStrip strip = triangulate_rims(rims.organ, rims.pathology, rims.pathology_normals);
   const double strip_ms = laps.lap();
-  FusedPathology fused = merge(w, path, place, plan, level, *hole, strip, stages);
-  RimNetwork network = relax_rim_springs(w, path, plan, level, strip, fused);
+  FusedPathology fused = merge(w, shape, place, plan, level, *hole, strip, stages);
+  RimNetwork network = relax_rim_springs(w, shape, plan, level, strip, fused);
   const double relax_ms = laps.lap();
   if (path.type == PathologyType::myoma) {
     auto moved = resolve_myoma_collisions(w, path, network, *hole, plan, fused.first_vertex, what);
@@ -878,13 +926,14 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     fused.collision_corrected = moved->corrected;
     fused.collision_max_move_m = moved->max_move_m;
   } else {
-    const CollisionOutcome moved = resolve_polyp_collisions(w, path, before_triangles, plan, network);
+    const CollisionOutcome moved = resolve_polyp_collisions(w, shape, before_triangles, plan, network);
     fused.collision_corrected = moved.corrected;
     fused.collision_max_move_m = moved.max_move_m;
     fused.relax_residual_n = max_free_force(network.net);
+    fused.bent = bent.has_value();
   }
-  write_back(w, path, network, fused);
-  add_fusion_springs(strip, path, fused);
+  write_back(w, shape, network, fused);
+  add_fusion_springs(strip, shape, fused);
   if (auto checked = check_fused_surface(w, fused, plan, what); !checked) return checked.error();
   fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, laps.lap()};
   if (stages) stages->after_relaxation = w.mesh;
@@ -900,6 +949,7 @@ std::vector<std::int64_t> compact(WorkMesh& w, std::vector<FusedPathology>& fuse
     if (m == 0) m = next++;
   WorkMesh out;
   out.wall_thickness_m = w.wall_thickness_m;
+  out.axis = w.axis;
   for (std::size_t v = 0; v < nv; ++v) {
     if (map[v] < 0) continue;
     out.mesh.vertices_m.push_back(w.mesh.vertices_m[v]);

@@ -24,6 +24,7 @@ struct WorkMesh {
   std::vector<std::uint8_t> locked;        //!< 1: pathology vertex or rim of an earlier fusion
   std::vector<std::int32_t> wall_partner;  //!< cavity vertex -> anchoring outer vertex, else -1
   double wall_thickness_m = 0.012;         //!< [m] nominal wall, bounds collision corrections
+  Vec3 axis = Vec3::UnitZ();               //!< the organ's axis (external os -> fundus): a bent polyp leans down it
 
   static WorkMesh from_organ(const Organ& organ);
   std::uint32_t add_vertex(const Vec3& x, Tissue tissue, Region region, bool cavity, bool locked);
@@ -74,6 +75,7 @@ struct FusedPathology {
   std::size_t collision_corrected = 0;    //!< points moved by collision handling
   double collision_max_move_m = 0.0;      //!< [m] largest such move
   double hole_semi_axes_m[2] = {0, 0};    //!< [m] removed region, an ellipse on the tangent plane
+  bool bent = false;  //!< a polyp too tall for the depth in front of its wall, bent along the cavity
   //! [ms] refine, cut, strip (projection + DP + merge), relax, collisions.
   std::array<double, 5> timings_ms = {0, 0, 0, 0, 0};
 };
