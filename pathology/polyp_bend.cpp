@@ -147,7 +147,8 @@ BendPath plan_once(const LocalRay& ray, const Pathology& polyp, const Vec3& down
     bool enclosed = true;
     for (int side = 0; side < 4; ++side) {
       const Vec3 across = (side < 2 ? 1.0 : -1.0) * next_frame.col(side % 2);
-      enclosed = enclosed && std::isfinite(ray(next, across));
+      step.across_m[static_cast<std::size_t>(side)] = ray(next, across);
+      enclosed = enclosed && std::isfinite(step.across_m[static_cast<std::size_t>(side)]);
     }
     if (!enclosed) break;
     // Nor onto itself: away from the centreline's earlier parts by both radii (neighbours along the
@@ -181,13 +182,89 @@ BendPath plan_bend(const LocalRay& ray, const Pathology& polyp, const Vec3& down
   return other.free_length_m > path.free_length_m ? other : path;
 }
 
+namespace {
+
+// The cross-section's fit per step: offsets o1, o2 and factors f1, f2 (see bend_along).
+struct Fit {
+  double o1 = 0, o2 = 0, f1 = 1, f2 = 1;
+};
+
+std::vector<Fit> fit_to_room(const Pathology& polyp, const BendPath& path) {
+  const std::size_t n = path.steps.size();
+  std::vector<double> e1(n, 0.0), e2(n, 0.0);  // the design's half-extents along x and y per slab
+  for (const Vec3& x : polyp.surface.vertices_m) {
+    const double k = std::floor(x.z() / path.step_m);
+    if (k < 0.0 || k >= static_cast<double>(n)) continue;
+    const auto j = static_cast<std::size_t>(k);
+    e1[j] = std::max(e1[j], std::abs(x.x()));
+    e2[j] = std::max(e2[j], std::abs(x.y()));
+  }
+  // Per step: the smallest shift off the nearer wall that holds the cross-section, and a squeeze only
+  // where even centred it does not fit (a squeeze on one axis widens the other, up to its room).
+  const double margin = 0.3e-3;
+  auto axis_fit = [&](double plus, double minus, double extent, double& offset, double& factor) {
+    if (!(std::isfinite(plus) && std::isfinite(minus)) || extent <= 0.0) return;
+    const double half = 0.5 * (plus + minus) - margin;
+    factor = std::clamp(half / extent, 0.35, 1.0);
+    const double e = factor * extent;
+    offset = std::clamp(0.0, e - (minus - margin), (plus - margin) - e);
+    if (e - (minus - margin) > (plus - margin) - e) offset = 0.5 * (plus - minus);
+  };
+  std::vector<Fit> raw(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& a = path.steps[k].across_m;
+    Fit& f = raw[k];
+    if (path.step_m * static_cast<double>(k + 1) <= path.start_m) continue;
+    axis_fit(a[0], a[2], e1[k], f.o1, f.f1);
+    axis_fit(a[1], a[3], e2[k], f.o2, f.f2);
+    if (f.f1 < 1.0 && f.f2 >= 1.0 && e2[k] > 0)
+      f.f2 = std::clamp(1.0 / f.f1, 1.0, std::max(1.0, (0.5 * (a[1] + a[3]) - margin) / e2[k]));
+    if (f.f2 < 1.0 && f.f1 >= 1.0 && e1[k] > 0)
+      f.f1 = std::clamp(1.0 / f.f2, 1.0, std::max(1.0, (0.5 * (a[0] + a[2]) - margin) / e1[k]));
+  }
+  // Ramped: a shift or squeeze a step needs is reached there and fades out along s with a slope of at
+  // most 0.5 (shift) or 0.25 per mm (factor), from zero at the start: the upper envelope.
+  std::vector<Fit> fit(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double sk = path.step_m * (static_cast<double>(k) + 0.5);
+    double up1 = 0, dn1 = 0, up2 = 0, dn2 = 0, sq1 = 0, sq2 = 0, wd1 = 0, wd2 = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double d = std::abs(sk - path.step_m * (static_cast<double>(j) + 0.5));
+      up1 = std::max(up1, raw[j].o1 - 0.5 * d), dn1 = std::max(dn1, -raw[j].o1 - 0.5 * d);
+      up2 = std::max(up2, raw[j].o2 - 0.5 * d), dn2 = std::max(dn2, -raw[j].o2 - 0.5 * d);
+      sq1 = std::max(sq1, (1.0 - raw[j].f1) - 250.0 * d), sq2 = std::max(sq2, (1.0 - raw[j].f2) - 250.0 * d);
+      wd1 = std::max(wd1, (raw[j].f1 - 1.0) - 250.0 * d), wd2 = std::max(wd2, (raw[j].f2 - 1.0) - 250.0 * d);
+    }
+    const double from_start = std::max(0.0, sk - path.start_m);
+    auto cap = [&](double v, double slope) { return std::min(v, slope * from_start); };
+    fit[k] = {cap(up1, 0.5) - cap(dn1, 0.5), cap(up2, 0.5) - cap(dn2, 0.5),
+              1.0 - cap(sq1, 250.0) + (sq1 > 0 ? 0.0 : cap(wd1, 250.0)),
+              1.0 - cap(sq2, 250.0) + (sq2 > 0 ? 0.0 : cap(wd2, 250.0))};
+  }
+  return fit;
+}
+
+}  // namespace
+
 Pathology bend_along(const Pathology& polyp, const BendPath& path) {
   Pathology bent = polyp;
+  const std::vector<Fit> fit = fit_to_room(polyp, path);
+  // The fit at arc length s: linear between the steps' middles.
+  auto fit_at = [&](double s) {
+    if (fit.empty()) return Fit{};
+    const double u = std::clamp(s / path.step_m - 0.5, 0.0, static_cast<double>(fit.size() - 1));
+    const auto k = std::min(static_cast<std::size_t>(u), fit.size() - 1);
+    const std::size_t k1 = std::min(k + 1, fit.size() - 1);
+    const double t = u - static_cast<double>(k);
+    return Fit{(1 - t) * fit[k].o1 + t * fit[k1].o1, (1 - t) * fit[k].o2 + t * fit[k1].o2,
+               (1 - t) * fit[k].f1 + t * fit[k1].f1, (1 - t) * fit[k].f2 + t * fit[k1].f2};
+  };
   auto map = [&](const Vec3& x) -> Vec3 {
     if (!(x.z() > path.start_m)) return x;
     Vec3 centre;
     const Eigen::Matrix3d f = path.frame_at(x.z(), centre);
-    return centre + x.x() * f.col(0) + x.y() * f.col(1);
+    const Fit g = fit_at(x.z());
+    return centre + (g.o1 + g.f1 * x.x()) * f.col(0) + (g.o2 + g.f2 * x.y()) * f.col(1);
   };
   for (Vec3& x : bent.surface.vertices_m) x = map(x);
   for (Vec3& x : bent.skeleton_m) x = map(x);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct BendPath {
     Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();  //!< columns N1, N2, T at the start
     double curvature_per_m = 0.0;                         //!< [1/m] 0: straight
     Vec3 towards = Vec3::UnitX();                         //!< unit, normal to T: the turn's direction
+    //! [m] free room from the step's end across the tangent along +N1, +N2, -N1, -N2 (finite: the
+    //! step is enclosed by the cavity)
+    std::array<double, 4> across_m = {0, 0, 0, 0};
   };
   double step_m = 0.0;             //!< [m] arc length of every step
   double start_m = 0.0;            //!< [m] the centreline is straight (the identity) up to here
@@ -50,8 +54,11 @@ using LocalRay = std::function<double(const Vec3& origin_m, const Vec3& directio
 BendPath plan_bend(const LocalRay& ray, const Pathology& polyp, const Vec3& down);
 
 //! The polyp deformed along the path: each surface and skeleton point (x, y, z) goes to
-//! C(z) + x N1(z) + y N2(z) (points below `start_m` stay bit for bit). The bent shape is the polyp's
-//! rest shape: model rest positions and every spring's rest length are those of the bent shape.
+//! C(z) + (o1 + f1 x) N1(z) + (o2 + f2 y) N2(z) (points below `start_m` stay bit for bit): o centres
+//! the cross-section between the walls across the path, f fits it to the room there (a squeeze on
+//! one axis widens the other, up to its room, keeping the area; never below 0.35), both smoothed
+//! along s and ramped in over 2 mm from the start. The bent shape is the polyp's rest shape: model
+//! rest positions and every spring's rest length are those of the bent shape.
 Pathology bend_along(const Pathology& polyp, const BendPath& path);
 
 }  // namespace hysim::pathology
