@@ -715,8 +715,8 @@ CollisionOutcome resolve_polyp_collisions(const WorkMesh& w, const Pathology& pa
   const double clearance = clearance_of(plan), collision_tolerance = 1e-3 * plan.rim_spacing_m;
   // The organ as it was, restricted to the triangles near the polyp: a point whose closest surface
   // is nearer than `reach` finds it among them, so its pseudonormal sign is exact; a point farther
-  // than half a wall from every surface is in the free cavity (the height check keeps the polyp
-  // from crossing a whole wall).
+  // than half a wall from every surface is in the free cavity (the height check, or for a bent
+  // polyp its planned path, keeps the polyp from crossing a whole wall).
   const double reach = 0.5 * w.wall_thickness_m;
   const Sphere sphere = enclosing(net.position_m, 0, ns);
   const Vec3 centre = sphere.centre;
@@ -831,8 +831,8 @@ Status check_room(const Pathology& path, double depth_m, std::optional<double> l
 // Stage (polyps only): a polyp that does not stand straight in front of its wall is bent along the
 // cavity (issue #17), its centreline planned with rays on the scene as it is before this fusion
 // (earlier pathologies included). Refused when even bent its length exceeds the free path.
-Expected<Pathology> bend_to_fit(const WorkMesh& w, const Pathology& path, const Placement& place,
-                                const HolePlan& plan, const std::string& what) {
+Expected<Pathology> bend_to_fit(const WorkMesh& w, const Pathology& path, const Placement& place, const HolePlan& plan,
+                                const std::string& what) {
   const MeshQuery scene(w.mesh);
   const LocalRay ray = [&](const Vec3& origin, const Vec3& direction) {
     const auto hit = scene.ray(place.origin_m + plan.R * origin, plan.R * direction, 1e-7, 1.0);
@@ -854,9 +854,12 @@ Expected<Pathology> bend_to_fit(const WorkMesh& w, const Pathology& path, const 
 bool straight_tip_in_organ(const WorkMesh& w, const Pathology& path, const Placement& place) {
   const Vec3 tip = place.origin_m + path.height_m * place.normal;
   const Vec3 u = place.normal.unitOrthogonal(), v = place.normal.cross(u);
-  for (const Vec3& across : {u, v, Vec3(-u), Vec3(-v)})
-    if (!std::isfinite(free_depth(w, Placement{place.vertex, tip, across, place.reference, place.region})))
-      return false;
+  Placement probe = place;
+  probe.origin_m = tip;
+  for (const Vec3& across : {u, v, Vec3(-u), Vec3(-v)}) {
+    probe.normal = across;
+    if (!std::isfinite(free_depth(w, probe))) return false;
+  }
   return true;
 }
 
@@ -890,7 +893,7 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   const auto room_or_bend = [&](std::optional<double> level_m) -> Status {
     if (bent) return Status::ok();  // checked against the free path along the cavity
     Status room = check_room(path, depth, level_m, what);
-    if (path.type != PathologyType::polyp) return room;
+    if (path.type != PathologyType::polyp || !place.bend_if_needed) return room;
     if (room && (std::isfinite(depth) || straight_tip_in_organ(w, path, place))) return room;
     auto shaped = bend_to_fit(w, path, place, plan, what);
     if (!shaped) return shaped.error();

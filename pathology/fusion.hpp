@@ -37,6 +37,8 @@ struct Placement {
   Vec3 normal;               //!< unit, into the cavity: the pathology's +z
   Vec3 reference;            //!< unit, tangent: the pathology's +x (its first width)
   Region region = Region::fundus;
+  //! A polyp too tall for the free depth here is bent along the cavity instead of refused.
+  bool bend_if_needed = false;
 };
 
 //! A spring of the fused scene. Node indices: mesh vertices, then skeleton nodes at
@@ -89,10 +91,12 @@ struct FusionStages {
   TriangleMesh after_relaxation;  //!< after relaxation and collision handling
 };
 
-//! Fuses one pathology at the placement. Errors (impossible cases, the fault of the input) name
-//! the pathology's size, the region and why: base too large for the local surface, overlap with
-//! an earlier pathology or the outer wall, height beyond the free cavity depth, a collision that
-//! would push the wall more than half its thickness.
+//! Fuses one pathology at the placement. With `bend_if_needed`, a polyp too tall for the free depth
+//! in front of its wall is bent along the cavity first (pathology/polyp_bend.hpp). Errors (impossible cases, the fault
+//! of the input) name the pathology's size, the region and why: base too large for the local
+//! surface, overlap with an earlier pathology or the outer wall, a myoma's height beyond the free
+//! cavity depth, a polyp's length beyond the free path along the cavity, a collision that would
+//! push the wall more than half its thickness.
 Expected<FusedPathology> fuse_pathology(WorkMesh& work, const Pathology& pathology, const Placement& placement,
                                         FusionStages* stages);
 

@@ -104,6 +104,10 @@ PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, Pa
   std::string last_error;
   bool placed = false;
   const int attempts = 12;
+  // A given polyp that no place holds straight gets as many places again, bent along the cavity
+  // where it does not stand straight (issue #17; docs/fusion.md). Only then: every scene that built
+  // before stays bit for bit, and a drawn polyp is still shrunk or dropped as before.
+  const int tries = !drawn && params.type == PathologyType::polyp ? 2 * attempts : attempts;
   // Free depth in front of each vertex (ray along its normal), computed once the first try has
   // failed: later tries then pick among the region's points with room for the pathology, so a
   // tall myoma or polyp on a flattened cavity's anterior or posterior wall (8-14 mm deep) is
@@ -111,7 +115,8 @@ PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, Pa
   std::vector<double> room;
   // Every try fuses into a copy, so the mesh, and its normals, stay as they are until one succeeds.
   const auto normals = vertex_normals(work.mesh);
-  for (int attempt = 0; attempt < attempts && !placed; ++attempt) {
+  for (int attempt = 0; attempt < tries && !placed; ++attempt) {
+    const bool bend = attempt >= attempts;
     auto td = Clock::now();
     if (drawn && attempt > 0 && attempt % 3 == 0) {
       // Sized to fit: shrink a drawn pathology that keeps failing (stated in the outcome).
@@ -138,7 +143,7 @@ PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, Pa
             fail(ErrorKind::does_not_fit, std::string("no free cavity surface left in region ") + to_string(region)));
       continue;
     }
-    if (attempt > 0) {
+    if (attempt > 0 && !bend) {  // a bent polyp needs a free path, not room along the normal
       if (room.empty()) room = free_depths(work, normals);
       // Room for the height with the margin fusion's own check asks (90 %) and some for sigma.
       const double needed = designed->height_m / 0.8;
@@ -162,6 +167,7 @@ PlacedPathology place_pathology(WorkMesh& work, const PathologyRequest& want, Pa
     const double spin = 2.0 * std::numbers::pi * place_rng.uniform01();
     place.reference = std::cos(spin) * e1 + std::sin(spin) * e2;
     place.region = region;
+    place.bend_if_needed = bend;
     WorkMesh trial = work;
     auto tf = Clock::now();
     auto fused = fuse_pathology(trial, *designed, place, stages);

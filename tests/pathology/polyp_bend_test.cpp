@@ -127,7 +127,8 @@ SceneRequest given(std::uint64_t seed, const PathologyParams& p, Region region) 
 }
 
 TEST(PolypBendScene, A38MillimetrePedunculatedFundalPolypLiesDownTheCavity) {
-  // `hysim scene --type polyp --length-mm 38 --base pedunculated --location fundus --seed S`.
+  // `hysim scene --type polyp --length-mm 38 --base pedunculated --location fundus --seed S`. Most
+  // hang straight down from a fundal place that holds them so (the scenes of before); the rest bend.
   int built = 0, bent = 0;
   const int seeds = 20;
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -201,7 +202,7 @@ TEST(PolypBendScene, ACervicalPolypLongerThanTheCanalIsWideLiesInTheCanal) {
 TEST(PolypBendScene, ABentPolypRestsWhereItLiesInTheSimulation) {
   // The bent shape is the rest shape: one simulated second at the session's tick leaves the polyp
   // where fusion put it (a polyp pulled back toward straight would swing into the wall).
-  SceneResult res = build_scene(given(1, polyp(0.038, 0.006, PolypBase::pedunculated, 101), Region::fundus));
+  SceneResult res = build_scene(given(1, polyp(0.015, 0.003, PolypBase::sessile, 201), Region::cervical_canal));
   ASSERT_TRUE(res.scene) << res.error->message;
   const Scene& scene = *res.scene;
   const FusedPathology& p = scene.pathologies.at(0);
