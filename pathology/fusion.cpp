@@ -17,6 +17,7 @@
 
 #include "pathology/mesh_check.hpp"
 #include "pathology/mesh_query.hpp"
+#include "pathology/polyp_bend.hpp"
 #include "pathology/rim_triangulation.hpp"
 #include "pathology/room.hpp"
 #include "physics/material.hpp"
@@ -328,6 +329,7 @@ WorkMesh WorkMesh::from_organ(const Organ& organ) {
   w.locked.assign(organ.mesh.vertex_count(), 0);
   w.wall_partner = organ.wall_partner;
   w.wall_thickness_m = organ.wall_thickness_m > 0.0 ? organ.wall_thickness_m : organ.params.wall_thickness_m;
+  w.axis = organ.axis;
   return w;
 }
 
@@ -829,8 +831,8 @@ CollisionOutcome resolve_polyp_collisions(const WorkMesh& w, const Pathology& pa
   const double clearance = clearance_of(plan), collision_tolerance = 1e-3 * plan.rim_spacing_m;
   // The organ as it was, restricted to the triangles near the polyp: a point whose closest surface
   // is nearer than `reach` finds it among them, so its pseudonormal sign is exact; a point farther
-  // than half a wall from every surface is in the free cavity (the height check keeps the polyp
-  // from crossing a whole wall).
+  // than half a wall from every surface is in the free cavity (the height check, or for a bent
+  // polyp its planned path, keeps the polyp from crossing a whole wall).
   const double reach = 0.5 * w.wall_thickness_m;
   const Sphere sphere = enclosing(net.position_m, 0, ns);
   const Vec3 centre = sphere.centre;
@@ -943,6 +945,41 @@ Status check_room(const Pathology& path, double depth_m, std::optional<double> l
                                            " from the wall exceeds 90 % of the free depth " + mm(depth_m) + kRoomHint);
 }
 
+// Stage (polyps only): a polyp that does not stand straight in front of its wall is bent along the
+// cavity (issue #17), its centreline planned with rays on the scene as it is before this fusion
+// (earlier pathologies included). Refused when even bent its length exceeds the free path.
+Expected<Pathology> bend_to_fit(const WorkMesh& w, const Pathology& path, const Placement& place, const HolePlan& plan,
+                                const std::string& what) {
+  const MeshQuery scene(w.mesh);
+  const LocalRay ray = [&](const Vec3& origin, const Vec3& direction) {
+    const auto hit = scene.ray(place.origin_m + plan.R * origin, plan.R * direction, 1e-7, 1.0);
+    return hit ? hit->t : std::numeric_limits<double>::infinity();
+  };
+  const BendPath bend = plan_bend(ray, path, plan.R.transpose() * Vec3(-w.axis));
+  if (bend.free_length_m < path.height_m) {
+    return fail(ErrorKind::does_not_fit, what + " does not fit the cavity even bent along it: its length " +
+                                             mm(path.height_m) + " exceeds the free path " + mm(bend.free_length_m) +
+                                             " from its base along the cavity (a polyp up to " +
+                                             mm(bend.free_length_m) + ", another location, or a deeper distended " +
+                                             "cavity, organ ap_depth, would fit)");
+  }
+  return bend_along(path, bend);
+}
+
+// Whether a straight polyp whose axis looks out of the external os (no wall ahead) ends inside the
+// organ: every ray across the axis from its tip meets a wall. Past the os they leave the scene.
+bool straight_tip_in_organ(const WorkMesh& w, const Pathology& path, const Placement& place) {
+  const Vec3 tip = place.origin_m + path.height_m * place.normal;
+  const Vec3 u = place.normal.unitOrthogonal(), v = place.normal.cross(u);
+  Placement probe = place;
+  probe.origin_m = tip;
+  for (const Vec3& across : {u, v, Vec3(-u), Vec3(-v)}) {
+    probe.normal = across;
+    if (!std::isfinite(free_depth(w, probe))) return false;
+  }
+  return true;
+}
+
 // Milliseconds since the last lap.
 class Laps {
  public:
@@ -967,10 +1004,23 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
   }
   const HolePlan plan = plan_hole(path, place);
   const bool myoma = path.type == PathologyType::myoma;
-  // A myoma makes its room (the cavity gives way to it); a polyp must fit the free depth.
+  // A myoma makes its room (the cavity gives way to it). A polyp too tall for the depth in front of
+  // its wall (from p, or from Sigma once the hole is cut) is bent along the cavity instead of
+  // refused; one that fits stands straight, as designed.
   const double depth = myoma ? 0.0 : free_depth(w, place);
+  std::optional<Pathology> bent;
+  const auto room_or_bend = [&](std::optional<double> level_m) -> Status {
+    if (bent) return Status::ok();  // checked against the free path along the cavity
+    Status fits = check_room(path, depth, level_m, what);
+    if (!place.bend_if_needed) return fits;
+    if (fits && (std::isfinite(depth) || straight_tip_in_organ(w, path, place))) return fits;
+    auto shaped = bend_to_fit(w, path, place, plan, what);
+    if (!shaped) return shaped.error();
+    bent = std::move(*shaped);
+    return Status::ok();
+  };
   if (!myoma) {
-    if (auto room = check_room(path, depth, std::nullopt, what); !room) return room.error();
+    if (auto fits = room_or_bend(std::nullopt); !fits) return fits.error();
   }
   // The scene's triangles before this fusion, for the polyp's collisions (a myoma's are against itself).
   const std::vector<Triangle> before_triangles =
@@ -996,14 +1046,15 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     base.origin_m = level.origin_m;
     if (auto fits = check_room(path, free_depth(w, base, &hole->removed), std::nullopt, what); !fits)
       return fits.error();
-  } else if (auto fits = check_room(path, depth, level.sigma_m, what); !fits) {
+  } else if (auto fits = room_or_bend(level.sigma_m); !fits) {
     return fits.error();
   }
-  const ProjectedRims rims = project_rims(w, path, plan, level, hole->rim);
+  const Pathology& shape = bent ? *bent : path;
+  const ProjectedRims rims = project_rims(w, shape, plan, level, hole->rim);
   const RimStrip strip = triangulate_rims(rims.organ, rims.pathology, rims.pathology_normals);
   const double strip_ms = laps.lap();
-  FusedPathology fused = merge(w, path, place, plan, level, *hole, strip, stages);
-  RimNetwork network = relax_rim_springs(w, path, plan, level, strip, fused);
+  FusedPathology fused = merge(w, shape, place, plan, level, *hole, strip, stages);
+  RimNetwork network = relax_rim_springs(w, shape, plan, level, strip, fused);
   if (myoma) pull_lining(w, plan, strip, fused);
   fused.room_pushed_m = room.pushed_m;
   fused.room_widened_m = room.widened_m;
@@ -1018,13 +1069,14 @@ Expected<FusedPathology> fuse_pathology(WorkMesh& w, const Pathology& path, cons
     fused.collision_corrected = moved->corrected;
     fused.collision_max_move_m = moved->max_move_m;
   } else {
-    const CollisionOutcome moved = resolve_polyp_collisions(w, path, before_triangles, plan, network);
+    const CollisionOutcome moved = resolve_polyp_collisions(w, shape, before_triangles, plan, network);
     fused.collision_corrected = moved.corrected;
     fused.collision_max_move_m = moved.max_move_m;
     fused.relax_residual_n = max_free_force(network.net);
+    fused.bent = bent.has_value();
   }
-  write_back(w, path, network, fused);
-  add_fusion_springs(strip, path, fused);
+  write_back(w, shape, network, fused);
+  add_fusion_springs(strip, shape, fused);
   if (auto checked = check_fused_surface(w, fused, plan, room_made, what); !checked) return checked.error();
   fused.timings_ms = {refine_ms, cut_ms, strip_ms, relax_ms, laps.lap()};
   if (stages) stages->after_relaxation = w.mesh;
@@ -1040,6 +1092,7 @@ std::vector<std::int64_t> compact(WorkMesh& w, std::vector<FusedPathology>& fuse
     if (m == 0) m = next++;
   WorkMesh out;
   out.wall_thickness_m = w.wall_thickness_m;
+  out.axis = w.axis;
   for (std::size_t v = 0; v < nv; ++v) {
     if (map[v] < 0) continue;
     out.mesh.vertices_m.push_back(w.mesh.vertices_m[v]);

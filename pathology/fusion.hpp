@@ -24,6 +24,7 @@ struct WorkMesh {
   std::vector<std::uint8_t> locked;        //!< 1: pathology vertex or rim of an earlier fusion
   std::vector<std::int32_t> wall_partner;  //!< cavity vertex -> anchoring outer vertex, else -1
   double wall_thickness_m = 0.012;         //!< [m] nominal wall, bounds collision corrections
+  Vec3 axis = Vec3::UnitZ();               //!< the organ's axis (external os -> fundus): a bent polyp leans down it
 
   static WorkMesh from_organ(const Organ& organ);
   std::uint32_t add_vertex(const Vec3& x, Tissue tissue, Region region, bool cavity, bool locked);
@@ -36,6 +37,8 @@ struct Placement {
   Vec3 normal;               //!< unit, into the cavity: the pathology's +z
   Vec3 reference;            //!< unit, tangent: the pathology's +x (its first width)
   Region region = Region::fundus;
+  //! A polyp too tall for the free depth here is bent along the cavity instead of refused.
+  bool bend_if_needed = false;
 };
 
 //! A spring of the fused scene. Node indices: mesh vertices, then skeleton nodes at
@@ -82,6 +85,7 @@ struct FusedPathology {
   std::size_t collision_corrected = 0;  //!< points moved by collision handling
   double collision_max_move_m = 0.0;    //!< [m] largest such move
   double hole_semi_axes_m[2] = {0, 0};  //!< [m] removed region, an ellipse on the tangent plane
+  bool bent = false;                    //!< a polyp too tall for the depth in front of its wall, bent along the cavity
   //! [ms] refine, cut, strip (projection + DP + merge), relax, collisions.
   std::array<double, 5> timings_ms = {0, 0, 0, 0, 0};
 };
@@ -95,10 +99,12 @@ struct FusionStages {
   TriangleMesh after_relaxation;  //!< after relaxation and collision handling
 };
 
-//! Fuses one pathology at the placement. Errors (impossible cases, the fault of the input) name
-//! the pathology's size, the region and why: base too large for the local surface, overlap with
-//! an earlier pathology or the outer wall, height beyond the free cavity depth, a collision that
-//! would push the wall more than half its thickness.
+//! Fuses one pathology at the placement. With `bend_if_needed`, a polyp too tall for the free depth
+//! in front of its wall is bent along the cavity first (pathology/polyp_bend.hpp). Errors (impossible cases, the fault
+//! of the input) name the pathology's size, the region and why: base too large for the local
+//! surface, overlap with an earlier pathology or the outer wall, a myoma's height beyond the free
+//! cavity depth, a polyp's length beyond the free path along the cavity, a collision that would
+//! push the wall more than half its thickness.
 Expected<FusedPathology> fuse_pathology(WorkMesh& work, const Pathology& pathology, const Placement& placement,
                                         FusionStages* stages);
 

@@ -30,18 +30,18 @@ TEST(CliScene, AnUnbuildableFirstDrawIsRedrawnDeterministically) {
   const auto dir = fs::temp_directory_path() / "hysim_cli_scene_test";
   fs::create_directories(dir);
   const std::string a = (dir / "a.ply").string(), b = (dir / "b.ply").string();
-  // Seed 31 at the left cornu first draws a myoma that fusion cannot fit into the narrow cornu (found
-  // by a sweep of seeds 1-40 at three locations; placement tries only points with room after a miss).
+  // Seed 37 at the right cornu first draws a pathology that fusion cannot fit there (found by a sweep
+  // of seeds 1-40 at both cornua and the isthmus: since myomas make their room, it is the only one).
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "31", "--location", "left-cornu", "--out", a.c_str(), "--json"}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "37", "--location", "right-cornu", "--out", a.c_str(), "--json"}), kOk);
   const std::string json = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_EQ(base::Json::parse(json).at("redraws"), 2) << json.substr(0, 200);
-  EXPECT_NE(err.find("the first draw of seed 31 cannot be built"), std::string::npos) << err;
+  EXPECT_EQ(base::Json::parse(json).at("redraws"), 1) << json.substr(0, 200);
+  EXPECT_NE(err.find("the first draw of seed 37 cannot be built"), std::string::npos) << err;
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  ASSERT_EQ(run({"scene", "--seed", "31", "--location", "left-cornu", "--out", b.c_str()}), kOk);
+  ASSERT_EQ(run({"scene", "--seed", "37", "--location", "right-cornu", "--out", b.c_str()}), kOk);
   testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   EXPECT_EQ(slurp(a), slurp(b));

@@ -230,7 +230,7 @@ TEST(Resection, AScriptedCutReachesItsKnownHash) {
   EXPECT_EQ(pathology, g.removed_pathology);
   EXPECT_EQ(wall, g.removed_wall);
   EXPECT_EQ(r.cuts(), 3u);
-  EXPECT_EQ(r.hash(0), 0xc0aa0f3677690cceull)
+  EXPECT_EQ(r.hash(0), 0x96279af9fd95248dull)
       << std::hex << r.hash(0) << std::dec << " removed " << g.removed_pathology << " + " << g.removed_wall;
 }
 

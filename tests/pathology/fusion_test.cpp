@@ -97,8 +97,26 @@ void expect_valid_scene(const Scene& s, const std::string& what) {
   // organ's wall than half its thickness (a FIGO 1-2 myoma's base legitimately sits in the wall),
   // and its tip in the cavity.
   const MeshQuery organ(s.organ.mesh);
+  const MeshQuery scene(s.mesh);
   const double wall = s.organ.wall_thickness_m;
   for (const auto& p : s.pathologies) {
+    if (p.room_pushed_m > 0 || p.room_widened_m > 0 || p.room_flattened_m > 0) {
+      // The organ gave way to a myoma: the original wall is no reference. Its tip, just off its
+      // surface, is in the cavity of the scene: outside the wall solid, enclosed by it.
+      const std::uint32_t tip = p.first_vertex + p.vertex_count - 1;
+      const Vec3 off = s.mesh.vertices_m[tip] + 1e-4 * p.axis;
+      EXPECT_FALSE(scene.inside(off)) << what;
+      // In the cavity, almost every direction meets the wall (the canal's opening is the exception);
+      // outside the organ, the directions away from it do not.
+      int hits = 0;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz)
+            if ((dx || dy || dz) && scene.ray(off, Vec3(dx, dy, dz).normalized(), 0.0, 1.0)) ++hits;
+      EXPECT_GE(hits, 22) << what << ": the tip is not in the cavity (" << hits << " of 26 directions meet the wall)";
+      EXPECT_EQ(p.strip.size(), p.organ_rim.size() + p.pathology_rim.size());
+      continue;
+    }
     double deepest = 0;
     for (std::uint32_t v = p.first_vertex; v < p.first_vertex + p.vertex_count; ++v)
       if (organ.inside(s.mesh.vertices_m[v]))
@@ -197,7 +215,97 @@ TEST(Fusion, ImpossibleCasesAreInputErrors) {
   ASSERT_FALSE(res.scene);
   EXPECT_EQ(res.error->kind, ErrorKind::does_not_fit);
   EXPECT_EQ(exit_code(res.error->kind), 2);
-  EXPECT_NE(res.error->message.find("larger than the cavity"), std::string::npos) << res.error->message;
+  // A myoma makes room up to an enlarged uterus's limit; a 9 cm one exceeds it, and the line says
+  // what would fit.
+  EXPECT_NE(res.error->message.find("myoma (base"), std::string::npos) << res.error->message;
+  EXPECT_NE(res.error->message.find("choose another location or size"), std::string::npos) << res.error->message;
+}
+
+// A myoma taller than the cavity is deep pushes the opposite wall: the scene is valid, the free
+// depth in front of its top (a ray on the final mesh, independent of the room's own bookkeeping) is
+// at least the clearance the fusion keeps, and the organ grew (its wall solid encloses more).
+TEST(Fusion, ALargeMyomaPushesTheOppositeWall) {
+  SceneRequest r;
+  r.seed = 1;
+  OrganParams organ;
+  organ.ap_depth_m = 0.010;
+  r.organ_params = organ;
+  PathologyParams p;
+  p.type = PathologyType::myoma;
+  p.myoma.figo = 1;
+  p.myoma.diameter_m = 0.030;  // stands 22.5 mm in a 10 mm deep cavity
+  p.seed = 7;
+  r.pathologies.push_back({with_defaults(p), Region::posterior});
+  const SceneResult res = build_scene(r);
+  ASSERT_TRUE(res.scene) << res.error->message;
+  const Scene& s = *res.scene;
+  expect_valid_scene(s, "30 mm FIGO 1 posterior");
+  const FusedPathology& m = s.pathologies.at(0);
+  EXPECT_GT(m.room_pushed_m + m.room_widened_m, 0.005);
+  double top = -1e9;
+  std::uint32_t top_vertex = m.first_vertex;
+  for (std::uint32_t v = m.first_vertex; v < m.first_vertex + m.vertex_count; ++v) {
+    const double h = (s.mesh.vertices_m[v] - m.origin_m).dot(m.axis);
+    if (h > top) top = h, top_vertex = v;
+  }
+  const MeshQuery scene(s.mesh);
+  const auto hit = scene.ray(s.mesh.vertices_m[top_vertex] + 1e-5 * m.axis, m.axis, 0.0, 1.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_GE(hit->t, 0.9 * (0.030 * 0.75 / 0.85 - 0.030 * 0.75)) << "free depth in front of the top";
+  EXPECT_GT(enclosed_volume_m3(s.mesh), enclosed_volume_m3(s.organ.mesh));
+}
+
+// Figure 2's stages (`--stages`): before the merge the organ has its hole and the pathology stands
+// apart (two boundary loops, one each); the strip closes them (closed, Euler 2); after relaxation
+// the scene is still closed, and a myoma's pull has drawn the lining's rim toward its rim.
+TEST(Fusion, TheStagesOfFigure2) {
+  SceneRequest r;
+  r.seed = 3;
+  r.keep_stages = true;
+  PathologyParams p;
+  p.type = PathologyType::myoma;
+  p.myoma.figo = 1;
+  p.myoma.diameter_m = 0.014;
+  p.seed = 11;
+  r.pathologies.push_back({with_defaults(p), Region::fundus});
+  const SceneResult res = build_scene(r);
+  ASSERT_TRUE(res.scene) << res.error->message;
+  const FusionStages& st = res.scene->stages;
+  const MeshReport before = check_mesh(st.before_merge);
+  EXPECT_EQ(before.boundary_loops.size(), 2u);
+  const MeshReport strip = check_mesh(st.rim_connections);
+  EXPECT_TRUE(strip.closed_oriented_manifold()) << strip.summary();
+  EXPECT_EQ(strip.euler_characteristic(), 2);
+  const MeshReport after = check_mesh(st.after_relaxation);
+  EXPECT_TRUE(after.closed_oriented_manifold()) << after.summary();
+  EXPECT_FALSE(self_intersections(st.after_relaxation, 1).any());
+  // The gap between the rims: mean distance from each organ rim vertex to the myoma's rim.
+  const FusedPathology& m = res.scene->pathologies.at(0);
+  ASSERT_GT(m.lining_pull, 0.0) << "the pull was left out";
+  // Both stage meshes are in work-mesh numbering; the strip's triangles join organ rim vertices
+  // (endometrium) to myoma rim vertices: the gap is the mean distance from an organ rim vertex to
+  // the myoma vertices of its strip triangles.
+  const TriangleMesh& joined = st.rim_connections;
+  auto gap = [&](const TriangleMesh& mesh) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const Triangle& t : joined.triangles) {
+      int myoma = 0;
+      for (auto v : t) myoma += joined.tissue[v] == Tissue::myoma;
+      if (myoma == 0 || myoma == 3) continue;
+      for (auto v : t) {
+        if (joined.tissue[v] == Tissue::myoma) continue;
+        double nearest = 1e9;
+        for (auto u : t)
+          if (joined.tissue[u] == Tissue::myoma)
+            nearest = std::min(nearest, (mesh.vertices_m[v] - mesh.vertices_m[u]).norm());
+        sum += nearest;
+        ++n;
+      }
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+  };
+  EXPECT_LT(gap(st.after_relaxation), 0.9 * gap(joined));
 }
 
 TEST(Scene, ZeroPathologiesIsTheHealthyOrgan) {
@@ -344,7 +452,9 @@ struct MyomaCase {
 };
 
 std::vector<MyomaCase> myoma_sweep_cases(bool full) {
-  if (!full) return {{0, 10, Region::fundus}, {1, 10, Region::anterior}, {2, 10, Region::posterior}};
+  if (!full)
+    return {{0, 10, Region::fundus},   {1, 10, Region::anterior},  {2, 10, Region::posterior},
+            {1, 30, Region::anterior}, {1, 40, Region::posterior}, {2, 30, Region::fundus}};
   std::vector<MyomaCase> out;
   const Region regions[] = {Region::fundus,    Region::left_cornu, Region::right_cornu, Region::anterior,
                             Region::posterior, Region::left_wall,  Region::right_wall,  Region::isthmus};
