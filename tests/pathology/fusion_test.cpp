@@ -444,7 +444,7 @@ namespace {
 // regions, each on organs drawn by the seed: the share of seeds whose scene builds as one closed,
 // oriented, self-intersection-free mesh. HYSIM_MYOMA_SWEEP=full with HYSIM_MYOMA_SWEEP_SEEDS=20
 // runs the whole table and asks for 19 of 20 seeds in every row: that target is not met yet
-// (docs/fusion.md has the table). CI runs the 10 mm rows that build, one seed each.
+// (docs/fusion.md has the table). CI runs six rows that build (10, 30 and 40 mm), one seed each.
 struct MyomaCase {
   int figo;
   double diameter_mm;
