@@ -219,9 +219,9 @@ TEST(Edit, AnOutOfRangeValueIsTheLocatedDiagnosticOfValidate) {
 
 TEST(Edit, AChangeThatCannotBeBuiltSaysWhyAndWritesNothing) {
   const fs::path dir = temp_dir("unbuildable");
-  // A 14 mm myoma at the fundus of the default organ runs into the opposite wall.
-  const auto r = run_hysim({"edit", "--headless", "--set", "pathology.1.location=fundus", "--set",
-                            "pathology.1.diameter_mm=14", "--save", "x.toml", "--export", "x.ply"},
+  // A 20 mm myoma at the isthmus needs room that would move the external os.
+  const auto r = run_hysim({"edit", "--headless", "--set", "pathology.1.location=isthmus", "--set",
+                            "pathology.1.diameter_mm=20", "--save", "x.toml", "--export", "x.ply"},
                            dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cannot be built"), std::string::npos) << r.err;

@@ -173,18 +173,31 @@ TEST(CoarseCollision, FollowsTheFineSurfaceAndReplacesItInTheModel) {
 }
 
 TEST(DrawSessionScene, AnImpossibleFirstDrawIsRedrawnTheSameWayEveryTime) {
-  // myoma-figo2.toml with seed 1 first draws a myoma that collides with the cavity wall.
-  auto load = scenarios::load_case_file(kCases + "myoma-figo2.toml");
+  // A 10-12 mm myoma at the isthmus: with seed 8 the first draw's room would move the external os
+  // (docs/fusion.md, known limits), the second builds. Library cases' myomas make their room.
+  auto load = scenarios::parse_case(R"(format = 1
+title = "Myoma at the isthmus"
+briefing = "A myoma low in the cavity."
+[task]
+kind = "find-and-identify"
+time_limit_s = 600
+[[pathology]]
+type = "myoma"
+figo = 1
+location = ["isthmus"]
+diameter_mm = { min = 10, max = 12 }
+)",
+                                    "isthmus.toml");
   ASSERT_TRUE(load.ok());
   SimulationOptions options;
-  const DrawnScene a = draw_session_scene(*load.spec, 1, options);
+  const DrawnScene a = draw_session_scene(*load.spec, 8, options);
   ASSERT_TRUE(a.setup.scene) << a.first_error;
   EXPECT_GT(a.redraws, 0);
   EXPECT_FALSE(a.first_error.empty());
   // The redraw is stated in the case summary (the printout and the report's case section).
   EXPECT_NE(a.setup.scene->summary.find("case drawn again " + std::to_string(a.redraws) + " time"), std::string::npos)
       << a.setup.scene->summary;
-  const DrawnScene b = draw_session_scene(*load.spec, 1, options);
+  const DrawnScene b = draw_session_scene(*load.spec, 8, options);
   ASSERT_TRUE(b.setup.scene);
   EXPECT_EQ(a.redraws, b.redraws);
   EXPECT_EQ(scenarios::to_toml(a.session), scenarios::to_toml(b.session));
